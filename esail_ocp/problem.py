@@ -1,0 +1,238 @@
+"""Problem and numerics definitions of the minimum-time E-sail rendezvous.
+
+Physics and numerics are kept apart: a :class:`Transfer` says *what* is
+solved (radii, characteristic acceleration, pitch limit, coasting, phasing),
+a :class:`Collocation` says *how* (mesh, degree, tolerances).  Both are frozen
+dataclasses that validate themselves and name the offending field and its
+allowed range.
+
+All values are SI (metres, seconds, radians).
+
+References
+----------
+Quarta, A. A. and Mengali, G., "Trajectory Approximation for Low-Performance
+Electric Sail with Constant Thrust Angle", Eq. (1) (pitch limit) and the
+minimum-time rendezvous discussion after Fig. 3.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, replace
+from typing import Any
+
+from .constants import ALPHA_MAX_DEFAULT, AU, MM_PER_S2
+
+__all__ = ["Transfer", "Collocation", "CONTROL_FORMS"]
+
+CONTROL_FORMS: tuple[str, ...] = ("sector", "pitch")
+"""Control parametrisations of the NLP: the convex acceleration-vector sector
+``(u_r, u_theta)`` or the pitch angle and throttle ``(alpha, eta)``."""
+
+
+def _finite(name: str, value: Any) -> float:
+    try:
+        value = float(value)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be a real number, got {value!r}") from None
+    if not math.isfinite(value):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    return value
+
+
+def _integer(name: str, value: Any, low: int, high: int) -> int:
+    if isinstance(value, bool) or not isinstance(value, (int,)) and not (
+        isinstance(value, float) and value.is_integer()
+    ):
+        raise ValueError(f"{name} must be an integer in [{low}, {high}], got {value!r}")
+    value = int(value)
+    if not low <= value <= high:
+        raise ValueError(f"{name} must be an integer in [{low}, {high}], got {value}")
+    return value
+
+
+@dataclass(frozen=True)
+class Transfer:
+    """A coplanar circle-to-circle minimum-time rendezvous of an E-sail.
+
+    Parameters
+    ----------
+    name : str
+        Label used in summaries and file names.
+    initial_radius : float
+        Radius of the circular parking orbit r_0 [m], > 0.
+    target_radius : float
+        Radius of the circular target orbit [m], > 0 and different from
+        ``initial_radius``.  Required (the ``None`` default only keeps the
+        field order of the paper: r_0 before the target).
+    characteristic_acceleration : float
+        a_c [m/s^2], > 0: the largest propulsive acceleration at 1 AU, Eq. (1).
+    alpha_max : float
+        Largest sail pitch angle [rad], in (0, pi/2); 30 deg by default
+        (paper, after Eq. 1).
+    coasting : bool
+        Whether the thrust may be switched off (throttle in [0, 1]); if False
+        the throttle is fixed to one and only the pitch angle is free.
+    target_phase : float or None
+        Polar angle [rad] of the target body at departure, measured like theta.
+        ``None`` asks only for the target orbit (the paper's problem); a value
+        asks to meet the body on its circular orbit (phased rendezvous).
+
+    Raises
+    ------
+    ValueError
+        Naming the field and its allowed range.
+
+    References
+    ----------
+    Quarta & Mengali, Eq. (1) and the minimum-time rendezvous paragraph.
+    """
+
+    name: str = "custom"
+    initial_radius: float = AU
+    target_radius: float | None = None
+    characteristic_acceleration: float = 0.1 * MM_PER_S2
+    alpha_max: float = ALPHA_MAX_DEFAULT
+    coasting: bool = True
+    target_phase: float | None = None
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.name, str) or not self.name:
+            raise ValueError(f"name must be a non-empty string, got {self.name!r}")
+        set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731
+        if self.target_radius is None:
+            raise ValueError("target_radius is required: radius of the target circular orbit [m], > 0")
+        for field in ("initial_radius", "target_radius"):
+            value = _finite(field, getattr(self, field))
+            if value <= 0.0:
+                raise ValueError(f"{field} must be > 0 m, got {value!r}")
+            set_(field, value)
+        if math.isclose(self.initial_radius, self.target_radius, rel_tol=1e-9):
+            raise ValueError(
+                "target_radius must differ from initial_radius "
+                f"(both {self.initial_radius!r} m): nothing to transfer"
+            )
+        a_c = _finite("characteristic_acceleration", self.characteristic_acceleration)
+        if a_c <= 0.0:
+            raise ValueError(f"characteristic_acceleration must be > 0 m/s^2, got {a_c!r}")
+        set_("characteristic_acceleration", a_c)
+        alpha = _finite("alpha_max", self.alpha_max)
+        if not 0.0 < alpha < 0.5 * math.pi:
+            raise ValueError(
+                f"alpha_max must be in (0, 90) deg i.e. (0, {0.5 * math.pi:.6f}) rad, "
+                f"got {alpha!r} rad = {math.degrees(alpha):.6g} deg"
+            )
+        set_("alpha_max", alpha)
+        if not isinstance(self.coasting, bool):
+            raise ValueError(f"coasting must be True or False, got {self.coasting!r}")
+        if self.target_phase is not None:
+            set_("target_phase", _finite("target_phase", self.target_phase))
+
+    @property
+    def raising(self) -> bool:
+        """True for an orbit raising (target outside the parking orbit)."""
+        return self.target_radius > self.initial_radius
+
+    @property
+    def phased(self) -> bool:
+        """True if the target body's position is prescribed (phased rendezvous)."""
+        return self.target_phase is not None
+
+    def with_overrides(self, **changes: Any) -> "Transfer":
+        """A copy with some fields replaced (validated again)."""
+        return replace(self, **changes)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain dictionary of the fields (JSON-serialisable)."""
+        return asdict(self)
+
+
+@dataclass(frozen=True)
+class Collocation:
+    """Numerical options of the minimum-time solver.
+
+    Parameters
+    ----------
+    intervals : int
+        Number of mesh intervals of the first (uniform) mesh, in [2, 2000].
+    degree : int
+        Legendre-Gauss-Radau points per interval, in [1, 12].
+    mesh_tolerance : float
+        Target of the relative per-interval error estimate, in (0, 1).
+    max_refinements : int
+        Largest number of mesh refinements of the single-phase solve, in [0, 20].
+    ipopt_tol : float
+        Ipopt ``tol``, in (0, 1e-2].
+    max_iterations : int
+        Ipopt ``max_iter`` per solve, in [1, 100000].
+    refine_structure : bool
+        After the mesh refinement, detect the thrust/coast arcs and re-solve
+        with one phase per arc and free switch times.
+    phase_intervals : int
+        Intervals of the multi-phase solve (shared among the arcs by duration),
+        in [2, 2000].
+    control_form : str
+        ``"sector"`` (convex acceleration-vector sector) or ``"pitch"``
+        (pitch angle and throttle).
+    verify_tolerance : float
+        Largest accepted final radius miss of the re-integration [m], > 0; the
+        radial-velocity and angular-momentum tolerances are the equivalent
+        canonical values (same fraction of the 1 AU units).
+    linear_solver : str
+        Ipopt linear solver (``"mumps"`` is always available).
+    verbose : bool
+        Let Ipopt print its iterations.
+
+    Raises
+    ------
+    ValueError
+        Naming the field and its allowed range.
+    """
+
+    intervals: int = 40
+    degree: int = 4
+    mesh_tolerance: float = 1e-7
+    max_refinements: int = 2
+    ipopt_tol: float = 1e-10
+    max_iterations: int = 3000
+    refine_structure: bool = True
+    phase_intervals: int = 60
+    control_form: str = "sector"
+    verify_tolerance: float = 1e-6 * AU
+    linear_solver: str = "mumps"
+    verbose: bool = False
+
+    def __post_init__(self) -> None:
+        set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731
+        set_("intervals", _integer("intervals", self.intervals, 2, 2000))
+        set_("degree", _integer("degree", self.degree, 1, 12))
+        set_("max_refinements", _integer("max_refinements", self.max_refinements, 0, 20))
+        set_("max_iterations", _integer("max_iterations", self.max_iterations, 1, 100000))
+        set_("phase_intervals", _integer("phase_intervals", self.phase_intervals, 2, 2000))
+        tol = _finite("mesh_tolerance", self.mesh_tolerance)
+        if not 0.0 < tol < 1.0:
+            raise ValueError(f"mesh_tolerance must be in (0, 1), got {tol!r}")
+        set_("mesh_tolerance", tol)
+        tol = _finite("ipopt_tol", self.ipopt_tol)
+        if not 0.0 < tol <= 1e-2:
+            raise ValueError(f"ipopt_tol must be in (0, 1e-2], got {tol!r}")
+        set_("ipopt_tol", tol)
+        tol = _finite("verify_tolerance", self.verify_tolerance)
+        if tol <= 0.0:
+            raise ValueError(f"verify_tolerance must be > 0 m, got {tol!r}")
+        set_("verify_tolerance", tol)
+        if self.control_form not in CONTROL_FORMS:
+            raise ValueError(f"control_form must be one of {CONTROL_FORMS}, got {self.control_form!r}")
+        for field in ("refine_structure", "verbose"):
+            if not isinstance(getattr(self, field), bool):
+                raise ValueError(f"{field} must be True or False, got {getattr(self, field)!r}")
+        if not isinstance(self.linear_solver, str) or not self.linear_solver:
+            raise ValueError(f"linear_solver must be a non-empty string, got {self.linear_solver!r}")
+
+    def with_overrides(self, **changes: Any) -> "Collocation":
+        """A copy with some fields replaced (validated again)."""
+        return replace(self, **changes)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain dictionary of the fields (JSON-serialisable)."""
+        return asdict(self)

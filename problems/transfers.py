@@ -1,0 +1,57 @@
+"""The circle-to-circle transfers of Quarta & Mengali, findable by name.
+
+References
+----------
+Quarta, A. A. and Mengali, G., "Trajectory Approximation for Low-Performance
+Electric Sail with Constant Thrust Angle": Mars at 1.524 AU, Venus at
+0.723 AU, a_c = 0.1 mm/s^2, alpha_max = 30 deg (Numerical Simulations).
+"""
+
+from __future__ import annotations
+
+import math
+
+from esail_ocp.constants import AU, MM_PER_S2
+from esail_ocp.problem import Transfer
+
+__all__ = ["EARTH_MARS", "EARTH_VENUS", "EARTH_MARS_PHASED", "PROBLEMS", "get_problem"]
+
+MARS_RADIUS = 1.524 * AU  # paper, flyby mission toward Mars
+VENUS_RADIUS = 0.723 * AU  # paper, flyby mission to Venus
+
+EARTH_MARS = Transfer(
+    name="earth-mars",
+    initial_radius=AU,
+    target_radius=MARS_RADIUS,
+    characteristic_acceleration=0.1 * MM_PER_S2,
+)
+"""Paper's minimum-time Earth-Mars rendezvous: 1782 days, 1617 days thrusting."""
+
+EARTH_VENUS = Transfer(
+    name="earth-venus",
+    initial_radius=AU,
+    target_radius=VENUS_RADIUS,
+    characteristic_acceleration=0.1 * MM_PER_S2,
+)
+"""Earth-Venus orbit rendezvous with the paper's a_c (orbit lowering, alpha = -alpha_max)."""
+
+EARTH_MARS_PHASED = EARTH_MARS.with_overrides(name="earth-mars-phased", target_phase=math.radians(60.0))
+"""Earth-Mars meeting Mars itself, Mars 60 deg ahead of the spacecraft at departure (illustrative)."""
+
+PROBLEMS: dict[str, Transfer] = {p.name: p for p in (EARTH_MARS, EARTH_VENUS, EARTH_MARS_PHASED)}
+"""All named transfers, by name."""
+
+
+def get_problem(name: str) -> Transfer:
+    """The named transfer (case-insensitive; ``_`` and ``-`` are interchangeable).
+
+    Raises
+    ------
+    ValueError
+        If no problem has that name; the message lists the known names.
+    """
+    key = str(name).strip().lower().replace("_", "-")
+    try:
+        return PROBLEMS[key]
+    except KeyError:
+        raise ValueError(f"unknown problem {name!r}; known problems: {', '.join(sorted(PROBLEMS))}") from None
