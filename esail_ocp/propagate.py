@@ -1,0 +1,311 @@
+"""High-accuracy propagation of Eqs. (2)-(4): the analogue of the paper's solver.
+
+The paper integrates the equations of motion with a variable-order
+Adams-Bashforth-Moulton method at absolute and relative tolerances of 1e-12.
+Here CasADi's CVODES in Adams mode (functional iteration, variable order up to
+12) plays that part, on the one model of :mod:`esail_ocp.model`.  The public
+functions take and return SI quantities; the integration runs in canonical
+units (AU, mu_sun = 1), where the tolerances are applied.
+
+References
+----------
+Quarta & Mengali, Eqs. (2)-(4) and section "Numerical Simulations".
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import lru_cache
+
+import casadi as ca
+import numpy as np
+
+from .constants import SUN_AU
+from .model import N_CONTROLS, N_STATES, esail_ode, pitch_controls
+from .validation import check_characteristic_acceleration, check_positive
+
+DEFAULT_TOLERANCE = 1e-12
+"""Absolute and relative tolerance of the paper's integrations."""
+
+_STATE_SCALE = np.array(SUN_AU.state_scale())
+
+
+@dataclass(frozen=True)
+class Trajectory:
+    """A propagated trajectory, in SI units.
+
+    Attributes
+    ----------
+    t : numpy.ndarray
+        Output times [s], shape ``(n,)``.
+    states : numpy.ndarray
+        States ``(r [m], theta [rad], r_dot [m/s], h [m^2/s])`` at ``t``, shape ``(n, 4)``.
+    event_time : float or None
+        Time [s] at which the stop radius was reached, or None if no stop
+        radius was requested or it was not reached.
+    """
+
+    t: np.ndarray
+    states: np.ndarray
+    event_time: float | None = None
+
+    @property
+    def r(self) -> np.ndarray:
+        """Sun-spacecraft distance [m]."""
+        return self.states[:, 0]
+
+    @property
+    def theta(self) -> np.ndarray:
+        """Polar angle [rad], unwrapped (it keeps growing over revolutions)."""
+        return self.states[:, 1]
+
+    @property
+    def r_dot(self) -> np.ndarray:
+        """Radial velocity [m/s]."""
+        return self.states[:, 2]
+
+    @property
+    def h(self) -> np.ndarray:
+        """Angular momentum [m^2/s]."""
+        return self.states[:, 3]
+
+    @property
+    def final_state(self) -> np.ndarray:
+        """State at the last output time, SI."""
+        return self.states[-1]
+
+
+def circular_state(radius: float) -> np.ndarray:
+    """SI state on a circular orbit of the given radius, at polar angle zero.
+
+    Parameters
+    ----------
+    radius : float
+        Orbit radius [m], positive.
+
+    Returns
+    -------
+    numpy.ndarray
+        ``(r, theta, r_dot, h) = (radius, 0, 0, sqrt(mu_sun radius))``.
+    """
+    check_positive("radius", radius, "m")
+    return np.array([radius, 0.0, 0.0, np.sqrt(SUN_AU.mu * radius)])
+
+
+def to_canonical_state(state_si) -> np.ndarray:
+    """Convert SI states ``(..., 4)`` to canonical units."""
+    return np.asarray(state_si, dtype=float) / _STATE_SCALE
+
+
+def to_si_state(state_canonical) -> np.ndarray:
+    """Convert canonical states ``(..., 4)`` to SI units."""
+    return np.asarray(state_canonical, dtype=float) * _STATE_SCALE
+
+
+@lru_cache(maxsize=256)
+def _normalised_integrator(tau_out: tuple[float, ...], rtol: float, atol: float) -> ca.Function:
+    """CVODES-Adams integrator of d x / d tau = dt f(x, u, a_c) on tau in [0, 1].
+
+    Parameters ``p = (a_c, u_r, u_theta, dt)``; outputs at the normalised times
+    ``tau_out`` (the last is 1).  Normalised time lets one integrator serve every
+    piece of any length; CasADi builds one in about a millisecond, so caching by
+    output grid is only to avoid rebuilding it inside loops.
+    """
+    x = ca.SX.sym("x", N_STATES)
+    p = ca.SX.sym("p", 2 + N_CONTROLS)
+    ode = p[3] * esail_ode()(x, p[1:3], p[0])
+    opts = {
+        "abstol": atol,
+        "reltol": rtol,
+        "linear_multistep_method": "adams",
+        "nonlinear_solver_iteration": "functional",
+        "max_num_steps": 10_000_000,
+        "max_order": 12,
+    }
+    return ca.integrator("esail_propagator", "cvodes", {"x": x, "p": p, "ode": ode}, 0.0, list(tau_out), opts)
+
+
+def _integrate_piece(x0, a_c, u, dt, tau_out, rtol, atol) -> np.ndarray:
+    """Integrate one constant-control piece; canonical states at ``tau_out``, shape (k, 4)."""
+    F = _normalised_integrator(tuple(float(v) for v in tau_out), rtol, atol)
+    out = F(x0=x0, p=[a_c, u[0], u[1], dt])
+    return np.asarray(out["xf"]).T
+
+
+def propagate_piecewise(
+    characteristic_acceleration: float,
+    switch_times,
+    controls,
+    initial_state,
+    t_eval=None,
+    rtol: float = DEFAULT_TOLERANCE,
+    atol: float = DEFAULT_TOLERANCE,
+) -> Trajectory:
+    """Propagate Eqs. (2)-(4) under a piecewise-constant control.
+
+    Parameters
+    ----------
+    characteristic_acceleration : float
+        a_c [m/s^2], positive.
+    switch_times : array_like, shape (m + 1,)
+        Increasing times [s] bounding the pieces; ``switch_times[0]`` is the
+        time of ``initial_state``.
+    controls : array_like, shape (m, 2)
+        Model control ``u = throttle (cos alpha, sin alpha)`` on each piece
+        (see :mod:`esail_ocp.model`).
+    initial_state : array_like, shape (4,)
+        SI state ``(r, theta, r_dot, h)`` at ``switch_times[0]``.
+    t_eval : array_like, optional
+        Output times [s] within ``[switch_times[0], switch_times[-1]]``.  By
+        default the switch times themselves.
+    rtol, atol : float
+        CVODES tolerances, applied in canonical units (AU, mu_sun = 1).
+
+    Returns
+    -------
+    Trajectory
+        States at ``t_eval``.
+
+    Notes
+    -----
+    The integrator is restarted at every switch time, so that a discontinuous
+    control never sits inside a step.
+    """
+    a_c = check_characteristic_acceleration(characteristic_acceleration) / SUN_AU.acceleration
+    tk = np.asarray(switch_times, dtype=float)
+    u = np.atleast_2d(np.asarray(controls, dtype=float))
+    if tk.ndim != 1 or tk.size < 2 or np.any(np.diff(tk) <= 0.0):
+        raise ValueError("switch_times must be a strictly increasing 1-D array of at least two times [s]")
+    if u.shape != (tk.size - 1, N_CONTROLS):
+        raise ValueError(f"controls must have shape ({tk.size - 1}, {N_CONTROLS}), one u per piece; got {u.shape}")
+    if np.any(np.hypot(u[:, 0], u[:, 1]) > 1.0 + 1e-9):
+        raise ValueError("controls: |u| is the throttle and must lie in [0, 1]")
+    t_out = tk.copy() if t_eval is None else np.asarray(t_eval, dtype=float).ravel()
+    if t_out.size and (t_out.min() < tk[0] or t_out.max() > tk[-1] * (1 + 1e-15) + 1e-9):
+        raise ValueError(f"t_eval must lie within [{tk[0]}, {tk[-1]}] s, the span of switch_times")
+    order = np.argsort(t_out, kind="stable")
+    t_sorted = t_out[order]
+    t_unit = SUN_AU.time
+    x = to_canonical_state(initial_state)
+    result = np.empty((t_out.size, N_STATES))
+    filled = 0
+    for k in range(tk.size - 1):
+        t_a, t_b = tk[k], tk[k + 1]
+        last = k == tk.size - 2
+        hi = np.searchsorted(t_sorted, t_b, side="right" if last else "left")
+        inside = t_sorted[filled:hi]
+        while inside.size and inside[0] <= t_a:  # outputs at the piece start
+            result[order[filled]] = x
+            filled += 1
+            inside = inside[1:]
+        dt = (t_b - t_a) / t_unit
+        tau = np.append((inside - t_a) / (t_b - t_a), 1.0)
+        xs = _integrate_piece(x, a_c, u[k], dt, tau, rtol, atol)
+        result[order[filled:hi]] = xs[:-1]
+        filled = hi
+        x = xs[-1]
+    result[order[filled:]] = x
+    return Trajectory(t=t_out, states=to_si_state(result))
+
+
+def propagate_constant_pitch(
+    characteristic_acceleration: float,
+    pitch_angle: float,
+    t_eval,
+    initial_state=None,
+    stop_radius: float | None = None,
+    rtol: float = DEFAULT_TOLERANCE,
+    atol: float = DEFAULT_TOLERANCE,
+) -> Trajectory:
+    """Propagate Eqs. (2)-(4) with the sail at a constant pitch angle.
+
+    Parameters
+    ----------
+    characteristic_acceleration : float
+        a_c [m/s^2], positive.
+    pitch_angle : float
+        Sail pitch angle alpha [rad], held constant; any value in (-90, 90) deg.
+    t_eval : array_like
+        Increasing output times [s], from 0.
+    initial_state : array_like, optional
+        SI state at t = 0; a circular orbit at 1 AU by default (the paper's case).
+    stop_radius : float, optional
+        Terminal event: stop when the radius first reaches this value [m]
+        (the flyby times of the paper).  The trajectory is then cut at the event
+        and ends with the event state; ``event_time`` is the crossing time,
+        located to the integrator's accuracy by Newton iteration on r(t).
+    rtol, atol : float
+        CVODES tolerances in canonical units.
+
+    Returns
+    -------
+    Trajectory
+
+    Raises
+    ------
+    ValueError
+        On a non-positive a_c, |pitch_angle| >= 90 deg, or a stop radius that is
+        not reached within ``t_eval`` (the message says how far it got).
+
+    References
+    ----------
+    Quarta & Mengali, Eqs. (2)-(4); flyby times in "Numerical Simulations".
+    """
+    if not abs(pitch_angle) < np.pi / 2:
+        raise ValueError(f"pitch_angle must lie in (-90, 90) deg, got {np.degrees(pitch_angle):.6g} deg")
+    x0 = circular_state(SUN_AU.length) if initial_state is None else np.asarray(initial_state, dtype=float)
+    t = np.asarray(t_eval, dtype=float).ravel()
+    if t.size < 1 or t[0] < 0.0 or np.any(np.diff(t) <= 0.0):
+        raise ValueError("t_eval must be a non-empty, strictly increasing array of times >= 0 s")
+    u = pitch_controls(pitch_angle)
+    times = np.concatenate(([0.0], t)) if t[0] > 0.0 else t
+    if times.size == 1:
+        return Trajectory(t=t, states=np.atleast_2d(x0).copy())
+    traj = propagate_piecewise(characteristic_acceleration, [0.0, times[-1]], [u], x0, times)
+    if t[0] > 0.0:
+        traj = Trajectory(t=t, states=traj.states[1:])
+    if stop_radius is None:
+        return traj
+    return _cut_at_radius(traj, characteristic_acceleration, u, stop_radius, x0, rtol, atol)
+
+
+def _cut_at_radius(traj, characteristic_acceleration, u, stop_radius, x0, rtol, atol) -> Trajectory:
+    check_positive("stop_radius", stop_radius, "m")
+    sign = np.sign(stop_radius - x0[0])
+    crossed = np.nonzero(sign * (traj.r - stop_radius) >= 0.0)[0]
+    if crossed.size == 0:
+        raise ValueError(
+            f"stop_radius = {stop_radius / SUN_AU.length:.6g} AU is not reached by t = "
+            f"{traj.t[-1]:.6g} s; the radius got to {traj.r.max() if sign > 0 else traj.r.min():.6g} m "
+            "(extend t_eval or check the sign of the pitch angle)"
+        )
+    k = crossed[0]
+    if k == 0:
+        return Trajectory(t=traj.t[:1], states=traj.states[:1], event_time=float(traj.t[0]))
+    t_a, x_a = traj.t[k - 1], traj.states[k - 1]
+    a_c = characteristic_acceleration / SUN_AU.acceleration
+    x_a_can = to_canonical_state(x_a)
+    # Newton on g(dt) = r(t_a + dt) - R, with g' = r_dot; a bracketing fallback keeps it safe.
+    lo, hi = 0.0, (traj.t[k] - t_a) / SUN_AU.time
+    R = stop_radius / SUN_AU.length
+    dt = hi * (R - x_a_can[0]) / (to_canonical_state(traj.states[k])[0] - x_a_can[0])
+    for _ in range(50):
+        x_e = _integrate_piece(x_a_can, a_c, u, dt, (1.0,), rtol, atol)[-1] if dt > 0 else x_a_can
+        g = x_e[0] - R
+        if sign * g >= 0:
+            hi = dt
+        else:
+            lo = dt
+        step = g / x_e[2] if x_e[2] != 0 else np.inf
+        new = dt - step
+        if not lo < new < hi:
+            new = 0.5 * (lo + hi)
+        if abs(new - dt) <= 1e-14 * max(1.0, dt):
+            dt = new
+            break
+        dt = new
+    x_e = _integrate_piece(x_a_can, a_c, u, dt, (1.0,), rtol, atol)[-1]
+    t_e = t_a + dt * SUN_AU.time
+    t = np.append(traj.t[:k], t_e)
+    states = np.vstack([traj.states[:k], to_si_state(x_e)])
+    return Trajectory(t=t, states=states, event_time=float(t_e))
