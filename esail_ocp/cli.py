@@ -1,0 +1,44 @@
+"""The ``esail-ocp`` command: ``reproduce``, ``solve NAME`` and ``study NAME``.
+
+Each sub-command lives in its own module, which provides
+``add_arguments(parser)`` and ``main(args) -> int``; this file only wires them.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+
+_COMMANDS = {
+    "reproduce": ("esail_ocp.reproduce", "reproduce the paper's figures and numbers into results/"),
+    "solve": ("esail_ocp.solve_cli", "solve a minimum-time rendezvous problem by name (e.g. earth-mars)"),
+    "study": ("esail_ocp.study_cli", "run a parameter study by name, resumable and parallel"),
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``esail-ocp`` with every available sub-command."""
+    parser = argparse.ArgumentParser(
+        prog="esail-ocp",
+        description="Electric solar wind sail trajectories after Quarta & Mengali: "
+        "paper reproduction, minimum-time rendezvous, parameter studies.",
+    )
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+    for name, (module_name, help_text) in _COMMANDS.items():
+        try:
+            module = importlib.import_module(module_name)
+        except ModuleNotFoundError as exc:
+            if exc.name != module_name:
+                raise
+            continue
+        p = sub.add_parser(name, help=help_text, description=help_text)
+        module.add_arguments(p)
+        p.set_defaults(_handler=module.main)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Entry point of ``esail-ocp``; returns the process exit code."""
+    args = build_parser().parse_args(sys.argv[1:] if argv is None else argv)
+    return int(args._handler(args) or 0)
