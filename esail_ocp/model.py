@@ -24,7 +24,7 @@ Electric Sail with Constant Thrust Angle", Eqs. (1)-(4).
 
 from __future__ import annotations
 
-from functools import lru_cache
+from functools import cache
 
 import casadi as ca
 import numpy as np
@@ -35,7 +35,7 @@ N_STATES = len(STATE_NAMES)
 N_CONTROLS = len(CONTROL_NAMES)
 
 
-@lru_cache(maxsize=None)
+@cache
 def esail_ode() -> ca.Function:
     """Right-hand side of Eqs. (2)-(4) as a CasADi function.
 

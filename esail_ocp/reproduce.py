@@ -1,0 +1,151 @@
+"""``esail-ocp reproduce``: the paper's figures and numbers, written into ``results/``.
+
+Writes ``fig1_osculating_elements.png`` ... ``fig4_radial_error.png``, the Fig. 4
+grid as CSV, and ``paper_numbers.{md,csv,json}``: every number the note states
+beside this package's value, with the difference and whether it agrees within
+the stated tolerance.
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import sys
+import time
+from dataclasses import asdict
+from pathlib import Path
+
+import numpy as np
+
+from .constants import DAY, MM_PER_S2
+from .paper import PaperNumber, paper_numbers, radial_error_grid, spiral_comparison
+
+DEFAULT_OUT = Path("results") / "reproduction"
+
+
+def _log(message: str) -> None:
+    print(message, file=sys.stderr, flush=True)
+
+
+def minimum_time_numbers(verbose: bool = True) -> list[PaperNumber]:
+    """Minimum-time Earth-Mars and Earth-Venus rows of the table, from the solver.
+
+    A failed or unverified solve gives a row with no value and the solver's message.
+    """
+    from problems.transfers import get_problem
+
+    from .mintime import solve_min_time
+
+    rows = []
+    for name, paper_tf, paper_thrust in (("earth-mars", 1782.0, 1617.0), ("earth-venus", None, None)):
+        start = time.perf_counter()
+        result = solve_min_time(get_problem(name))
+        if verbose:
+            _log(f"  {name}: {result.message} in {time.perf_counter() - start:.1f} s")
+        good = result.success and result.verification.ok
+        note = "" if good else f"solver: {result.message}; verification: {result.verification.message}"
+        label = name.replace("earth-", "Earth-").replace("mars", "Mars").replace("venus", "Venus")
+        rows += [
+            PaperNumber(f"{name}_min_time_flight_time", f"{label} minimum-time flight time, a_c = 0.1 mm/s^2",
+                        paper_tf, result.flight_time / DAY if good else None, "days",
+                        1.0 if paper_tf else None, note),
+            PaperNumber(f"{name}_min_time_thrust_time", f"{label} minimum-time thrust time", paper_thrust,
+                        result.thrust_time / DAY if good else None, "days", 1.0 if paper_thrust else None,
+                        f"Eq. (5): {result.thrust_time_eq5 / DAY:.2f} days" + (f"; {note}" if note else "")),
+        ]
+    return rows
+
+
+def fig4_numbers(grid) -> list[PaperNumber]:
+    """The largest rho of Fig. 4 in each panel (the paper: 'a few percent only')."""
+    rows = []
+    for sign, label in ((1, "raising"), (-1, "lowering")):
+        sel = np.sign(grid.pitch_angles) == sign
+        rho = grid.rho[sel]
+        i, j = np.unravel_index(np.argmax(rho), rho.shape)
+        alpha = np.degrees(grid.pitch_angles[sel][i])
+        rows.append(PaperNumber(
+            f"fig4_max_rho_{label}", f"Fig. 4 largest max rho, orbit {label}", None, 100 * float(rho[i, j]), "%",
+            None, f"at alpha = {alpha:+g} deg, a_c = {grid.characteristic_accelerations[j] / MM_PER_S2:g} mm/s^2; "
+            "paper: 'a few percent only'"))
+    return rows
+
+
+def write_table(rows: list[PaperNumber], out: Path) -> None:
+    """Write the comparison table as Markdown, CSV and JSON under ``out``."""
+    def fmt(v):
+        return "" if v is None else f"{v:.2f}"
+
+    lines = ["| quantity | paper | esail_ocp | difference | unit | agrees | note |", "|---|---|---|---|---|---|---|"]
+    for r in rows:
+        agrees = {True: "yes", False: "**no**", None: ""}[r.agrees]
+        lines.append(f"| {r.quantity} | {fmt(r.paper)} | {fmt(r.ours)} | {fmt(r.difference)} | {r.unit} | "
+                     f"{agrees} | {r.note} |")
+    (out / "paper_numbers.md").write_text("\n".join(lines) + "\n")
+    records = [dict(asdict(r), difference=r.difference, agrees=r.agrees) for r in rows]
+    with open(out / "paper_numbers.csv", "w", newline="") as fh:
+        writer = csv.DictWriter(fh, fieldnames=list(records[0]))
+        writer.writeheader()
+        writer.writerows(records)
+    (out / "paper_numbers.json").write_text(json.dumps(records, indent=2) + "\n")
+
+
+def reproduce(out: Path = DEFAULT_OUT, with_minimum_time: bool = True, verbose: bool = True) -> list[PaperNumber]:
+    """Compute and write every figure and number of the paper; return the table rows."""
+    import matplotlib.pyplot as plt
+
+    from . import paper_figures
+
+    out.mkdir(parents=True, exist_ok=True)
+    start = time.perf_counter()
+    if verbose:
+        _log("[1/4] Figs. 1-3: ten-year raising, numerical (CVODES Adams, 1e-12) and analytic ...")
+    case = spiral_comparison()
+    for name, draw in (("fig1_osculating_elements", paper_figures.figure_1),
+                       ("fig2_velocity_components", paper_figures.figure_2),
+                       ("fig3_trajectory", paper_figures.figure_3)):
+        fig, _ = draw(case)
+        fig.savefig(out / f"{name}.png", dpi=130)
+        plt.close(fig)
+    if verbose:
+        _log("[2/4] Fig. 4: max radial error over 10 a_c x 8 pitch angles ...")
+    grid = radial_error_grid()
+    fig, _ = paper_figures.figure_4(grid)
+    fig.savefig(out / "fig4_radial_error.png", dpi=130)
+    plt.close(fig)
+    with open(out / "fig4_radial_error.csv", "w", newline="") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(["pitch_angle_deg"] + [f"ac_{ac / MM_PER_S2:.3f}_mm_s2" for ac in
+                                               grid.characteristic_accelerations])
+        for alpha, row in zip(grid.pitch_angles, grid.rho):
+            writer.writerow([f"{np.degrees(alpha):+g}"] + [f"{v:.6e}" for v in row])
+    if verbose:
+        _log("[3/4] flyby times, t*, Eq. (5) thrust time ...")
+    rows = paper_numbers() + fig4_numbers(grid)
+    if with_minimum_time:
+        if verbose:
+            _log("[4/4] minimum-time Earth-Mars and Earth-Venus rendezvous (Ipopt) ...")
+        rows += minimum_time_numbers(verbose)
+    write_table(rows, out)
+    if verbose:
+        _log(f"done in {time.perf_counter() - start:.1f} s; wrote {out}/")
+    return rows
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Options of ``esail-ocp reproduce``."""
+    parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help=f"output folder (default {DEFAULT_OUT})")
+    parser.add_argument("--no-minimum-time", action="store_true",
+                        help="skip the minimum-time rows (no Ipopt solves)")
+
+
+def main(args: argparse.Namespace) -> int:
+    """Run the reproduction; print the table; exit 1 if a paper number is not matched."""
+    rows = reproduce(args.out, with_minimum_time=not args.no_minimum_time)
+    print((args.out / "paper_numbers.md").read_text())
+    missing = [r.key for r in rows if r.paper is not None and r.agrees is not True]
+    if missing:
+        print(f"NOT reproduced: {', '.join(missing)}", file=sys.stderr)
+        return 1
+    return 0
