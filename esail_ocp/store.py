@@ -1,0 +1,233 @@
+"""The resumable result store of a study: one JSON record per case, a CSV summary.
+
+Layout of a study folder::
+
+    study.json               the study definition (informative; not read back)
+    summary.csv              one row per finished case, in case order
+    cases/<case_id>.json     the record of one case
+    cases/<case_id>.warm.pkl the solved result, kept as warm start for a restart
+
+Every file is written to a temporary file in the same folder and moved into
+place with :func:`os.replace`, which is atomic on POSIX and Windows: a study
+killed at any instant (``kill -9``) leaves either the old or the new file,
+never a torn one.  The CSV is regenerated from the records, so it can never
+hold a duplicated or partial row; records are keyed by a hash of the case's
+physics and numerics (see :func:`esail_ocp.study.Study.cases`), so a restart,
+or a run over a changed grid, reuses exactly the cases that were solved.
+
+The ``.warm.pkl`` files are a local cache of the full solution, used only to
+warm-start the neighbour of a finished case after a restart; losing them costs
+a cold start, never a wrong record.  They are pickles: load only folders you
+wrote yourself.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import os
+import pickle
+import tempfile
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+from typing import Any
+
+__all__ = ["RECORD_COLUMNS", "ResultStore", "atomic_write_bytes", "atomic_write_text", "read_summary"]
+
+RECORD_COLUMNS: tuple[str, ...] = (
+    # identity and continuation
+    "study", "index", "case_id", "problem", "chain", "chain_position", "warm_start_from",
+    # parameters of the case
+    "initial_radius_au", "target_radius_au", "a_c_mm_s2", "alpha_max_deg", "target_phase_deg", "coasting",
+    # outcome
+    "status", "reason", "solver_status",
+    # minimum-time optimum
+    "t_f_days", "thrust_time_days", "thrust_time_eq5_days", "thrust_ratio_eq5", "coast_fraction",
+    "coast_arcs", "switch_times_days", "revolutions",
+    # constant pitch alpha = +-alpha_max to the target radius: Eqs. (5)-(6) against propagation
+    "pitch_angle_deg", "t_constant_pitch_analytic_days", "t_constant_pitch_numerical_days",
+    "constant_pitch_relative_error", "constant_pitch_note",
+    # re-integration of the optimum
+    "verification_ok", "miss_radius_m", "miss_radial_velocity_m_s", "miss_angular_momentum_m2_s",
+    # cost
+    "iterations", "wall_time_s", "solver",
+)
+"""Columns of the summary table, in order; also the keys of every case record."""
+
+TIMING_COLUMNS: tuple[str, ...] = ("wall_time_s",)
+"""Columns that depend on the machine's load rather than on the case."""
+
+
+def _fsync_dir(directory: Path) -> None:
+    try:
+        fd = os.open(directory, os.O_RDONLY)
+    except OSError:  # not possible on every platform (Windows)
+        return
+    try:
+        os.fsync(fd)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
+
+
+def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
+    """Write ``data`` to ``path`` atomically (temporary file, fsync, os.replace)."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as handle:
+            handle.write(data)
+            handle.flush()
+            os.fsync(handle.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+    _fsync_dir(path.parent)
+    return path
+
+
+def atomic_write_text(path: str | os.PathLike, text: str) -> Path:
+    """Write ``text`` (UTF-8) to ``path`` atomically."""
+    return atomic_write_bytes(path, text.encode("utf-8"))
+
+
+def _json_safe(value: Any) -> Any:
+    """Replace non-finite floats by None (strict JSON has no NaN) and tuples by lists."""
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, (list, tuple)):
+        return [_json_safe(v) for v in value]
+    if isinstance(value, Mapping):
+        return {k: _json_safe(v) for k, v in value.items()}
+    return value
+
+
+def _csv_cell(value: Any) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value) if math.isfinite(value) else ""
+    if isinstance(value, (list, tuple)):
+        return ";".join(_csv_cell(v) for v in value)
+    return str(value)
+
+
+class ResultStore:
+    """The folder of one study: atomic per-case records and the CSV summary.
+
+    Parameters
+    ----------
+    directory : path-like
+        Study folder; created if missing.
+    """
+
+    def __init__(self, directory: str | os.PathLike) -> None:
+        self.directory = Path(directory)
+        self.cases_dir = self.directory / "cases"
+        self.cases_dir.mkdir(parents=True, exist_ok=True)
+        self.summary_path = self.directory / "summary.csv"
+        self._remove_stale_temporaries()
+
+    def _remove_stale_temporaries(self) -> None:
+        # Left behind only by a process killed between mkstemp and os.replace.
+        for folder in (self.directory, self.cases_dir):
+            for tmp in folder.glob(".*.tmp"):
+                try:
+                    tmp.unlink()
+                except OSError:
+                    pass
+
+    def record_path(self, case_id: str) -> Path:
+        """Path of the JSON record of a case."""
+        return self.cases_dir / f"{case_id}.json"
+
+    def warm_start_path(self, case_id: str) -> Path:
+        """Path of the pickled solution of a case (warm-start cache)."""
+        return self.cases_dir / f"{case_id}.warm.pkl"
+
+    def load_records(self) -> dict[str, dict[str, Any]]:
+        """All readable case records, by case id (unreadable files are ignored)."""
+        records: dict[str, dict[str, Any]] = {}
+        for path in sorted(self.cases_dir.glob("*.json")):
+            try:
+                record = json.loads(path.read_text(encoding="utf-8"))
+            except (OSError, ValueError):
+                continue  # cannot happen with atomic writes; a hand-edited file is re-solved
+            if isinstance(record, dict) and record.get("case_id") == path.stem:
+                records[path.stem] = record
+        return records
+
+    def write_record(self, record: Mapping[str, Any], solution: Any = None) -> Path:
+        """Write one case record (and its solution, if any) atomically.
+
+        The solution is written first, so that a record never points at a
+        missing warm start because of a kill between the two writes.
+        """
+        case_id = record["case_id"]
+        if solution is not None:
+            try:
+                payload = pickle.dumps(solution, protocol=pickle.HIGHEST_PROTOCOL)
+            except Exception:  # an unpicklable result only loses the warm start
+                payload = None
+            if payload is not None:
+                atomic_write_bytes(self.warm_start_path(case_id), payload)
+        text = json.dumps(_json_safe(dict(record)), indent=1, allow_nan=False)
+        return atomic_write_text(self.record_path(case_id), text + "\n")
+
+    def load_solution(self, case_id: str) -> Any:
+        """The pickled solution of a case, or None if missing or unreadable."""
+        try:
+            return pickle.loads(self.warm_start_path(case_id).read_bytes())
+        except Exception:
+            return None
+
+    def write_summary(self, records: Iterable[Mapping[str, Any]]) -> Path:
+        """Regenerate ``summary.csv`` atomically from ``records`` (already in order)."""
+        buffer = io.StringIO()
+        writer = csv.writer(buffer, lineterminator="\n")
+        writer.writerow(RECORD_COLUMNS)
+        for record in records:
+            writer.writerow([_csv_cell(record.get(column)) for column in RECORD_COLUMNS])
+        return atomic_write_text(self.summary_path, buffer.getvalue())
+
+    def write_definition(self, definition: Mapping[str, Any]) -> Path:
+        """Write ``study.json``, the definition of the study that last ran here."""
+        return atomic_write_text(self.directory / "study.json", json.dumps(_json_safe(dict(definition)), indent=1) + "\n")
+
+
+def _parse_cell(column: str, text: str) -> Any:
+    if column == "switch_times_days":
+        return [float(v) for v in text.split(";")] if text else []
+    if text == "":
+        return None
+    if text in ("true", "false"):
+        return text == "true"
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text
+
+
+def read_summary(path: str | os.PathLike) -> list[dict[str, Any]]:
+    """Read a ``summary.csv`` (or the folder holding it) back into records.
+
+    Numbers come back as int or float, ``true``/``false`` as bool, empty cells
+    as None and the switching times as a list of floats [days].
+    """
+    path = Path(path)
+    if path.is_dir():
+        path = path / "summary.csv"
+    with open(path, newline="", encoding="utf-8") as handle:
+        rows = list(csv.DictReader(handle))
+    return [{column: _parse_cell(column, value) for column, value in row.items()} for row in rows]
