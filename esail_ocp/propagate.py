@@ -261,7 +261,7 @@ def propagate_constant_pitch(
     times = np.concatenate(([0.0], t)) if t[0] > 0.0 else t
     if times.size == 1:
         return Trajectory(t=t, states=np.atleast_2d(x0).copy())
-    traj = propagate_piecewise(characteristic_acceleration, [0.0, times[-1]], [u], x0, times)
+    traj = propagate_piecewise(characteristic_acceleration, [0.0, times[-1]], [u], x0, times, rtol=rtol, atol=atol)
     if t[0] > 0.0:
         traj = Trajectory(t=t, states=traj.states[1:])
     if stop_radius is None:

@@ -118,3 +118,12 @@ def test_bad_input_names_the_parameter(call, words):
         call()
     for word in words:
         assert word in str(info.value)
+
+
+def test_tolerances_reach_the_integrator():
+    t = np.linspace(0, 10 * YEAR, 5)
+    loose = propagate_constant_pitch(AC, ALPHA, t, rtol=1e-7, atol=1e-7)
+    tight = propagate_constant_pitch(AC, ALPHA, t, rtol=1e-13, atol=1e-13)
+    default = propagate_constant_pitch(AC, ALPHA, t)
+    miss = lambda a: np.abs(to_canonical_state(a.states) - to_canonical_state(tight.states)).max()  # noqa: E731
+    assert miss(loose) > 1e-7 > 1e-9 > miss(default)
