@@ -1,0 +1,220 @@
+"""Figures of a study, drawn from its records (the rows of ``summary.csv``).
+
+Every ``plot_*`` function takes a sequence of records (dicts with the keys of
+:data:`esail_ocp.store.RECORD_COLUMNS`, as returned by
+:func:`esail_ocp.study.run_study` or :func:`esail_ocp.store.read_summary`),
+draws only the cases whose status is ``ok``, and returns ``(fig, ax)``; none
+calls ``plt.show()``.  :func:`write_study_figures` picks the figures that the
+swept axes call for and writes them as PNG beside the table.
+
+References
+----------
+Quarta & Mengali, Eq. (5): the thrust time of a bang-coast optimum with
+|alpha| = alpha_max; Eqs. (5)-(6): constant-pitch flight time to a radius.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from pathlib import Path
+from typing import Any, Iterable, Sequence
+
+__all__ = [
+    "plot_coast_fraction_vs_ac", "plot_constant_pitch_error_vs_ac", "plot_flight_time_vs_ac",
+    "plot_flight_time_vs_alpha_max", "plot_flight_time_vs_phase", "plot_thrust_ratio_vs_ac",
+    "write_study_figures",
+]
+
+Record = dict[str, Any]
+
+
+def _axes(ax=None):
+    if ax is not None:
+        return ax.figure, ax
+    import matplotlib.pyplot as plt
+
+    fig, ax = plt.subplots(figsize=(6.4, 4.4), layout="constrained")
+    return fig, ax
+
+
+def _finite(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def _series(records: Iterable[Record], x: str, y: str, split: Sequence[str]) -> dict[str, tuple[list, list]]:
+    """Ok records grouped by the ``split`` columns, sorted by ``x``."""
+    groups: dict[str, list[tuple[float, float]]] = {}
+    for r in records:
+        if r.get("status") != "ok" or not _finite(r.get(x)) or not _finite(r.get(y)):
+            continue
+        label = _label(r, split)
+        groups.setdefault(label, []).append((r[x], r[y]))
+    return {k: tuple(map(list, zip(*sorted(v)))) for k, v in groups.items()}
+
+
+def _label(record: Record, split: Sequence[str]) -> str:
+    parts = [str(record.get("problem"))]
+    for column in split:
+        if column == "alpha_max_deg":
+            parts.append(f"alpha_max = {record[column]:.4g} deg")
+        elif column == "a_c_mm_s2":
+            parts.append(f"a_c = {record[column]:.3g} mm/s^2")
+        elif column == "target_radius_au":
+            parts.append(f"r_f = {record[column]:.4g} AU")
+    return ", ".join(parts)
+
+
+def _varying(records: Sequence[Record], column: str) -> bool:
+    return len({r.get(column) for r in records if r.get(column) is not None}) > 1
+
+
+def _others(records: Sequence[Record], x: str) -> list[str]:
+    return [c for c in ("target_radius_au", "alpha_max_deg", "a_c_mm_s2") if c != x and _varying(records, c)]
+
+
+def _failed_note(ax, records: Sequence[Record]) -> None:
+    bad = sum(1 for r in records if r.get("status") != "ok")
+    if bad:
+        ax.text(0.99, 0.01, f"{bad} case(s) not ok, not shown", transform=ax.transAxes, ha="right", va="bottom",
+                fontsize=8, color="0.4")
+
+
+def plot_flight_time_vs_ac(records: Sequence[Record], ax=None, constant_pitch: bool = True):
+    """Minimum flight time t_f against a_c, log-log, one line per transfer.
+
+    With ``constant_pitch`` the thrust time and the constant-pitch flight time
+    to the target radius (propagated, Eqs. 2-4) are drawn too, for reference.
+    """
+    fig, ax = _axes(ax)
+    split = _others(records, "a_c_mm_s2")
+    for k, (label, (x, y)) in enumerate(_series(records, "a_c_mm_s2", "t_f_days", split).items()):
+        (line,) = ax.plot(x, y, "o-", ms=3, label=f"{label}: t_f")
+        if constant_pitch:
+            for column, style, what in (("thrust_time_days", "s--", "thrust time"),
+                                        ("t_constant_pitch_numerical_days", ":", "constant pitch to r_f")):
+                xs, ys = _series(records, "a_c_mm_s2", column, split).get(label, ([], []))
+                ax.plot(xs, ys, style, ms=2, color=line.get_color(), lw=1, label=f"{label}: {what}")
+    ax.set(xscale="log", yscale="log", xlabel="characteristic acceleration a_c [mm/s^2]", ylabel="time [days]",
+           title="Minimum-time rendezvous")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=7)
+    _failed_note(ax, records)
+    return fig, ax
+
+
+def plot_thrust_ratio_vs_ac(records: Sequence[Record], ax=None):
+    """Thrust time of the optimum over the Eq. (5) thrust time, against a_c.
+
+    A ratio of one is the bang-coast structure with |alpha| = alpha_max that
+    the paper reports; the departure from one marks where it stops holding.
+    """
+    fig, ax = _axes(ax)
+    for label, (x, y) in _series(records, "a_c_mm_s2", "thrust_ratio_eq5", _others(records, "a_c_mm_s2")).items():
+        ax.plot(x, y, "o-", ms=3, label=label)
+    ax.axhline(1.0, color="k", lw=0.8, ls="--")
+    ax.set(xscale="log", xlabel="characteristic acceleration a_c [mm/s^2]",
+           ylabel="thrust time / Eq. (5) thrust time", title="Validity of the Eq. (5) thrust time")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    _failed_note(ax, records)
+    return fig, ax
+
+
+def plot_coast_fraction_vs_ac(records: Sequence[Record], ax=None):
+    """Fraction of the flight time spent coasting, 1 - t_thrust / t_f, against a_c."""
+    fig, ax = _axes(ax)
+    for label, (x, y) in _series(records, "a_c_mm_s2", "coast_fraction", _others(records, "a_c_mm_s2")).items():
+        ax.plot(x, y, "o-", ms=3, label=label)
+    ax.set(xscale="log", xlabel="characteristic acceleration a_c [mm/s^2]", ylabel="coast fraction of t_f",
+           title="Coasting in the minimum-time transfer")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    _failed_note(ax, records)
+    return fig, ax
+
+
+def plot_constant_pitch_error_vs_ac(records: Sequence[Record], ax=None):
+    """Relative error of the analytic constant-pitch flight time (Eqs. 5-6) against propagation."""
+    fig, ax = _axes(ax)
+    groups: dict[str, list[tuple[float, float]]] = {}
+    split = _others(records, "a_c_mm_s2")
+    for r in records:  # a property of the transfer, not of the optimum: drawn for every case
+        if _finite(r.get("constant_pitch_relative_error")) and _finite(r.get("a_c_mm_s2")):
+            groups.setdefault(_label(r, split), []).append((r["a_c_mm_s2"], 100 * r["constant_pitch_relative_error"]))
+    for label, pts in groups.items():
+        x, y = zip(*sorted(pts))
+        ax.plot(x, y, "o-", ms=3, label=label)
+    ax.axhline(0.0, color="k", lw=0.8)
+    ax.set(xscale="log", xlabel="characteristic acceleration a_c [mm/s^2]",
+           ylabel="(analytic - numerical) / numerical [%]", title="Constant-pitch flight time, Eqs. (5)-(6)")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig, ax
+
+
+def plot_flight_time_vs_alpha_max(records: Sequence[Record], ax=None):
+    """Minimum flight time and thrust time against the pitch limit alpha_max."""
+    fig, ax = _axes(ax)
+    split = _others(records, "alpha_max_deg")
+    for label, (x, y) in _series(records, "alpha_max_deg", "t_f_days", split).items():
+        (line,) = ax.plot(x, y, "o-", ms=3, label=f"{label}: t_f")
+        xs, ys = _series(records, "alpha_max_deg", "thrust_time_days", split).get(label, ([], []))
+        ax.plot(xs, ys, "s--", ms=2, lw=1, color=line.get_color(), label=f"{label}: thrust time")
+    ax.set(xlabel="pitch limit alpha_max [deg]", ylabel="time [days]", title="Effect of the pitch limit")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    _failed_note(ax, records)
+    return fig, ax
+
+
+def plot_flight_time_vs_phase(records: Sequence[Record], ax=None):
+    """Minimum flight time of the phased rendezvous against the target's initial phase angle."""
+    fig, ax = _axes(ax)
+    split = _others(records, "target_phase_deg")
+    for label, (x, y) in _series(records, "target_phase_deg", "t_f_days", split).items():
+        ax.plot(x, y, "o-", ms=3, label=label)
+    unphased = [r["t_f_days"] for r in records if r.get("status") == "ok" and r.get("target_phase_deg") is None]
+    if unphased:
+        ax.axhline(min(unphased), color="k", lw=0.8, ls="--", label="orbit rendezvous, no phasing")
+    ax.set(xlabel="initial phase angle of the target [deg]", ylabel="flight time t_f [days]",
+           title="Phased rendezvous")
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8)
+    _failed_note(ax, records)
+    return fig, ax
+
+
+def write_study_figures(records: Sequence[Record], directory: str | os.PathLike, dpi: int = 120) -> list[Path]:
+    """Write the figures that the study's swept axes call for, as PNG in ``directory``.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written (none if no case is ok).
+    """
+    import matplotlib.pyplot as plt
+
+    records = list(records)
+    if not any(r.get("status") == "ok" for r in records):
+        return []
+    chosen = []
+    if _varying(records, "a_c_mm_s2"):
+        chosen += [("flight_time_vs_ac", plot_flight_time_vs_ac), ("thrust_ratio_vs_ac", plot_thrust_ratio_vs_ac),
+                   ("coast_fraction_vs_ac", plot_coast_fraction_vs_ac),
+                   ("constant_pitch_error_vs_ac", plot_constant_pitch_error_vs_ac)]
+    if _varying(records, "alpha_max_deg"):
+        chosen.append(("flight_time_vs_alpha_max", plot_flight_time_vs_alpha_max))
+    if _varying(records, "target_phase_deg"):
+        chosen.append(("flight_time_vs_phase", plot_flight_time_vs_phase))
+    directory = Path(directory)
+    paths = []
+    for name, plot in chosen:
+        fig, _ = plot(records)
+        path = directory / f"{name}.png"
+        tmp = directory / f".{name}.tmp.png"
+        fig.savefig(tmp, dpi=dpi)
+        os.replace(tmp, path)
+        plt.close(fig)
+        paths.append(path)
+    return paths

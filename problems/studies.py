@@ -1,0 +1,83 @@
+"""The shipped parameter studies, as :class:`esail_ocp.study.Study` instances.
+
+Run one with ``esail-ocp study NAME`` or ``run_study(get_study(NAME))``; the
+outputs go to ``results/studies/NAME/``.
+
+- ``ac-sweep``: a_c from 0.02 to 1 mm/s^2 (log-spaced) for Earth-Mars and
+  Earth-Venus: how the minimum transfer time falls with a_c, and where the
+  bang-coast structure with |alpha| = alpha_max, and with it the Eq. (5)
+  thrust time, stops holding.
+- ``alpha-max``: the pitch limit alpha_max from 10 to 35 deg at the paper's
+  a_c = 0.1 mm/s^2, for both targets.
+- ``phased-mars``: Earth-Mars meeting Mars itself, over Mars' initial phase
+  angle, at a_c = 0.1 mm/s^2.
+
+References
+----------
+Quarta & Mengali, "Trajectory Approximation for Low-Performance Electric Sail
+with Constant Thrust Angle": a_c = 0.1 mm/s^2, alpha_max = 30 deg, Mars at
+1.524 AU, Venus at 0.723 AU; Earth-Mars minimum time 1782 days with 1617 days
+of thrust (Eq. 5).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from esail_ocp.constants import MM_PER_S2
+from esail_ocp.study import Study
+from problems.transfers import EARTH_MARS, EARTH_MARS_PHASED, EARTH_VENUS
+
+__all__ = ["AC_SWEEP", "ALPHA_MAX_SWEEP", "PHASED_MARS", "STUDIES", "get_study"]
+
+
+def _ac_grid(low_mm_s2: float, high_mm_s2: float, n: int) -> tuple[float, ...]:
+    """``n`` log-spaced a_c values [m/s^2] from ``low`` to ``high`` mm/s^2, rounded to 4 digits."""
+    return tuple(float(f"{v:.4g}") * MM_PER_S2 for v in np.geomspace(low_mm_s2, high_mm_s2, n))
+
+
+AC_SWEEP = Study(
+    name="ac-sweep",
+    problem=(EARTH_MARS, EARTH_VENUS),
+    characteristic_acceleration=_ac_grid(0.02, 1.0, 15),
+    description="minimum-time Earth-Mars and Earth-Venus rendezvous, a_c from 0.02 to 1 mm/s^2",
+)
+"""a_c from 0.02 to 1 mm/s^2 (15 log-spaced values) for Earth-Mars and Earth-Venus."""
+
+ALPHA_MAX_SWEEP = Study(
+    name="alpha-max",
+    problem=(EARTH_MARS, EARTH_VENUS),
+    alpha_max=tuple(math.radians(d) for d in np.arange(10.0, 35.01, 2.5)),
+    characteristic_acceleration=(0.1 * MM_PER_S2,),
+    description="minimum-time Earth-Mars and Earth-Venus rendezvous, alpha_max from 10 to 35 deg, a_c = 0.1 mm/s^2",
+)
+"""alpha_max from 10 to 35 deg in 2.5 deg steps at a_c = 0.1 mm/s^2, both targets."""
+
+PHASED_MARS = Study(
+    name="phased-mars",
+    problem=EARTH_MARS_PHASED,
+    target_phase=tuple(math.radians(d) for d in range(0, 360, 30)),
+    descending=False,
+    description="minimum-time Earth-Mars rendezvous with Mars itself, over Mars' initial phase angle, a_c = 0.1 mm/s^2",
+)
+"""Phased Earth-Mars rendezvous, Mars' initial phase angle 0 to 330 deg in 30 deg steps."""
+
+STUDIES: dict[str, Study] = {s.name: s for s in (AC_SWEEP, ALPHA_MAX_SWEEP, PHASED_MARS)}
+"""All shipped studies, by name."""
+
+
+def get_study(name: str) -> Study:
+    """The shipped study of that name (case-insensitive; ``_`` and ``-`` interchangeable).
+
+    Raises
+    ------
+    ValueError
+        If no study has that name; the message lists the known names.
+    """
+    key = str(name).strip().lower().replace("_", "-")
+    try:
+        return STUDIES[key]
+    except KeyError:
+        raise ValueError(f"unknown study {name!r}; known studies: {', '.join(sorted(STUDIES))}") from None
