@@ -1,0 +1,58 @@
+"""The Dask path of run_study, against a LocalCluster that the test starts itself.
+
+Skipped when the optional extra is not installed (``pip install .[dask]``).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import pytest
+
+distributed = pytest.importorskip("distributed", reason="Dask distributed not installed: pip install '.[dask]'")
+
+sys.path.insert(0, str(Path(__file__).resolve().parent))  # the fake solver lives in test_study
+import test_study  # noqa: E402
+
+from esail_ocp.study import run_study  # noqa: E402
+
+
+@pytest.fixture(scope="module")
+def cluster():
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as c:
+        yield c
+
+
+def test_dask_client_gives_the_serial_table(tmp_path, cluster):
+    study = test_study._small_study()
+    serial = run_study(study, tmp_path / "serial", solve_case=test_study.fake_solve, executor="serial",
+                       progress=False, plots=False)
+    with distributed.Client(cluster) as client:
+        dask = run_study(study, tmp_path / "dask", solve_case=test_study.fake_solve, executor=client, progress=False,
+                         plots=False)
+        assert client.status == "running"  # a client handed in is left open
+    assert dask.solved_now == 12 and dask.count("ok") == 12
+    assert (tmp_path / "serial" / "summary.csv").read_text() == (tmp_path / "dask" / "summary.csv").read_text()
+    assert serial.records == dask.records
+
+
+def test_dask_scheduler_address_and_resume(tmp_path, cluster):
+    study = test_study._small_study()
+    first = run_study(study.with_overrides(characteristic_acceleration=study.characteristic_acceleration[:3]),
+                      tmp_path, solve_case=test_study.fake_solve, executor=cluster.scheduler_address,
+                      progress=False, plots=False)
+    assert first.solved_now == 6
+    rest = run_study(study, tmp_path, solve_case=test_study.fake_solve, executor=cluster.scheduler_address,
+                     progress=False, plots=False)
+    assert rest.solved_now == 6 and rest.complete and rest.count("ok") == 12
+
+
+def test_dask_failures_are_recorded(tmp_path, cluster):
+    from esail_ocp.study import Study
+
+    study = Study("f", "earth-mars", characteristic_acceleration=test_study._ac(0.5, 0.4, 0.3, 0.2), chain_length=2)
+    with distributed.Client(cluster) as client:
+        result = run_study(study, tmp_path, solve_case=test_study.fake_solve, executor=client, progress=False,
+                           plots=False)
+    assert [r["status"] for r in result.records] == ["ok", "error", "failed", "ok"]
