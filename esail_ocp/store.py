@@ -1,4 +1,4 @@
-"""The resumable result store of a study: one JSON record per case, a CSV summary.
+"""The record of a study case and the resumable store: one JSON record per case, a CSV summary.
 
 Layout of a study folder::
 
@@ -31,10 +31,16 @@ import os
 import pickle
 import tempfile
 from collections.abc import Iterable, Mapping
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-__all__ = ["RECORD_COLUMNS", "ResultStore", "atomic_write_bytes", "atomic_write_text", "read_summary"]
+from .constants import AU, DAY, MM_PER_S2
+
+__all__ = [
+    "RECORD_COLUMNS", "ResultStore", "atomic_write_bytes", "atomic_write_text", "case_record",
+    "constant_pitch_comparison", "read_summary",
+]
 
 RECORD_COLUMNS: tuple[str, ...] = (
     # identity and continuation
@@ -201,7 +207,8 @@ class ResultStore:
 
     def write_definition(self, definition: Mapping[str, Any]) -> Path:
         """Write ``study.json``, the definition of the study that last ran here."""
-        return atomic_write_text(self.directory / "study.json", json.dumps(_json_safe(dict(definition)), indent=1) + "\n")
+        text = json.dumps(_json_safe(dict(definition)), indent=1)
+        return atomic_write_text(self.directory / "study.json", text + "\n")
 
 
 def _parse_cell(column: str, text: str) -> Any:
@@ -231,3 +238,122 @@ def read_summary(path: str | os.PathLike) -> list[dict[str, Any]]:
     with open(path, newline="", encoding="utf-8") as handle:
         rows = list(csv.DictReader(handle))
     return [{column: _parse_cell(column, value) for column, value in row.items()} for row in rows]
+
+
+# --------------------------------------------------------------------------- records
+
+
+def _direction(problem: Any) -> float:
+    return 1.0 if problem.target_radius > problem.initial_radius else -1.0
+
+
+@lru_cache(maxsize=4096)
+def _constant_pitch(a_c: float, pitch: float, r0: float, rf: float, alpha_max: float) -> tuple[float, float, str]:
+    import numpy as np
+
+    notes = []
+    analytic = math.nan
+    try:
+        from .analytic import flight_time_to_radius
+
+        analytic = float(flight_time_to_radius(rf, a_c, pitch, initial_radius=r0, alpha_max=alpha_max))
+    except Exception as exc:  # beyond Eq. (13)'s t*, or analytic.py missing
+        notes.append(f"analytic: {type(exc).__name__}: {exc}")
+    numerical = math.nan
+    try:
+        from .propagate import circular_state, propagate_constant_pitch
+
+        horizon = 3.0 * analytic if math.isfinite(analytic) and analytic > 0 else 100.0 * 365.25 * DAY
+        trajectory = propagate_constant_pitch(
+            a_c, pitch, np.linspace(0.0, horizon, 200), initial_state=circular_state(r0), stop_radius=rf
+        )
+        numerical = float(trajectory.event_time)
+    except Exception as exc:
+        notes.append(f"propagation: {type(exc).__name__}: {exc}")
+    return analytic, numerical, "; ".join(notes)
+
+
+def constant_pitch_comparison(problem: Any) -> dict[str, Any]:
+    """Flight time to the target radius at constant pitch alpha = +-alpha_max.
+
+    The sign of the pitch follows the transfer (raising or lowering).  The
+    analytic value inverts Eqs. (5)-(6); the numerical one propagates
+    Eqs. (2)-(4) to the first crossing of the target radius.
+
+    Returns
+    -------
+    dict
+        ``pitch_angle_deg``, ``t_constant_pitch_analytic_days``,
+        ``t_constant_pitch_numerical_days``, ``constant_pitch_relative_error``
+        ((analytic - numerical) / numerical) and ``constant_pitch_note`` (why a
+        value is missing, empty otherwise).
+
+    References
+    ----------
+    Quarta & Mengali, Eqs. (5)-(6); flyby times of "Numerical Simulations"
+    (Mars: 1521 days analytic, 1603 days numerical).
+    """
+    pitch = _direction(problem) * problem.alpha_max
+    analytic, numerical, note = _constant_pitch(
+        problem.characteristic_acceleration, pitch, problem.initial_radius, problem.target_radius, problem.alpha_max
+    )
+    return {
+        "pitch_angle_deg": math.degrees(pitch),
+        "t_constant_pitch_analytic_days": analytic / DAY,
+        "t_constant_pitch_numerical_days": numerical / DAY,
+        "constant_pitch_relative_error": (analytic - numerical) / numerical,
+        "constant_pitch_note": note,
+    }
+
+
+def _get(obj: Any, name: str, default: Any = math.nan) -> Any:
+    value = getattr(obj, name, default)
+    return default if value is None else value
+
+
+def case_record(study_name: str, case: Any, result: Any, error: str | None, wall_time: float,
+                warm_start_from: str, solver_id: str) -> dict[str, Any]:
+    """The flat record of one finished (or failed) case; keys as :data:`RECORD_COLUMNS`."""
+    p = case.problem
+    record: dict[str, Any] = {
+        "study": study_name, "index": case.index, "case_id": case.case_id, "problem": p.name,
+        "chain": case.chain, "chain_position": case.chain_position, "warm_start_from": warm_start_from,
+        "initial_radius_au": p.initial_radius / AU, "target_radius_au": p.target_radius / AU,
+        "a_c_mm_s2": p.characteristic_acceleration / MM_PER_S2, "alpha_max_deg": math.degrees(p.alpha_max),
+        "target_phase_deg": None if p.target_phase is None else math.degrees(p.target_phase),
+        "coasting": bool(p.coasting), "solver": solver_id,
+    }
+    record.update(constant_pitch_comparison(p))
+    if result is None:
+        record.update(status="error", reason=error or "solver returned None", wall_time_s=wall_time)
+        return {**{c: None for c in RECORD_COLUMNS}, **record}
+    verification = getattr(result, "verification", None)
+    success = bool(_get(result, "success", False))
+    verified = bool(_get(verification, "ok", False)) if verification is not None else False
+    if not success:
+        status, reason = "failed", str(_get(result, "message", "solver did not converge"))
+    elif not verified:
+        status = "unverified"
+        reason = "no verification" if verification is None else str(_get(verification, "message", "not verified"))
+    else:
+        status, reason = "ok", ""
+    t_f = float(_get(result, "flight_time"))
+    thrust = float(_get(result, "thrust_time"))
+    eq5 = float(_get(result, "thrust_time_eq5"))
+    iterations = _get(result, "iterations", None)
+    record.update(
+        status=status, reason=reason, solver_status=str(_get(result, "status", "")),
+        t_f_days=t_f / DAY, thrust_time_days=thrust / DAY, thrust_time_eq5_days=eq5 / DAY,
+        thrust_ratio_eq5=thrust / eq5 if eq5 else math.nan,
+        coast_fraction=1.0 - thrust / t_f if t_f else math.nan,
+        coast_arcs=_get(result, "coast_arcs", None),
+        switch_times_days=[float(t) / DAY for t in _get(result, "switch_times", ())],
+        revolutions=float(_get(result, "revolutions")),
+        verification_ok=verified,
+        miss_radius_m=float(_get(verification, "miss_radius")),
+        miss_radial_velocity_m_s=float(_get(verification, "miss_radial_velocity")),
+        miss_angular_momentum_m2_s=float(_get(verification, "miss_angular_momentum")),
+        iterations=None if iterations is None else int(iterations),
+        wall_time_s=float(_get(result, "wall_time", wall_time)),
+    )
+    return {**{c: None for c in RECORD_COLUMNS}, **record}

@@ -49,7 +49,8 @@ def parse_values(tokens: list[str], field: str) -> tuple[float, ...]:
                     raise ValueError(f"{field}: {part!r} is not LOW:HIGH:N") from None
                 if n < 1:
                     raise ValueError(f"{field}: N must be >= 1 in {part!r}")
-                grid = np.geomspace(low, high, n) if field == "--ac" and low > 0 and high > 0 else np.linspace(low, high, n)
+                logarithmic = field == "--ac" and low > 0 and high > 0
+                grid = np.geomspace(low, high, n) if logarithmic else np.linspace(low, high, n)
                 values += [float(f"{v:.6g}") for v in grid]
             else:
                 try:

@@ -17,8 +17,9 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Iterable, Sequence
 from pathlib import Path
-from typing import Any, Iterable, Sequence
+from typing import Any
 
 __all__ = [
     "plot_coast_fraction_vs_ac", "plot_constant_pitch_error_vs_ac", "plot_flight_time_vs_ac",
@@ -88,7 +89,7 @@ def plot_flight_time_vs_ac(records: Sequence[Record], ax=None, constant_pitch: b
     """
     fig, ax = _axes(ax)
     split = _others(records, "a_c_mm_s2")
-    for k, (label, (x, y)) in enumerate(_series(records, "a_c_mm_s2", "t_f_days", split).items()):
+    for label, (x, y) in _series(records, "a_c_mm_s2", "t_f_days", split).items():
         (line,) = ax.plot(x, y, "o-", ms=3, label=f"{label}: t_f")
         if constant_pitch:
             for column, style, what in (("thrust_time_days", "s--", "thrust time"),
