@@ -20,8 +20,8 @@ LGR defects and the costate estimate ``lambda_k = -nu_k / w_k``.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field
-from typing import Sequence
 
 import casadi as ca
 import numpy as np

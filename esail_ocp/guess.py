@@ -1,0 +1,105 @@
+"""Initial guesses of the minimum-time NLP: the analytic constant-pitch spiral and a crude linear one.
+
+References
+----------
+Quarta & Mengali, Eqs. (5)-(10) (the spiral) and Eq. (5) with h = sqrt(mu r)
+(the circle-to-circle thrust time).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import analytic
+from .constants import SUN_AU
+from .problem import Transfer
+
+__all__ = ["InitialGuess", "analytic_guess", "linear_guess", "eq5_thrust_time"]
+
+
+def eq5_thrust_time(problem: Transfer) -> float:
+    """Thrust time of the circle-to-circle transfer from Eq. (5), h = sqrt(mu r) [s]."""
+    return float(analytic.thrust_time_circle_to_circle(
+        problem.initial_radius, problem.target_radius, problem.characteristic_acceleration,
+        problem.alpha_max, alpha_max=problem.alpha_max,
+    ))
+
+
+@dataclass(frozen=True)
+class InitialGuess:
+    """A guessed trajectory (SI): times ``t`` [s], ``states (n, 4)``, ``controls (n, 2)`` = (u_r, u_theta).
+
+    Any object with these three attributes works as a guess, in particular a
+    :class:`~esail_ocp.result.MinTimeResult` (warm start).
+    """
+
+    t: np.ndarray
+    states: np.ndarray
+    controls: np.ndarray
+
+    @property
+    def flight_time(self) -> float:
+        """Last time of the guess [s]."""
+        return float(self.t[-1])
+
+
+def analytic_guess(problem: Transfer, flight_time: float | None = None, samples: int = 400) -> InitialGuess:
+    """The constant-pitch spiral of Eqs. (5)-(10), stretched to ``flight_time``.
+
+    The spiral at ``alpha = +alpha_max`` (raising) or ``-alpha_max`` (lowering)
+    reaches the target angular momentum after the Eq. (5) thrust time T5;
+    for a longer ``flight_time`` the spiral is slowed down uniformly with a
+    throttle ``T5 / flight_time`` (so Eq. 4 still holds on average).
+
+    Parameters
+    ----------
+    problem : Transfer
+    flight_time : float, optional
+        Guessed t_f [s]; T5 by default.
+    samples : int
+        Number of samples of the guess.
+
+    References
+    ----------
+    Quarta & Mengali, Eqs. (5), (6), (10) and Fig. 2.
+    """
+    alpha = problem.alpha_max if problem.raising else -problem.alpha_max
+    t5 = eq5_thrust_time(problem)
+    t_f = t5 if flight_time is None else float(flight_time)
+    if not t_f > 0:
+        raise ValueError(f"flight_time must be > 0 s, got {flight_time!r}")
+    kw = {"alpha_max": problem.alpha_max}
+    h0 = math.sqrt(SUN_AU.mu * problem.initial_radius)
+    s = np.linspace(0.0, 1.0, samples)
+    h = analytic.angular_momentum(s * t5, problem.characteristic_acceleration, alpha, h0, **kw)
+    r = analytic.radius_from_angular_momentum(h, problem.characteristic_acceleration, alpha, **kw)
+    theta = analytic.polar_angle(h, problem.characteristic_acceleration, alpha, h0, **kw)
+    r_dot = analytic.radial_velocity(h, problem.characteristic_acceleration, alpha, **kw) * (t5 / t_f)
+    throttle = min(1.0, t5 / t_f)
+    states = np.column_stack([r, theta, r_dot, h])
+    controls = np.tile(throttle * np.array([math.cos(alpha), math.sin(alpha)]), (samples, 1))
+    return InitialGuess(s * t_f, states, controls)
+
+
+def linear_guess(problem: Transfer, flight_time: float, revolutions: float | None = None,
+                 samples: int = 50) -> InitialGuess:
+    """A crude guess: r and theta linear in time, circular speed, constant pitch.
+
+    ``revolutions`` defaults to the mean of the two circular mean motions
+    times ``flight_time``.
+    """
+    t = np.linspace(0.0, float(flight_time), samples)
+    s = t / t[-1]
+    r0, rf = problem.initial_radius, problem.target_radius
+    if revolutions is None:
+        n_mean = 0.5 * (math.sqrt(SUN_AU.mu / r0**3) + math.sqrt(SUN_AU.mu / rf**3))
+        revolutions = n_mean * flight_time / (2.0 * math.pi)
+    r = r0 + (rf - r0) * s
+    states = np.column_stack([r, 2.0 * math.pi * revolutions * s, np.full_like(s, (rf - r0) / t[-1]),
+                              np.sqrt(SUN_AU.mu * r)])
+    alpha = problem.alpha_max if problem.raising else -problem.alpha_max
+    controls = np.tile([math.cos(alpha), math.sin(alpha)], (samples, 1))
+    return InitialGuess(t, states, controls)

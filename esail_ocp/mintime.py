@@ -1,0 +1,466 @@
+"""Minimum-time circle-to-circle rendezvous of an E-sail by LGR collocation and Ipopt.
+
+The solve runs in three steps, each warm-started from the previous one:
+
+1. a single-phase LGR collocation with free final time and the control
+   ``u = (u_r, u_theta)`` in the convex sector ``u_r >= 0``, ``|u| <= 1``,
+   ``|u_theta| <= u_r tan(alpha_max)`` (Eq. 1 with a throttle), started from
+   the analytic constant-pitch spiral of Eqs. (5)-(10);
+2. mesh refinement: intervals whose error estimate exceeds the tolerance are
+   split and the NLP re-solved;
+3. switch-time refinement: the thrust/coast arcs are read off the solution
+   and the problem re-solved with one phase per arc, free arc durations, the
+   sector control on thrust arcs and ``u = 0`` on coast arcs, so the switches
+   no longer sit inside a mesh interval.
+
+Every returned optimum is re-integrated at 1e-12 (:mod:`esail_ocp.verify`).
+
+References
+----------
+Quarta & Mengali, Eqs. (1)-(10) and the minimum-time rendezvous paragraph
+(Earth-Mars, a_c = 0.1 mm/s^2: 1782 days, 1617 days thrusting).
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+from typing import Callable
+
+import casadi as ca
+import numpy as np
+
+from .constants import SUN_AU
+from .guess import InitialGuess, analytic_guess, eq5_thrust_time, linear_guess
+from .model import N_CONTROLS, N_STATES, controls_to_pitch, esail_ode
+from .nlp import MultiPhaseCollocation, Phase, PhaseGuess, Solution
+from .problem import Collocation, Transfer
+from .result import MinTimeResult, Stage
+from .structure import Arc, arc_meshes, detect_arcs, switch_times_of
+from .transcription import Mesh, interval_errors
+from .verify import Verification, hamiltonian, switching_function, verify_controls
+
+__all__ = ["InitialGuess", "analytic_guess", "linear_guess", "solve_min_time", "FREE", "THRUST", "COAST"]
+
+FREE, FREE_PITCH, THRUST, COAST = "free", "free-pitch", "thrust", "coast"
+_SCALE = np.array(SUN_AU.state_scale())
+_STATE_LOWER = np.array([0.05, -1e4, -10.0, 0.05])  # canonical; keeps r, h away from the singularity
+_STATE_UPPER = np.array([100.0, 1e4, 10.0, 100.0])
+# A warm start from a converged solution must not be pushed off its active bounds by the barrier.
+_WARM = {"mu_init": 1e-6, "bound_push": 1e-9, "bound_frac": 1e-9}
+# In the multi-phase re-solve each arc duration d may change by 0.25 d + 0.02 t_f at most: the
+# phase meshes were sized for the detected durations, and an arc that grows several-fold on a
+# coarse mesh buys a spurious (discretisation) gain.  A bound that ends up active is reported.
+_ARC_FREEDOM = (0.25, 0.02)
+
+
+# --------------------------------------------------------------------------- phases
+def _model_u(kind: str, v):
+    """Model control ``u = throttle (cos alpha, sin alpha)`` from a phase's decision controls ``v``.
+
+    Works on a CasADi column ``v`` or on an ``(m, nv)`` numpy array.
+    """
+    if isinstance(v, np.ndarray):
+        if kind in (FREE, COAST):
+            return v if kind == FREE else np.zeros((v.shape[0], N_CONTROLS))
+        alpha = v[:, 0]
+        eta = v[:, 1] if kind == FREE_PITCH else np.ones_like(alpha)
+        return np.column_stack([eta * np.cos(alpha), eta * np.sin(alpha)])
+    if kind == FREE:
+        return v
+    if kind == COAST:
+        return ca.DM.zeros(N_CONTROLS)
+    eta = v[1] if kind == FREE_PITCH else 1.0
+    return ca.vertcat(eta * ca.cos(v[0]), eta * ca.sin(v[0]))
+
+
+def _phase_ode(kind: str) -> ca.Function:
+    """``(x, v, a_c) -> x_dot`` for the decision controls ``v`` of a phase kind.
+
+    ``free``: v = (u_r, u_theta) in the convex sector; ``free-pitch``: v = (alpha,
+    throttle); ``thrust``: v = (alpha,) at full throttle; ``coast``: no control.
+    """
+    x = ca.SX.sym("x", N_STATES)
+    a_c = ca.SX.sym("a_c")
+    v = ca.SX.sym("v", {COAST: 0, THRUST: 1}.get(kind, 2))
+    return ca.Function(f"esail_{kind}", [x, v, a_c], [esail_ode()(x, _model_u(kind, v), a_c)])
+
+
+def _sector_path(alpha_max: float) -> ca.Function:
+    """(|u|^2, u_theta - u_r tan(alpha_max), -u_theta - u_r tan(alpha_max)): the convex sector."""
+    x = ca.SX.sym("x", N_STATES)
+    v = ca.SX.sym("v", N_CONTROLS)
+    a_c = ca.SX.sym("a_c")
+    tan_a = math.tan(alpha_max)
+    g = ca.vertcat(v[0] ** 2 + v[1] ** 2, v[1] - tan_a * v[0], -v[1] - tan_a * v[0])
+    return ca.Function("sector", [x, v, a_c], [g])
+
+
+def _phase(problem: Transfer, mesh: Mesh, kind: str, bounds: tuple[float, float]) -> Phase:
+    a = problem.alpha_max
+    eta_lower = 0.0 if problem.coasting else 1.0
+    if kind == COAST:
+        return Phase(_phase_ode(COAST), mesh, duration_lower=bounds[0], duration_upper=bounds[1])
+    if kind == THRUST:
+        return Phase(_phase_ode(THRUST), mesh, (-a,), (a,), duration_lower=bounds[0], duration_upper=bounds[1])
+    if kind == FREE_PITCH:
+        return Phase(_phase_ode(FREE_PITCH), mesh, (-a, eta_lower), (a, 1.0), duration_lower=bounds[0], duration_upper=bounds[1])
+    s = math.sin(a)
+    return Phase(
+        _phase_ode(FREE), mesh, (0.0, -s), (1.0, s), _sector_path(a),
+        (eta_lower**2 if not problem.coasting else -np.inf, -np.inf, -np.inf), (1.0, 0.0, 0.0),
+        duration_lower=bounds[0], duration_upper=bounds[1],
+    )
+
+
+def _final_constraint(problem: Transfer, phase_turns: int | None) -> tuple[ca.Function, int]:
+    xf = ca.SX.sym("xf", N_STATES)
+    tf = ca.SX.sym("tf")
+    rf = problem.target_radius / SUN_AU.length
+    g = [xf[0] - rf, xf[2], xf[3] - math.sqrt(rf)]
+    if problem.phased:
+        # theta_f = target body's polar angle + 2 pi k, with k fixed by the guess
+        g.append(xf[1] - rf**-1.5 * tf - problem.target_phase - 2.0 * math.pi * phase_turns)
+    return ca.Function("final", [xf, tf], [ca.vertcat(*g)]), len(g)
+
+
+def _to_phase_guess(guess, start: float, duration: float, mesh: Mesh, kind: str) -> PhaseGuess:
+    """Sample a guess (SI) on a phase's nodes and convert to canonical decision variables."""
+    t_nodes = start + duration * mesh.nodes()
+    t_g = np.asarray(guess.t, dtype=float)
+    x = np.column_stack([np.interp(t_nodes, t_g, np.asarray(guess.states)[:, j]) for j in range(N_STATES)])
+    u = np.column_stack([np.interp(t_nodes[:-1], t_g, np.asarray(guess.controls)[:, j]) for j in range(2)])
+    return PhaseGuess(x / _SCALE, _decision_controls(kind, u), duration / SUN_AU.time)
+
+
+def _decision_controls(kind: str, u: np.ndarray) -> np.ndarray:
+    """Inverse of :func:`_model_u` for a guess (pitch of a zero thrust taken as the throttle-weighted default)."""
+    if kind == FREE:
+        return u
+    if kind == COAST:
+        return np.zeros((u.shape[0], 0))
+    alpha, eta = controls_to_pitch(u)
+    alpha = np.where(np.isfinite(alpha), alpha, 0.0)
+    return alpha[:, None] if kind == THRUST else np.column_stack([alpha, eta])
+
+
+def _rhs(kind: str, a_c: float) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
+    ode = _phase_ode(kind)
+
+    def rhs(x: np.ndarray, v: np.ndarray) -> np.ndarray:
+        f = ode.map(x.shape[0])
+        return np.asarray(f(x.T, v.T if v.shape[1] else ca.DM.zeros(0, x.shape[0]), a_c)).T
+
+    return rhs
+
+
+@dataclass(frozen=True)
+class _Attempt:
+    """One Ipopt solve and what it produced (canonical)."""
+
+    solution: Solution
+    kinds: tuple[str, ...]
+    errors: tuple[np.ndarray, ...]
+    wall_time: float
+    at_bound: tuple[int, ...] = ()
+
+    @property
+    def max_error(self) -> float:
+        return float(max((e.max() for e in self.errors if e.size), default=0.0))
+
+
+def _solve_phases(problem: Transfer, options: Collocation, kinds, meshes, guess, starts, durations,
+                  phase_turns, warm: bool = False) -> _Attempt:
+    tic = time.perf_counter()
+    a_c = problem.characteristic_acceleration / SUN_AU.acceleration
+    if len(kinds) == 1:
+        bounds = [(0.0, 20.0 * max(durations[0], eq5_thrust_time(problem)) / SUN_AU.time)]
+    else:  # arcs may move, not wander off their mesh: see _ARC_FREEDOM
+        spread = [_ARC_FREEDOM[0] * d + _ARC_FREEDOM[1] * sum(durations) for d in durations]
+        bounds = [(max(0.0, d - s) / SUN_AU.time, (d + s) / SUN_AU.time) for d, s in zip(durations, spread)]
+    phases = [_phase(problem, m, k, b) for k, m, b in zip(kinds, meshes, bounds)]
+    final, n_final = _final_constraint(problem, phase_turns)
+    tf = ca.SX.sym("tf")
+    objective = ca.Function("J", [ca.SX.sym("xf", N_STATES), tf], [tf])
+    x0 = np.array([problem.initial_radius / SUN_AU.length, 0.0, 0.0,
+                   math.sqrt(problem.initial_radius / SUN_AU.length)])
+    ocp = MultiPhaseCollocation(
+        phases, [a_c], x0, _STATE_LOWER, _STATE_UPPER, final, np.zeros(n_final), np.zeros(n_final), objective,
+        {"tol": options.ipopt_tol, "max_iter": options.max_iterations, "linear_solver": options.linear_solver,
+         "print_level": 5 if options.verbose else 0, **(_WARM if warm else {})},
+    )
+    guesses = [_to_phase_guess(guess, s, d, m, k) for s, d, m, k in zip(starts, durations, meshes, kinds)]
+    sol = ocp.solve(guesses)
+    errors = tuple(
+        interval_errors(ph.mesh, ph.states, ph.controls, ph.duration, _rhs(k, a_c))
+        for ph, k in zip(sol.phases, kinds)
+    ) if sol.phases else ()
+    return _Attempt(sol, tuple(kinds), errors, time.perf_counter() - tic, _at_bound(sol, bounds))
+
+
+def _at_bound(sol: Solution, bounds) -> tuple[int, ...]:
+    """Phases whose duration ended on a (nonzero) bound of the trust region."""
+    hits = []
+    for k, (ph, (lo, hi)) in enumerate(zip(sol.phases, bounds)):
+        tol = 1e-6 * (hi - lo)
+        if (lo > 0.0 and ph.duration - lo < tol) or hi - ph.duration < tol:
+            hits.append(k)
+    return tuple(hits)
+
+
+def _check_inputs(problem, options, initial_guess) -> Collocation:
+    if not isinstance(problem, Transfer):
+        raise ValueError(f"problem must be an esail_ocp.problem.Transfer, got {type(problem).__name__}")
+    if options is None:
+        options = Collocation()
+    if not isinstance(options, Collocation):
+        raise ValueError(f"options must be an esail_ocp.problem.Collocation or None, got {type(options).__name__}")
+    if initial_guess is not None:
+        for name in ("t", "states", "controls"):
+            if not hasattr(initial_guess, name):
+                raise ValueError(f"initial_guess must have t, states and controls (missing {name!r})")
+        t = np.asarray(initial_guess.t, dtype=float)
+        if t.ndim != 1 or t.size < 2 or np.any(np.diff(t) < 0) or not t[-1] > t[0]:
+            raise ValueError("initial_guess.t must be a nondecreasing 1-D time grid [s] of positive span")
+        if np.shape(initial_guess.states) != (t.size, N_STATES) or np.shape(initial_guess.controls) != (t.size, 2):
+            raise ValueError("initial_guess.states must be (n, 4) and initial_guess.controls (n, 2)")
+        if not np.all(np.isfinite(initial_guess.states)):
+            raise ValueError("initial_guess.states must be finite")
+    return options
+
+
+def solve_min_time(
+    problem: Transfer,
+    options: Collocation | None = None,
+    initial_guess: MinTimeResult | InitialGuess | None = None,
+    progress: bool = False,
+) -> MinTimeResult:
+    """Solve the minimum-time rendezvous between two circular coplanar orbits.
+
+    Parameters
+    ----------
+    problem : Transfer
+        Radii, characteristic acceleration, pitch limit, coasting, phasing.
+    options : Collocation, optional
+        Numerics; ``Collocation()`` by default.
+    initial_guess : MinTimeResult or InitialGuess, optional
+        Anything with ``t`` [s], ``states`` (n, 4) SI and ``controls`` (n, 2);
+        the analytic spiral of :func:`analytic_guess` by default.
+    progress : bool
+        Print one line per Ipopt solve.
+
+    Returns
+    -------
+    MinTimeResult
+        ``success`` is False (with Ipopt's status and message) when Ipopt
+        fails; the solver never raises on a numerical failure.
+
+    Raises
+    ------
+    ValueError
+        For a bad ``problem``, ``options`` or ``initial_guess``, naming it.
+
+    References
+    ----------
+    Quarta & Mengali, Eqs. (1)-(5) and the minimum-time rendezvous paragraph.
+    """
+    options = _check_inputs(problem, options, initial_guess)
+    guess = initial_guess if initial_guess is not None else analytic_guess(problem)
+    return _run(problem, options, guess, progress)
+
+
+# --------------------------------------------------------------------------- orchestration
+def _as_guess(att: _Attempt) -> InitialGuess:
+    """The solution of an attempt as an SI guess (phase boundaries appear twice)."""
+    t, x, u = [], [], []
+    for ph, kind in zip(att.solution.phases, att.kinds):
+        t.append(ph.t * SUN_AU.time)
+        x.append(ph.states * _SCALE)
+        v = _model_u(kind, ph.controls)
+        u.append(np.vstack([v, v[-1:]]))
+    return InitialGuess(np.concatenate(t), np.vstack(x), np.vstack(u))
+
+
+def _stage(name: str, att: _Attempt) -> Stage:
+    sol = att.solution
+    t_f = sum(ph.duration for ph in sol.phases) * SUN_AU.time if sol.phases else float("nan")
+    return Stage(
+        name, sum(ph.mesh.intervals for ph in sol.phases), sum(ph.mesh.n_nodes for ph in sol.phases),
+        sol.iterations, sol.status, t_f, att.max_error, att.wall_time,
+    )
+
+
+def _phase_turns(problem: Transfer, guess) -> int | None:
+    if not problem.phased:
+        return None
+    n_target = math.sqrt(SUN_AU.mu / problem.target_radius**3)
+    theta_f = float(np.asarray(guess.states)[-1, 1])
+    return int(round((theta_f - n_target * float(guess.t[-1]) - problem.target_phase) / (2.0 * math.pi)))
+
+
+def _run(problem: Transfer, options: Collocation, guess, progress: bool):
+    tic = time.perf_counter()
+    turns = _phase_turns(problem, guess)
+    stages: list[Stage] = []
+    notes: list[str] = []
+
+    def log(name: str, att: _Attempt) -> None:
+        stages.append(_stage(name, att))
+        if progress:
+            s = stages[-1]
+            print(f"[solve_min_time] {problem.name} {name}: {s.status}, {s.iterations} it, "
+                  f"t_f {s.flight_time / 86400.0:.4f} d, mesh error {s.max_mesh_error:.1e}, "
+                  f"{s.wall_time:.2f} s", flush=True)
+
+    mesh = Mesh.uniform(options.intervals, options.degree)
+    best: _Attempt | None = None
+    t_f = float(guess.t[-1])
+    for k in range(options.max_refinements + 1):
+        free = FREE if options.control_form == "sector" else FREE_PITCH
+        att = _solve_phases(problem, options, (free,), (mesh,), guess, (0.0,), (t_f,), turns)
+        log(f"mesh {k}", att)
+        if not att.solution.success:
+            if best is None:
+                return assemble(problem, options, att, stages, tic, False,
+                                f"Ipopt failed on the first mesh: {att.solution.status}")
+            notes.append(f"mesh refinement {k} failed ({att.solution.status}); kept mesh {k - 1}")
+            break
+        best, guess = att, _as_guess(att)
+        t_f = float(guess.t[-1])
+        if att.max_error <= options.mesh_tolerance or k == options.max_refinements:
+            break
+        mesh = mesh.refine(att.errors[0], options.mesh_tolerance)
+
+    if options.refine_structure and problem.coasting:
+        arcs = _arcs_of(best, problem)
+        kinds = tuple(THRUST if a.kind == "thrust" else COAST for a in arcs)
+        meshes = arc_meshes(arcs, options.phase_intervals, options.degree)
+        starts = [a.start for a in arcs]
+        durations = [a.duration for a in arcs]
+        for k in range(options.max_refinements + 1):
+            att = _solve_phases(problem, options, kinds, meshes, guess, starts, durations, turns, warm=True)
+            log(f"phases {k}", att)
+            if not att.solution.success:
+                notes.append(f"multi-phase re-solve {k} failed ({att.solution.status}); kept the previous solution")
+                break
+            if att.at_bound:
+                notes.append(f"multi-phase re-solve {k}: arc durations {list(att.at_bound)} hit their bounds "
+                             "(the detected structure is doubtful); kept the previous solution")
+                break
+            best, guess = att, _as_guess(att)
+            starts = [ph.start * SUN_AU.time for ph in att.solution.phases]
+            durations = [ph.duration * SUN_AU.time for ph in att.solution.phases]
+            if att.max_error <= options.mesh_tolerance or k == options.max_refinements:
+                break
+            meshes = tuple(m.refine(e, options.mesh_tolerance) for m, e in zip(meshes, att.errors))
+    if best.max_error > options.mesh_tolerance:
+        notes.append(f"mesh error {best.max_error:.1e} above tolerance {options.mesh_tolerance:.1e}")
+    return assemble(problem, options, best, stages, tic, True, "; ".join(notes) or "converged")
+
+
+# --------------------------------------------------------------------------- results
+def _nodes(att: _Attempt):
+    """Concatenated SI node data of an attempt: t, states, controls, costates, phase kind per node."""
+    t, x, u, lam, kind = [], [], [], [], []
+    for ph, k in zip(att.solution.phases, att.kinds):
+        v = _model_u(k, ph.controls)
+        t.append(ph.t * SUN_AU.time)
+        x.append(ph.states)
+        u.append(np.vstack([v, v[-1:]]))
+        lam.append(np.vstack([ph.costates, ph.costates[-1:]]))
+        kind += [k] * ph.mesh.n_nodes
+    return np.concatenate(t), np.vstack(x), np.vstack(u), np.vstack(lam), np.array(kind)
+
+
+def _pitch_throttle(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    pitch, throttle = controls_to_pitch(u)
+    pitch = np.where(throttle > 1e-6, pitch, np.nan)  # the pitch of a (numerically) zero thrust is meaningless
+    return pitch, throttle
+
+
+def _arcs_of(att: _Attempt, problem: Transfer) -> tuple[Arc, ...]:
+    t, _, u, _, kind = _nodes(att)
+    pitch, throttle = _pitch_throttle(u)
+    if att.kinds in ((FREE,), (FREE_PITCH,)):
+        return detect_arcs(t, throttle, pitch)
+    arcs = []
+    for ph, k in zip(att.solution.phases, att.kinds):
+        lo, hi = ph.start * SUN_AU.time, (ph.start + ph.duration) * SUN_AU.time
+        if hi - lo <= 1e-9 * t[-1]:
+            continue  # an arc the re-solve shrank to nothing
+        if k == COAST:
+            arcs.append(Arc("coast", lo, hi))
+            continue
+        p, eta = _pitch_throttle(_model_u(k, ph.controls))
+        finite = p[np.isfinite(p)]
+        if finite.size:
+            arcs.append(Arc("thrust", lo, hi, float(finite.mean()), float(finite.min()), float(finite.max()),
+                            float(eta.min())))
+        else:
+            arcs.append(Arc("thrust", lo, hi, throttle_min=float(eta.min())))
+    merged: list[Arc] = []
+    for a in arcs:  # neighbours of one kind after a vanished arc
+        if merged and merged[-1].kind == a.kind == "coast":
+            merged[-1] = Arc("coast", merged[-1].start, a.end)
+        else:
+            merged.append(a)
+    return tuple(merged)
+
+
+def assemble(problem: Transfer, options: Collocation, att: _Attempt, stages, tic: float, converged: bool,
+             message: str) -> MinTimeResult:
+    """Build the :class:`MinTimeResult` of an attempt, with verification, costates and structure."""
+    sol = att.solution
+    t5 = eq5_thrust_time(problem)
+    success = bool(converged and sol.success)
+    if not sol.phases:
+        nan = float("nan")
+        empty = np.zeros((0,))
+        ver = Verification(nan, nan, nan, None, False, "no solution to verify")
+        return MinTimeResult(
+            False, sol.status, message, problem, options, nan, empty, np.zeros((0, 4)), np.zeros((0, 2)), empty,
+            empty, np.zeros((0, 4)), empty, empty, (), nan, t5, (), 0, nan, ver,
+            sum(s.iterations for s in stages), time.perf_counter() - tic, nan, tuple(stages),
+        )
+    a_c = problem.characteristic_acceleration / SUN_AU.acceleration
+    t, x, u, lam, _ = _nodes(att)
+    pitch, throttle = _pitch_throttle(u)
+    arcs = _arcs_of(att, problem)
+    flight_time = float(t[-1])
+    s_fun, _ = switching_function(x, lam, a_c, problem.alpha_max)
+    ham = hamiltonian(x, lam, u, a_c, esail_ode())
+    try:
+        ver = verify_controls(problem, t, u, arcs, flight_time, options.verify_tolerance)
+    except Exception as exc:  # a propagator failure must not hide the NLP outcome
+        nan = float("nan")
+        ver = Verification(nan, nan, nan, None, False, f"re-integration failed: {exc}")
+    if success and not ver.ok:
+        message = f"{message}; verification FAILED" if message else "verification FAILED"
+    return MinTimeResult(
+        success=success,
+        status=sol.status,
+        message=message,
+        problem=problem,
+        options=options,
+        flight_time=flight_time,
+        t=t,
+        states=x * _SCALE,
+        controls=u,
+        pitch_angle=pitch,
+        throttle=throttle,
+        costates=lam,
+        switching_function=s_fun,
+        hamiltonian=ham,
+        arcs=arcs,
+        thrust_time=float(sum(a.duration for a in arcs if a.kind == "thrust")),
+        thrust_time_eq5=t5,
+        switch_times=switch_times_of(arcs),
+        coast_arcs=sum(a.kind == "coast" for a in arcs),
+        revolutions=float((x[-1, 1] - x[0, 1]) / (2.0 * math.pi)),
+        verification=ver,
+        iterations=sum(s.iterations for s in stages),
+        wall_time=time.perf_counter() - tic,
+        max_mesh_error=att.max_error,
+        stages=tuple(stages),
+    )

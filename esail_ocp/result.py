@@ -1,0 +1,254 @@
+"""The result of a minimum-time solve: a frozen dataclass with summary, save and load.
+
+References
+----------
+Quarta & Mengali, Eq. (5) (the thrust time the structure is checked against).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from dataclasses import asdict, dataclass, fields
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .constants import AU, DAY, MM_PER_S2
+from .problem import Collocation, Transfer
+from .structure import Arc
+from .verify import Verification
+
+__all__ = ["Stage", "MinTimeResult"]
+
+_ARRAYS = ("t", "states", "controls", "pitch_angle", "throttle", "costates", "switching_function", "hamiltonian")
+
+
+@dataclass(frozen=True)
+class Stage:
+    """One Ipopt solve of the solution process (a mesh, or the multi-phase re-solve)."""
+
+    name: str
+    intervals: int
+    nodes: int
+    iterations: int
+    status: str
+    flight_time: float
+    max_mesh_error: float
+    wall_time: float
+
+
+@dataclass(frozen=True, eq=False)
+class MinTimeResult:
+    """Minimum-time rendezvous solution (SI units unless stated).
+
+    Attributes
+    ----------
+    success : bool
+        Ipopt converged on every solve used, and the result is an optimum of
+        the discretised problem.  A failed solve gives False and Ipopt's status.
+    status, message : str
+        Ipopt's return status of the last solve and a human-readable account.
+    problem : Transfer
+    options : Collocation
+    flight_time : float
+        t_f [s].
+    t : (n,) ndarray
+        Node times [s]; a phase boundary appears twice (once per phase).
+    states : (n, 4) ndarray
+        (r [m], theta [rad], r_dot [m/s], h [m^2/s]).
+    controls : (n, 2) ndarray
+        (u_r, u_theta) = throttle (cos alpha, sin alpha), Eq. (1).
+    pitch_angle, throttle : (n,) ndarray
+        alpha [rad] (NaN on coast) and throttle in [0, 1].
+    costates : (n, 4) ndarray
+        Costate estimates from the NLP multipliers (canonical units).
+    switching_function : (n,) ndarray
+        Positive where the necessary conditions call for thrust.
+    hamiltonian : (n,) ndarray
+        ``lambda . f``; constant -1 on an extremal (canonical units).
+    arcs : tuple of Arc
+    thrust_time, thrust_time_eq5 : float
+        Total thrust-arc time and Eq. (5)'s circle-to-circle value [s].
+    switch_times : tuple of float
+        Interior arc boundaries [s].
+    coast_arcs : int
+    revolutions : float
+        (theta_f - theta_0) / 2 pi.
+    verification : Verification
+    iterations : int
+        Ipopt iterations over all solves.
+    wall_time : float
+        [s].
+    max_mesh_error : float
+        Largest per-interval error estimate of the final mesh.
+    stages : tuple of Stage
+    """
+
+    success: bool
+    status: str
+    message: str
+    problem: Transfer
+    options: Collocation
+    flight_time: float
+    t: np.ndarray
+    states: np.ndarray
+    controls: np.ndarray
+    pitch_angle: np.ndarray
+    throttle: np.ndarray
+    costates: np.ndarray
+    switching_function: np.ndarray
+    hamiltonian: np.ndarray
+    arcs: tuple[Arc, ...]
+    thrust_time: float
+    thrust_time_eq5: float
+    switch_times: tuple[float, ...]
+    coast_arcs: int
+    revolutions: float
+    verification: Verification
+    iterations: int
+    wall_time: float
+    max_mesh_error: float
+    stages: tuple[Stage, ...] = ()
+
+    @property
+    def thrust_arcs(self) -> int:
+        """Number of thrust arcs."""
+        return sum(a.kind == "thrust" for a in self.arcs)
+
+    @property
+    def thrust_ratio(self) -> float:
+        """thrust_time / thrust_time_eq5 (one when every thrust arc is at |alpha| = alpha_max)."""
+        return self.thrust_time / self.thrust_time_eq5
+
+    def summary(self) -> str:
+        """A readable multi-line report."""
+        p = self.problem
+        lines = [
+            f"Minimum-time rendezvous {p.name}: {p.initial_radius / AU:.4f} AU -> {p.target_radius / AU:.4f} AU, "
+            f"a_c = {p.characteristic_acceleration / MM_PER_S2:.4g} mm/s^2, "
+            f"alpha_max = {math.degrees(p.alpha_max):.4g} deg"
+            + (f", target phase {math.degrees(p.target_phase):.4g} deg" if p.phased else ""),
+            f"  {'OPTIMAL' if self.success else 'FAILED'}: {self.status} -- {self.message}",
+        ]
+        if math.isfinite(self.flight_time):
+            lines += [
+                f"  flight time      {self.flight_time / DAY:12.2f} days",
+                f"  thrust time      {self.thrust_time / DAY:12.2f} days "
+                f"(Eq. 5: {self.thrust_time_eq5 / DAY:.2f} days, ratio {self.thrust_ratio:.6f})",
+                f"  arcs             {self.thrust_arcs} thrust, {self.coast_arcs} coast; "
+                f"{self.revolutions:.3f} revolutions",
+            ]
+            for a in self.arcs:
+                pitch = (
+                    f"pitch {math.degrees(a.pitch_angle):+8.4f} deg"
+                    f" [{math.degrees(a.pitch_min):+.4f}, {math.degrees(a.pitch_max):+.4f}]"
+                    if a.pitch_angle is not None
+                    else ""
+                )
+                lines.append(
+                    f"    {a.kind:6s} {a.start / DAY:10.3f} -> {a.end / DAY:10.3f} days "
+                    f"({a.duration / DAY:9.3f} d) {pitch}"
+                )
+            lines.append(f"  verification     {'ok' if self.verification.ok else 'FAILED'}: {self.verification.message}")
+        lines.append(
+            f"  solver           {self.iterations} Ipopt iterations in {len(self.stages)} solves, "
+            f"{self.wall_time:.2f} s wall, max mesh error {self.max_mesh_error:.2e}"
+        )
+        for s in self.stages:
+            lines.append(
+                f"    {s.name:14s} {s.intervals:4d} intervals {s.nodes:5d} nodes {s.iterations:4d} it "
+                f"t_f {s.flight_time / DAY:10.4f} d  err {s.max_mesh_error:.1e}  {s.status}"
+            )
+        return "\n".join(lines)
+
+    def to_record(self) -> dict[str, Any]:
+        """Flat scalars for one CSV row (days, AU, mm/s^2, deg where stated by the key)."""
+        p = self.problem
+        pitches = [a.pitch_angle for a in self.arcs if a.pitch_angle is not None]
+        v = self.verification
+        return {
+            "name": p.name,
+            "initial_radius_au": p.initial_radius / AU,
+            "target_radius_au": p.target_radius / AU,
+            "characteristic_acceleration_mm_s2": p.characteristic_acceleration / MM_PER_S2,
+            "alpha_max_deg": math.degrees(p.alpha_max),
+            "coasting": p.coasting,
+            "target_phase_deg": math.degrees(p.target_phase) if p.phased else float("nan"),
+            "success": self.success,
+            "status": self.status,
+            "flight_time_days": self.flight_time / DAY,
+            "thrust_time_days": self.thrust_time / DAY,
+            "thrust_time_eq5_days": self.thrust_time_eq5 / DAY,
+            "thrust_ratio": self.thrust_ratio,
+            "thrust_arcs": self.thrust_arcs,
+            "coast_arcs": self.coast_arcs,
+            "revolutions": self.revolutions,
+            "pitch_min_deg": math.degrees(min(a.pitch_min for a in self.arcs if a.pitch_min is not None))
+            if pitches else float("nan"),
+            "pitch_max_deg": math.degrees(max(a.pitch_max for a in self.arcs if a.pitch_max is not None))
+            if pitches else float("nan"),
+            "miss_radius_m": v.miss_radius,
+            "miss_radial_velocity_m_s": v.miss_radial_velocity,
+            "miss_angular_momentum_m2_s": v.miss_angular_momentum,
+            "verified": v.ok,
+            "iterations": self.iterations,
+            "wall_time_s": self.wall_time,
+            "max_mesh_error": self.max_mesh_error,
+        }
+
+    # ----------------------------------------------------------------- save/load
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dictionary (floats keep their exact repr)."""
+        out: dict[str, Any] = {}
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if f.name in _ARRAYS:
+                out[f.name] = {"shape": list(np.shape(value)), "data": np.asarray(value, dtype=float).ravel().tolist()}
+            elif f.name in ("problem", "options", "verification"):
+                out[f.name] = asdict(value)
+            elif f.name in ("arcs", "stages"):
+                out[f.name] = [asdict(v) for v in value]
+            elif f.name == "switch_times":
+                out[f.name] = list(value)
+            else:
+                out[f.name] = value
+        return out
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> "MinTimeResult":
+        """Inverse of :meth:`to_dict`."""
+        kw: dict[str, Any] = {}
+        for f in fields(cls):
+            value = data[f.name]
+            if f.name in _ARRAYS:
+                value = np.asarray(value["data"], dtype=float).reshape(value["shape"])
+            elif f.name == "problem":
+                value = Transfer(**value)
+            elif f.name == "options":
+                value = Collocation(**value)
+            elif f.name == "verification":
+                value = Verification(**value)
+            elif f.name == "arcs":
+                value = tuple(Arc(**v) for v in value)
+            elif f.name == "stages":
+                value = tuple(Stage(**v) for v in value)
+            elif f.name == "switch_times":
+                value = tuple(float(v) for v in value)
+            kw[f.name] = value
+        return cls(**kw)
+
+    def save(self, path: str | Path) -> Path:
+        """Write the result as JSON (exact round trip through :meth:`load`)."""
+        path = Path(path)
+        path.parent.mkdir(parents=True, exist_ok=True)
+        path.write_text(json.dumps({"format": "esail_ocp.MinTimeResult/1", **self.to_dict()}, indent=1))
+        return path
+
+    @classmethod
+    def load(cls, path: str | Path) -> "MinTimeResult":
+        """Read a result written by :meth:`save`."""
+        data = json.loads(Path(path).read_text())
+        data.pop("format", None)
+        return cls.from_dict(data)

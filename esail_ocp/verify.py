@@ -1,0 +1,193 @@
+"""Verification of a minimum-time solution, costates and the switching function.
+
+Every optimum returned by :func:`esail_ocp.mintime.solve_min_time` is
+re-integrated with the high-accuracy propagator (CVODES Adams, 1e-12, the
+analogue of the paper's Adams-Bashforth-Moulton runs) under its own control,
+and the miss on the target orbit is reported.  The costates are the LGR
+estimates from the NLP multipliers; the switching function they imply says
+where the necessary conditions want thrust (positive) and coasting
+(negative).
+
+References
+----------
+Quarta & Mengali, Eqs. (2)-(4) (the model re-integrated) and the numerical
+simulations section (Adams-Bashforth-Moulton, tolerances 1e-12).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .constants import SUN_AU
+from .propagate import circular_state, propagate_piecewise
+
+__all__ = ["Verification", "verify_controls", "switching_function", "hamiltonian", "piecewise_controls"]
+
+
+@dataclass(frozen=True)
+class Verification:
+    """Miss of the re-integrated trajectory on the target orbit (SI).
+
+    Attributes
+    ----------
+    miss_radius : float
+        |r(t_f) - r_target| [m].
+    miss_radial_velocity : float
+        |r_dot(t_f)| [m/s].
+    miss_angular_momentum : float
+        |h(t_f) - sqrt(mu r_target)| [m^2/s].
+    miss_phase : float or None
+        Polar-angle miss on the target body [rad] (phased rendezvous only).
+    ok : bool
+        All misses within their tolerances.
+    message : str
+        Human-readable verdict with the tolerances used.
+    pieces : int
+        Number of constant-control pieces integrated.
+    """
+
+    miss_radius: float
+    miss_radial_velocity: float
+    miss_angular_momentum: float
+    miss_phase: float | None
+    ok: bool
+    message: str
+    pieces: int = 0
+
+
+def piecewise_controls(t: np.ndarray, controls: np.ndarray, arcs) -> tuple[np.ndarray, np.ndarray]:
+    """Piecewise-constant version of a collocation control history.
+
+    A coast arc is one piece with ``u = 0``; a thrust arc whose pitch angle is
+    constant (to 1e-7 rad) at full throttle (to 1e-7) is one piece at that pitch;
+    otherwise each node-to-node step of the arc is a piece holding the
+    control of its left node (first-order hold of the collocation control).
+
+    Returns
+    -------
+    switch_times : (m + 1,) ndarray [s]
+    u : (m, 2) ndarray
+    """
+    t = np.asarray(t, dtype=float)
+    controls = np.asarray(controls, dtype=float)
+    times, pieces = [arcs[0].start], []
+    for arc in arcs:
+        if arc.end <= arc.start:
+            continue
+        constant = (
+            arc.pitch_min is not None
+            and arc.pitch_max - arc.pitch_min < 1e-7
+            and arc.throttle_min is not None
+            and arc.throttle_min > 1.0 - 1e-7
+        )
+        if arc.kind == "coast" or constant:
+            u = np.zeros(2) if arc.kind == "coast" else np.array([np.cos(arc.pitch_angle), np.sin(arc.pitch_angle)])
+            times.append(arc.end)
+            pieces.append(u)
+            continue
+        inside = np.nonzero((t >= arc.start) & (t < arc.end))[0]
+        for j, k in enumerate(inside):
+            t_next = t[inside[j + 1]] if j + 1 < inside.size else arc.end
+            if t_next > times[-1]:
+                times.append(t_next)
+                pieces.append(controls[k])
+    u = np.array(pieces)
+    norm = np.hypot(u[:, 0], u[:, 1])
+    u[norm > 1.0] /= norm[norm > 1.0, None]  # Ipopt may overshoot |u| <= 1 by its tolerance
+    return np.array(times), u
+
+
+def verify_controls(
+    problem, t: np.ndarray, controls: np.ndarray, arcs, flight_time: float, tolerance: float
+) -> Verification:
+    """Re-integrate the control at 1e-12 and measure the miss on the target.
+
+    Parameters
+    ----------
+    problem : Transfer
+    t, controls : ndarray
+        Node times [s] and model controls ``(u_r, u_theta)``.
+    arcs : tuple of Arc
+    flight_time : float
+        t_f [s].
+    tolerance : float
+        Radius tolerance [m]; the radial-velocity and angular-momentum
+        tolerances are the same fraction of the canonical velocity and
+        angular-momentum units as ``tolerance`` is of 1 AU, and the phase
+        tolerance is ``tolerance / target_radius`` rad.
+    """
+    switch, u = piecewise_controls(t, controls, arcs)
+    switch[-1] = flight_time
+    traj = propagate_piecewise(
+        problem.characteristic_acceleration, switch, u, circular_state(problem.initial_radius), rtol=1e-12, atol=1e-12
+    )
+    r, theta, r_dot, h = traj.final_state
+    target_h = np.sqrt(SUN_AU.mu * problem.target_radius)
+    miss = (abs(r - problem.target_radius), abs(r_dot), abs(h - target_h))
+    frac = tolerance / SUN_AU.length
+    tols = (tolerance, frac * SUN_AU.velocity, frac * SUN_AU.angular_momentum)
+    miss_phase = None
+    ok = all(m <= tol for m, tol in zip(miss, tols))
+    if problem.target_phase is not None:
+        n_target = np.sqrt(SUN_AU.mu / problem.target_radius**3)
+        body = problem.target_phase + n_target * flight_time
+        miss_phase = float(abs(np.angle(np.exp(1j * (theta - body)))))
+        ok = ok and miss_phase <= tolerance / problem.target_radius
+    verdict = "within" if ok else "EXCEEDS"
+    message = (
+        f"re-integration (CVODES Adams, 1e-12, {len(u)} pieces) {verdict} tolerance: "
+        f"miss r {miss[0]:.3e} m (tol {tols[0]:.3e}), r_dot {miss[1]:.3e} m/s (tol {tols[1]:.3e}), "
+        f"h {miss[2]:.3e} m^2/s (tol {tols[2]:.3e})"
+        + (f", phase {miss_phase:.3e} rad" if miss_phase is not None else "")
+    )
+    return Verification(float(miss[0]), float(miss[1]), float(miss[2]), miss_phase, bool(ok), message, len(u))
+
+
+def switching_function(states_canonical: np.ndarray, costates: np.ndarray, a_c: float, alpha_max: float):
+    """Switching function and the pitch angle the costates ask for.
+
+    With ``H = lambda . f`` minimised by the control, the control enters
+    ``H`` as ``a_c (lambda_rdot u_r / r + lambda_h u_theta)`` (Eqs. 3-4).  Over
+    the admissible sector the best full-throttle direction is the pitch angle
+    nearest to the direction of ``-(lambda_rdot / r, lambda_h)`` within
+    ``[-alpha_max, alpha_max]``, and thrusting pays iff
+
+        S = -a_c (lambda_rdot cos(alpha*) / r + lambda_h sin(alpha*)) > 0.
+
+    Parameters
+    ----------
+    states_canonical : (n, 4) ndarray
+    costates : (n, 4) ndarray
+        Costates in canonical units.
+    a_c : float
+        Characteristic acceleration, canonical.
+    alpha_max : float
+        [rad].
+
+    Returns
+    -------
+    S : (n,) ndarray
+        Switching function (canonical): thrust where S > 0, coast where S < 0.
+    alpha_star : (n,) ndarray
+        Pitch angle [rad] that minimises H on a thrust arc.
+
+    References
+    ----------
+    Quarta & Mengali, Eqs. (3)-(4); Pontryagin's minimum principle.
+    """
+    x = np.asarray(states_canonical, dtype=float)
+    lam = np.asarray(costates, dtype=float)
+    q_r, q_t = -lam[:, 2] / x[:, 0], -lam[:, 3]
+    alpha_star = np.clip(np.arctan2(q_t, q_r), -alpha_max, alpha_max)
+    s = a_c * (q_r * np.cos(alpha_star) + q_t * np.sin(alpha_star))
+    return s, alpha_star
+
+
+def hamiltonian(states_canonical, costates, controls, a_c: float, ode) -> np.ndarray:
+    """``H = lambda . f(x, u)`` at the nodes (canonical); -1 along a minimum-time extremal
+    written in Mayer form (``J = t_f``, free final time)."""
+    f = ode.map(len(states_canonical))
+    xdot = np.asarray(f(np.asarray(states_canonical).T, np.asarray(controls).T, a_c)).T
+    return np.sum(np.asarray(costates) * xdot, axis=1)
