@@ -38,7 +38,7 @@ from .nlp import MultiPhaseCollocation, Phase, PhaseGuess, Solution
 from .problem import Collocation, Transfer
 from .result import MinTimeResult, Stage
 from .structure import Arc, arc_meshes, detect_arcs, switch_times_of
-from .transcription import Mesh, interval_errors
+from .transcription import Mesh, interval_errors, lagrange_matrix, lgr_points
 from .verify import Verification, hamiltonian, switching_function, verify_controls
 
 __all__ = ["InitialGuess", "analytic_guess", "linear_guess", "solve_min_time", "FREE", "THRUST", "COAST"]
@@ -84,7 +84,7 @@ def _phase_ode(kind: str) -> ca.Function:
     x = ca.SX.sym("x", N_STATES)
     a_c = ca.SX.sym("a_c")
     v = ca.SX.sym("v", {COAST: 0, THRUST: 1}.get(kind, 2))
-    return ca.Function(f"esail_{kind}", [x, v, a_c], [esail_ode()(x, _model_u(kind, v), a_c)])
+    return ca.Function(f"esail_{kind.replace('-', '_')}", [x, v, a_c], [esail_ode()(x, _model_u(kind, v), a_c)])
 
 
 def _sector_path(alpha_max: float) -> ca.Function:
@@ -373,6 +373,29 @@ def _nodes(att: _Attempt):
     return np.concatenate(t), np.vstack(x), np.vstack(u), np.vstack(lam), np.array(kind)
 
 
+def _control_interpolant(att: _Attempt) -> Callable[[np.ndarray], np.ndarray]:
+    """``u(t)`` [t in s] from the LGR control polynomials of every mesh interval of every phase."""
+    pieces = []
+    for ph, kind in zip(att.solution.phases, att.kinds):
+        t0, dur = ph.start * SUN_AU.time, ph.duration * SUN_AU.time
+        for i, (off, deg) in enumerate(zip(ph.mesh.offsets, ph.mesh.degrees)):
+            lo, hi = t0 + dur * ph.mesh.breaks[i], t0 + dur * ph.mesh.breaks[i + 1]
+            pieces.append((lo, hi, deg, ph.controls[off:off + deg], kind))
+
+    def control_at(times: np.ndarray) -> np.ndarray:
+        out = np.zeros((len(times), N_CONTROLS))
+        for j, tq in enumerate(times):
+            lo, hi, deg, v, kind = next((p for p in pieces if p[0] <= tq <= p[1] and p[1] > p[0]), pieces[-1])
+            s = np.clip(2.0 * (tq - lo) / (hi - lo) - 1.0, -1.0, 1.0)
+            vq = lagrange_matrix(lgr_points(deg), [s]) @ v if deg > 1 else v[:1]
+            out[j] = _model_u(kind, vq)[0]
+        norm = np.hypot(out[:, 0], out[:, 1])
+        out[norm > 1.0] /= norm[norm > 1.0, None]
+        return out
+
+    return control_at
+
+
 def _pitch_throttle(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     pitch, throttle = controls_to_pitch(u)
     pitch = np.where(throttle > 1e-6, pitch, np.nan)  # the pitch of a (numerically) zero thrust is meaningless
@@ -431,7 +454,7 @@ def assemble(problem: Transfer, options: Collocation, att: _Attempt, stages, tic
     s_fun, _ = switching_function(x, lam, a_c, problem.alpha_max)
     ham = hamiltonian(x, lam, u, a_c, esail_ode())
     try:
-        ver = verify_controls(problem, t, u, arcs, flight_time, options.verify_tolerance)
+        ver = verify_controls(problem, t, u, arcs, flight_time, options.verify_tolerance, _control_interpolant(att))
     except Exception as exc:  # a propagator failure must not hide the NLP outcome
         nan = float("nan")
         ver = Verification(nan, nan, nan, None, False, f"re-integration failed: {exc}")

@@ -57,13 +57,16 @@ class Verification:
     pieces: int = 0
 
 
-def piecewise_controls(t: np.ndarray, controls: np.ndarray, arcs) -> tuple[np.ndarray, np.ndarray]:
+def piecewise_controls(t: np.ndarray, controls: np.ndarray, arcs, control_at=None,
+                       substeps: int = 16) -> tuple[np.ndarray, np.ndarray]:
     """Piecewise-constant version of a collocation control history.
 
     A coast arc is one piece with ``u = 0``; a thrust arc whose pitch angle is
     constant (to 1e-7 rad) at full throttle (to 1e-7) is one piece at that pitch;
-    otherwise each node-to-node step of the arc is a piece holding the
-    control of its left node (first-order hold of the collocation control).
+    otherwise each node-to-node step of the arc is split into ``substeps``
+    pieces holding ``control_at`` (the collocation control polynomial) at the
+    piece midpoint, or, without ``control_at``, one piece holding the control
+    of its left node.
 
     Returns
     -------
@@ -90,9 +93,15 @@ def piecewise_controls(t: np.ndarray, controls: np.ndarray, arcs) -> tuple[np.nd
         inside = np.nonzero((t >= arc.start) & (t < arc.end))[0]
         for j, k in enumerate(inside):
             t_next = t[inside[j + 1]] if j + 1 < inside.size else arc.end
-            if t_next > times[-1]:
+            if t_next <= times[-1]:
+                continue
+            if control_at is None:
                 times.append(t_next)
                 pieces.append(controls[k])
+                continue
+            edges = np.linspace(times[-1], t_next, substeps + 1)
+            times.extend(edges[1:])
+            pieces.extend(control_at(0.5 * (edges[1:] + edges[:-1])))
     u = np.array(pieces)
     norm = np.hypot(u[:, 0], u[:, 1])
     u[norm > 1.0] /= norm[norm > 1.0, None]  # Ipopt may overshoot |u| <= 1 by its tolerance
@@ -100,7 +109,7 @@ def piecewise_controls(t: np.ndarray, controls: np.ndarray, arcs) -> tuple[np.nd
 
 
 def verify_controls(
-    problem, t: np.ndarray, controls: np.ndarray, arcs, flight_time: float, tolerance: float
+    problem, t: np.ndarray, controls: np.ndarray, arcs, flight_time: float, tolerance: float, control_at=None
 ) -> Verification:
     """Re-integrate the control at 1e-12 and measure the miss on the target.
 
@@ -117,8 +126,11 @@ def verify_controls(
         tolerances are the same fraction of the canonical velocity and
         angular-momentum units as ``tolerance`` is of 1 AU, and the phase
         tolerance is ``tolerance / target_radius`` rad.
+    control_at : callable, optional
+        ``control_at(times [s]) -> (m, 2)`` control of the solution at any time,
+        used on thrust arcs whose pitch or throttle varies.
     """
-    switch, u = piecewise_controls(t, controls, arcs)
+    switch, u = piecewise_controls(t, controls, arcs, control_at)
     switch[-1] = flight_time
     traj = propagate_piecewise(
         problem.characteristic_acceleration, switch, u, circular_state(problem.initial_radius), rtol=1e-12, atol=1e-12
