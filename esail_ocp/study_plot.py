@@ -71,7 +71,12 @@ def _varying(records: Sequence[Record], column: str) -> bool:
 
 
 def _others(records: Sequence[Record], x: str) -> list[str]:
-    return [c for c in ("target_radius_au", "alpha_max_deg", "a_c_mm_s2") if c != x and _varying(records, c)]
+    """Columns other than ``x`` that vary within one transfer: each value gets its own line."""
+    by_problem: dict[Any, list[Record]] = {}
+    for r in records:
+        by_problem.setdefault(r.get("problem"), []).append(r)
+    return [c for c in ("target_radius_au", "alpha_max_deg", "a_c_mm_s2")
+            if c != x and any(_varying(group, c) for group in by_problem.values())]
 
 
 def _failed_note(ax, records: Sequence[Record]) -> None:
