@@ -74,6 +74,19 @@ class Trajectory:
         """State at the last output time, SI."""
         return self.states[-1]
 
+    def save(self, path) -> None:
+        """Write the trajectory to a ``.npz`` file (exact round trip with :meth:`load`)."""
+        event = np.array(np.nan if self.event_time is None else self.event_time)
+        with open(path, "wb") as fh:
+            np.savez(fh, t=self.t, states=self.states, event_time=event)
+
+    @classmethod
+    def load(cls, path) -> Trajectory:
+        """Read a trajectory written by :meth:`save`."""
+        with np.load(path) as data:
+            event = float(data["event_time"])
+            return cls(t=data["t"], states=data["states"], event_time=None if np.isnan(event) else event)
+
 
 def circular_state(radius: float) -> np.ndarray:
     """SI state on a circular orbit of the given radius, at polar angle zero.

@@ -127,3 +127,15 @@ def test_tolerances_reach_the_integrator():
     default = propagate_constant_pitch(AC, ALPHA, t)
     miss = lambda a: np.abs(to_canonical_state(a.states) - to_canonical_state(tight.states)).max()  # noqa: E731
     assert miss(loose) > 1e-7 > 1e-9 > miss(default)
+
+
+def test_trajectory_save_load_round_trip(tmp_path):
+    traj = propagate_constant_pitch(AC, ALPHA, np.linspace(0, 6 * YEAR, 50), stop_radius=1.524 * AU)
+    traj.save(tmp_path / "flyby.npz")
+    back = type(traj).load(tmp_path / "flyby.npz")
+    np.testing.assert_array_equal(back.states, traj.states)
+    np.testing.assert_array_equal(back.t, traj.t)
+    assert back.event_time == traj.event_time
+    plain = propagate_constant_pitch(AC, ALPHA, [0.0, YEAR])
+    plain.save(tmp_path / "plain.npz")
+    assert type(plain).load(tmp_path / "plain.npz").event_time is None
