@@ -318,7 +318,8 @@ def _run(problem: Transfer, options: Collocation, guess, progress: bool):
     t_f = float(guess.t[-1])
     for k in range(options.max_refinements + 1):
         free = FREE if options.control_form == "sector" else FREE_PITCH
-        att = _solve_phases(problem, options, (free,), (mesh,), guess, (0.0,), (t_f,), turns)
+        att = _solve_phases(problem, options, (free,), (mesh,), guess, (0.0,), (t_f,), turns,
+                            warm=k > 0)
         log(f"mesh {k}", att)
         if not att.solution.success:
             if best is None:
