@@ -364,12 +364,15 @@ def _run(problem: Transfer, options: Collocation, guess, progress: bool):
 def _nodes(att: _Attempt):
     """Concatenated SI node data of an attempt: t, states, controls, costates, phase kind per node."""
     t, x, u, lam, kind = [], [], [], [], []
-    for ph, k in zip(att.solution.phases, att.kinds):
+    phases = att.solution.phases
+    for j, (ph, k) in enumerate(zip(phases, att.kinds)):
         v = _model_u(k, ph.controls)
         t.append(ph.t * SUN_AU.time)
         x.append(ph.states)
         u.append(np.vstack([v, v[-1:]]))
-        lam.append(np.vstack([ph.costates, ph.costates[-1:]]))
+        # the phase end is the next phase's start, or t_f (transversality condition)
+        end = phases[j + 1].costates[:1] if j + 1 < len(phases) else att.solution.final_costate[None, :]
+        lam.append(np.vstack([ph.costates, end]))
         kind += [k] * ph.mesh.n_nodes
     return np.concatenate(t), np.vstack(x), np.vstack(u), np.vstack(lam), np.array(kind)
 

@@ -99,7 +99,11 @@ class PhaseSolution:
 
 @dataclass(frozen=True)
 class Solution:
-    """Outcome of one Ipopt solve of a :class:`MultiPhaseCollocation`."""
+    """Outcome of one Ipopt solve of a :class:`MultiPhaseCollocation`.
+
+    ``final_costate`` is ``lambda(t_f) = (dg_f/dx_f)^T nu_f`` from the multipliers
+    ``nu_f`` of the final constraints.
+    """
 
     success: bool
     status: str
@@ -107,6 +111,7 @@ class Solution:
     objective: float
     phases: tuple[PhaseSolution, ...]
     final_multipliers: np.ndarray = field(default_factory=lambda: np.zeros(0))
+    final_costate: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
 
 class MultiPhaseCollocation:
@@ -158,12 +163,17 @@ class MultiPhaseCollocation:
         for k, ph in enumerate(self.phases):
             n = ph.mesh.n_nodes
             nv = ph.n_controls
-            X = ca.SX.sym(f"X{k}", self.nx, n)
+            # a later phase starts on the previous phase's end node (shared variables give
+            # state continuity and keep the LGR costate estimate valid at the phase start)
+            first = 0 if x_prev_end is None else 1
+            X_free = ca.SX.sym(f"X{k}", self.nx, n - first)
+            X = X_free if x_prev_end is None else ca.horzcat(x_prev_end, X_free)
             V = ca.SX.sym(f"V{k}", nv, n - 1)
             T = ca.SX.sym(f"T{k}")
             idx = {}
+            m = n - first
             for name, sym, lo, hi in (
-                ("X", X, np.tile(xl[:, None], (1, n)), np.tile(xu[:, None], (1, n))),
+                ("X", X_free, np.tile(xl[:, None], (1, m)), np.tile(xu[:, None], (1, m))),
                 ("V", V, np.tile(np.reshape(ph.control_lower, (nv, 1)), (1, n - 1)),
                  np.tile(np.reshape(ph.control_upper, (nv, 1)), (1, n - 1))),
                 ("T", T, np.array([[ph.duration_lower]]), np.array([[ph.duration_upper]])),
@@ -197,15 +207,15 @@ class MultiPhaseCollocation:
                 lbg.append(np.tile(np.asarray(ph.path_lower, dtype=float), n - 1))
                 ubg.append(np.tile(np.asarray(ph.path_upper, dtype=float), n - 1))
                 ng += m * (n - 1)
-            if x_prev_end is not None:  # continuity of the state across phases
-                g.append(X[:, 0] - x_prev_end)
-                lbg.append(np.zeros(self.nx))
-                ubg.append(np.zeros(self.nx))
-                ng += self.nx
             x_prev_end = X[:, -1]
             t_start = t_start + T
 
         g_final = final(x_prev_end, t_start)
+        # lambda(t_f) = (d g_f / d x_f)^T nu_f  (transversality, Mayer objective free of x_f)
+        nu_f = ca.SX.sym("nu_f", g_final.numel())
+        self._final_costate = ca.Function(
+            "final_costate", [ca.vertcat(*w), nu_f], [ca.mtimes(ca.jacobian(g_final, x_prev_end).T, nu_f)]
+        )
         self._g_final = (ng, ng + g_final.numel())
         g.append(g_final)
         lbg.append(np.asarray(final_lower, dtype=float).ravel())
@@ -222,10 +232,10 @@ class MultiPhaseCollocation:
 
     def _pack(self, guesses: Sequence[PhaseGuess]) -> np.ndarray:
         w0 = np.zeros(self.n_variables)
-        for idx, gs, ph in zip(self._w_index, guesses, self.phases):
+        for k, (idx, gs, ph) in enumerate(zip(self._w_index, guesses, self.phases)):
             n = ph.mesh.n_nodes
             x = np.asarray(gs.states, dtype=float).reshape(n, self.nx)
-            w0[slice(*idx["X"])] = x.T.ravel(order="F")
+            w0[slice(*idx["X"])] = (x if k == 0 else x[1:]).ravel()
             if ph.n_controls:
                 v = np.asarray(gs.controls, dtype=float).reshape(n - 1, ph.n_controls)
                 w0[slice(*idx["V"])] = v.T.ravel(order="F")
@@ -245,7 +255,9 @@ class MultiPhaseCollocation:
         start = 0.0
         for idx, (g0, g1), weights, ph in zip(self._w_index, self._g_defect, self._weights, self.phases):
             n, nv = ph.mesh.n_nodes, ph.n_controls
-            states = w[slice(*idx["X"])].reshape(n, self.nx)
+            states = w[slice(*idx["X"])].reshape(-1, self.nx)
+            if phases:
+                states = np.vstack([phases[-1].states[-1:], states])
             controls = w[slice(*idx["V"])].reshape(n - 1, nv)
             duration = float(w[slice(*idx["T"])][0])
             nu = lam[g0:g1].reshape(n - 1, self.nx)
@@ -261,4 +273,5 @@ class MultiPhaseCollocation:
             objective=float(out["f"]),
             phases=tuple(phases),
             final_multipliers=lam[slice(*self._g_final)],
+            final_costate=np.asarray(self._final_costate(w, lam[slice(*self._g_final)])).ravel(),
         )
