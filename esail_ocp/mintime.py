@@ -53,6 +53,7 @@ _WARM = {"mu_init": 1e-6, "bound_push": 1e-9, "bound_frac": 1e-9}
 # phase meshes were sized for the detected durations, and an arc that grows several-fold on a
 # coarse mesh buys a spurious (discretisation) gain.  A bound that ends up active is reported.
 _ARC_FREEDOM = (0.25, 0.02)
+_WARM_MAX_ITER = 400
 
 
 # --------------------------------------------------------------------------- phases
@@ -187,7 +188,9 @@ def _solve_phases(problem: Transfer, options: Collocation, kinds, meshes, guess,
                    math.sqrt(problem.initial_radius / SUN_AU.length)])
     ocp = MultiPhaseCollocation(
         phases, [a_c], x0, _STATE_LOWER, _STATE_UPPER, final, np.zeros(n_final), np.zeros(n_final), objective,
-        {"tol": options.ipopt_tol, "max_iter": options.max_iterations, "linear_solver": options.linear_solver,
+        {"tol": options.ipopt_tol, "linear_solver": options.linear_solver,
+         # a warm-started multi-phase re-solve converges in tens of iterations or not at all
+         "max_iter": min(options.max_iterations, _WARM_MAX_ITER) if len(kinds) > 1 else options.max_iterations,
          "print_level": 5 if options.verbose else 0, **(_WARM if warm else {})},
     )
     guesses = [_to_phase_guess(guess, s, d, m, k) for s, d, m, k in zip(starts, durations, meshes, kinds)]
@@ -334,30 +337,71 @@ def _run(problem: Transfer, options: Collocation, guess, progress: bool):
         mesh = mesh.refine(att.errors[0], options.mesh_tolerance)
 
     if options.refine_structure and problem.coasting:
-        arcs = _arcs_of(best, problem)
-        kinds = tuple(THRUST if a.kind == "thrust" else COAST for a in arcs)
-        meshes = arc_meshes(arcs, options.phase_intervals, options.degree)
-        starts = [a.start for a in arcs]
-        durations = [a.duration for a in arcs]
-        for k in range(options.max_refinements + 1):
-            att = _solve_phases(problem, options, kinds, meshes, guess, starts, durations, turns, warm=True)
-            log(f"phases {k}", att)
-            if not att.solution.success:
-                notes.append(f"multi-phase re-solve {k} failed ({att.solution.status}); kept the previous solution")
-                break
-            if att.at_bound:
-                notes.append(f"multi-phase re-solve {k}: arc durations {list(att.at_bound)} hit their bounds "
-                             "(the detected structure is doubtful); kept the previous solution")
-                break
-            best, guess = att, _as_guess(att)
-            starts = [ph.start * SUN_AU.time for ph in att.solution.phases]
-            durations = [ph.duration * SUN_AU.time for ph in att.solution.phases]
-            if att.max_error <= options.mesh_tolerance or k == options.max_refinements:
-                break
-            meshes = tuple(m.refine(e, options.mesh_tolerance) for m, e in zip(meshes, att.errors))
+        best = _refine_structure(problem, options, best, guess, turns, log, notes)
     if best.max_error > options.mesh_tolerance:
         notes.append(f"mesh error {best.max_error:.1e} above tolerance {options.mesh_tolerance:.1e}")
     return assemble(problem, options, best, stages, tic, True, "; ".join(notes) or "converged")
+
+
+def _drop_arc(arcs: list[Arc], i: int) -> list[Arc]:
+    """Remove arc ``i``, its time going to the neighbours (merged if of one kind)."""
+    out = arcs[:i] + arcs[i + 1:]
+    if 0 < i < len(arcs) - 1 and arcs[i - 1].kind == arcs[i + 1].kind:
+        left, right = arcs[i - 1], arcs[i + 1]
+        out[i - 1:i + 1] = [Arc(left.kind, left.start, right.end, left.pitch_angle, left.pitch_min, left.pitch_max,
+                                left.throttle_min)]
+    elif i == 0:
+        out[0] = Arc(**{**out[0].__dict__, "start": arcs[0].start})
+    elif i == len(arcs) - 1:
+        out[-1] = Arc(**{**out[-1].__dict__, "end": arcs[-1].end})
+    else:
+        mid = 0.5 * (arcs[i].start + arcs[i].end)
+        out[i - 1] = Arc(**{**out[i - 1].__dict__, "end": mid})
+        out[i] = Arc(**{**out[i].__dict__, "start": mid})
+    return out
+
+
+def _refine_structure(problem, options, best, guess, turns, log, notes) -> _Attempt:
+    """Re-solve with one phase per detected arc and free switch times; refine the phase meshes.
+
+    An arc shorter than 2 % of t_f that makes the re-solve fail (or pins a
+    duration bound) is dropped and the re-solve retried, at most twice; the
+    kept solution is always a converged one.
+    """
+    arcs = list(_arcs_of(best, problem))
+    meshes = None
+    retries, k = 0, 0
+    while True:
+        kinds = tuple(THRUST if a.kind == "thrust" else COAST for a in arcs)
+        if meshes is None or len(meshes) != len(arcs):
+            meshes = arc_meshes(tuple(arcs), options.phase_intervals, options.degree)
+        att = _solve_phases(problem, options, kinds, meshes, guess, [a.start for a in arcs],
+                            [a.duration for a in arcs], turns, warm=True)
+        log(f"phases {k}" + (f" (retry {retries})" if retries else ""), att)
+        if not att.solution.success or att.at_bound:
+            why = att.solution.status if not att.solution.success else f"arc durations {list(att.at_bound)} on bounds"
+            t_f = arcs[-1].end
+            short = [i for i, a in enumerate(arcs) if a.duration < 0.02 * t_f]
+            if short and retries < 2 and len(arcs) > 1:
+                i = min(short, key=lambda j: arcs[j].duration)
+                notes.append(f"multi-phase re-solve failed ({why}); dropped the {arcs[i].duration / 86400.0:.2f}-day "
+                             f"{arcs[i].kind} arc at {arcs[i].start / 86400.0:.1f} d and retried")
+                arcs, meshes, retries = _drop_arc(arcs, i), None, retries + 1
+                continue
+            notes.append(f"multi-phase re-solve failed ({why}); kept the previous solution")
+            return best
+        best, guess = att, _as_guess(att)
+        new_arcs = list(_arcs_of(att, problem))
+        if len(new_arcs) != len(arcs):  # an arc collapsed: re-mesh the surviving ones
+            arcs, meshes = new_arcs, None
+        else:
+            arcs = new_arcs
+            if att.max_error <= options.mesh_tolerance:
+                return best
+            meshes = tuple(m.refine(e, options.mesh_tolerance) for m, e in zip(meshes, att.errors))
+        if k == options.phase_refinements:
+            return best
+        k += 1
 
 
 # --------------------------------------------------------------------------- results

@@ -138,7 +138,7 @@ class Transfer:
         """True if the target body's position is prescribed (phased rendezvous)."""
         return self.target_phase is not None
 
-    def with_overrides(self, **changes: Any) -> "Transfer":
+    def with_overrides(self, **changes: Any) -> Transfer:
         """A copy with some fields replaced (validated again)."""
         return replace(self, **changes)
 
@@ -161,6 +161,8 @@ class Collocation:
         Target of the relative per-interval error estimate, in (0, 1).
     max_refinements : int
         Largest number of mesh refinements of the single-phase solve, in [0, 20].
+    phase_refinements : int
+        Largest number of mesh refinements of the multi-phase re-solve, in [0, 20].
     ipopt_tol : float
         Ipopt ``tol``, in (0, 1e-2].
     max_iterations : int
@@ -192,7 +194,8 @@ class Collocation:
     intervals: int = 40
     degree: int = 4
     mesh_tolerance: float = 1e-7
-    max_refinements: int = 2
+    max_refinements: int = 1
+    phase_refinements: int = 3
     ipopt_tol: float = 1e-10
     max_iterations: int = 3000
     refine_structure: bool = True
@@ -207,6 +210,7 @@ class Collocation:
         set_("intervals", _integer("intervals", self.intervals, 2, 2000))
         set_("degree", _integer("degree", self.degree, 1, 12))
         set_("max_refinements", _integer("max_refinements", self.max_refinements, 0, 20))
+        set_("phase_refinements", _integer("phase_refinements", self.phase_refinements, 0, 20))
         set_("max_iterations", _integer("max_iterations", self.max_iterations, 1, 100000))
         set_("phase_intervals", _integer("phase_intervals", self.phase_intervals, 2, 2000))
         tol = _finite("mesh_tolerance", self.mesh_tolerance)
@@ -229,7 +233,7 @@ class Collocation:
         if not isinstance(self.linear_solver, str) or not self.linear_solver:
             raise ValueError(f"linear_solver must be a non-empty string, got {self.linear_solver!r}")
 
-    def with_overrides(self, **changes: Any) -> "Collocation":
+    def with_overrides(self, **changes: Any) -> Collocation:
         """A copy with some fields replaced (validated again)."""
         return replace(self, **changes)
 

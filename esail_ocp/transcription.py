@@ -25,9 +25,9 @@ J. Franklin Inst. 352 (2015) (the error estimate of :func:`interval_errors`).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Callable
 
 import numpy as np
 from numpy.polynomial import legendre as leg
@@ -121,6 +121,11 @@ def lgr_differentiation_matrix(n: int) -> np.ndarray:
 def lgr_integration_matrix(n: int) -> np.ndarray:
     """``(n, n)`` matrix ``A``: ``A[j] @ g(x_lgr) = integral_{-1}^{s_j} p_g``, where
     ``p_g`` interpolates ``g`` at the ``n`` LGR points and ``s = (x_2, ..., x_n, 1)``."""
+    return _integration_matrix(n).copy()
+
+
+@lru_cache(maxsize=64)
+def _integration_matrix(n: int) -> np.ndarray:
     x = _lgr(n)[0]
     vander = leg.legvander(x, n - 1)  # P_k(x_i)
     ends = np.append(x[1:], 1.0)
@@ -164,7 +169,7 @@ class Mesh:
         object.__setattr__(self, "degrees", tuple(int(d) for d in self.degrees))
 
     @classmethod
-    def uniform(cls, intervals: int, degree: int) -> "Mesh":
+    def uniform(cls, intervals: int, degree: int) -> Mesh:
         """``intervals`` equal intervals of ``degree`` LGR points each."""
         return cls(tuple(np.linspace(0.0, 1.0, intervals + 1)), (degree,) * intervals)
 
@@ -219,7 +224,7 @@ class Mesh:
             weights[off : off + deg] = _lgr(deg)[1]
         return d, half, weights
 
-    def refine(self, errors: np.ndarray, tolerance: float, max_degree: int = 12) -> "Mesh":
+    def refine(self, errors: np.ndarray, tolerance: float, max_degree: int = 12) -> Mesh:
         """Split every interval whose error exceeds ``tolerance``.
 
         The number of pieces follows the error ratio assuming the error falls
@@ -275,22 +280,31 @@ def interval_errors(
     states = np.asarray(states, dtype=float)
     controls = np.asarray(controls, dtype=float)
     scale = 1.0 + np.max(np.abs(states), axis=0)
-    errors = np.empty(mesh.intervals)
+    # sample every interval, then evaluate the dynamics once for all samples
+    x_fine, u_fine, x_poly, halves, sizes = [], [], [], [], []
     for i, (off, deg) in enumerate(zip(mesh.offsets, mesh.degrees)):
-        x_support = np.append(lgr_points(deg), 1.0)
-        m = deg + 1
-        fine = lgr_points(m)
-        x_fine = lagrange_matrix(x_support, fine) @ states[off : off + deg + 1]
-        if controls.shape[1]:
-            if deg == 1:
-                u_fine = np.repeat(controls[off : off + 1], m, axis=0)
-            else:
-                u_fine = lagrange_matrix(lgr_points(deg), fine) @ controls[off : off + deg]
-        else:
-            u_fine = np.zeros((m, 0))
-        half = 0.5 * (mesh.breaks[i + 1] - mesh.breaks[i]) * duration
-        integrated = x_fine[0] + half * (lgr_integration_matrix(m) @ rhs(x_fine, u_fine))
-        ends = np.append(fine[1:], 1.0)
-        x_poly = lagrange_matrix(x_support, ends) @ states[off : off + deg + 1]
-        errors[i] = np.max(np.abs(integrated - x_poly) / scale)
+        to_fine, to_ends, u_to_fine, _ = _error_matrices(deg)
+        x_fine.append(to_fine @ states[off : off + deg + 1])
+        u_fine.append(u_to_fine @ controls[off : off + deg] if controls.shape[1] else np.zeros((deg + 1, 0)))
+        x_poly.append(to_ends @ states[off : off + deg + 1])
+        halves.append(0.5 * (mesh.breaks[i + 1] - mesh.breaks[i]) * duration)
+        sizes.append(deg + 1)
+    f_all = rhs(np.vstack(x_fine), np.vstack(u_fine))
+    errors = np.empty(mesh.intervals)
+    start = 0
+    for i, (m, deg) in enumerate(zip(sizes, mesh.degrees)):
+        f = f_all[start : start + m]
+        start += m
+        integrated = x_fine[i][0] + halves[i] * (_error_matrices(deg)[3] @ f)
+        errors[i] = np.max(np.abs(integrated - x_poly[i]) / scale)
     return errors
+
+
+@lru_cache(maxsize=64)
+def _error_matrices(deg: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Interpolation and integration matrices of the error estimate for an interval of degree ``deg``."""
+    support = np.append(lgr_points(deg), 1.0)
+    fine = lgr_points(deg + 1)
+    ends = np.append(fine[1:], 1.0)
+    u_to_fine = np.ones((deg + 1, 1)) if deg == 1 else lagrange_matrix(lgr_points(deg), fine)
+    return lagrange_matrix(support, fine), lagrange_matrix(support, ends), u_to_fine, _integration_matrix(deg + 1)

@@ -1,0 +1,167 @@
+"""Minimum-time rendezvous: the paper's Earth-Mars and Earth-Venus numbers, robustness, results."""
+
+import math
+
+import numpy as np
+import pytest
+
+from esail_ocp.constants import AU, DAY, MM_PER_S2
+from esail_ocp.mintime import InitialGuess, analytic_guess, linear_guess, solve_min_time
+from esail_ocp.problem import Collocation
+from esail_ocp.result import MinTimeResult
+from problems import EARTH_MARS, EARTH_MARS_PHASED, EARTH_VENUS
+
+PAPER_EARTH_MARS_DAYS = 1782.0  # Quarta & Mengali, minimum-time Earth-Mars, a_c = 0.1 mm/s^2
+PAPER_EARTH_MARS_THRUST_DAYS = 1617.0  # Quarta & Mengali, thrusting time of the same transfer
+EQ5_EARTH_MARS_DAYS = 1616.81  # Eq. (5) with h = sqrt(mu r), r = 1.524 AU, 30 deg
+EQ5_EARTH_VENUS_DAYS = 1032.16  # Eq. (5) with h = sqrt(mu r), r = 0.723 AU, 30 deg
+
+
+@pytest.fixture(scope="module")
+def earth_mars() -> MinTimeResult:
+    return solve_min_time(EARTH_MARS)
+
+
+@pytest.fixture(scope="module")
+def earth_venus() -> MinTimeResult:
+    return solve_min_time(EARTH_VENUS)
+
+
+def _bang_coast_at(result: MinTimeResult, pitch: float) -> None:
+    thrust = [a for a in result.arcs if a.kind == "thrust"]
+    assert thrust and result.coast_arcs >= 1
+    for arc in thrust:
+        assert arc.pitch_min == pytest.approx(pitch, abs=1e-6)
+        assert arc.pitch_max == pytest.approx(pitch, abs=1e-6)
+        assert arc.throttle_min == pytest.approx(1.0, abs=1e-6)
+    assert [a.kind for a in result.arcs][0] == "thrust"
+
+
+def test_earth_mars_matches_the_paper(earth_mars):
+    r = earth_mars
+    assert r.success and r.verification.ok, r.summary()
+    assert abs(r.flight_time / DAY - PAPER_EARTH_MARS_DAYS) < 1.0
+    assert r.thrust_time_eq5 / DAY == pytest.approx(EQ5_EARTH_MARS_DAYS, abs=0.01)
+    assert abs(r.thrust_time / r.thrust_time_eq5 - 1.0) < 1e-3
+    assert abs(r.thrust_time / DAY - PAPER_EARTH_MARS_THRUST_DAYS) < 1.0
+    _bang_coast_at(r, EARTH_MARS.alpha_max)
+    assert r.max_mesh_error <= r.options.mesh_tolerance
+
+
+def test_earth_venus_bang_coast_at_minus_alpha_max(earth_venus):
+    r = earth_venus
+    assert r.success and r.verification.ok, r.summary()
+    assert r.thrust_time_eq5 / DAY == pytest.approx(EQ5_EARTH_VENUS_DAYS, abs=0.01)
+    assert abs(r.thrust_time / r.thrust_time_eq5 - 1.0) < 1e-3
+    _bang_coast_at(r, -EARTH_VENUS.alpha_max)
+    assert r.flight_time > r.thrust_time
+
+
+def test_earth_mars_is_converged_in_the_mesh(earth_mars):
+    finer = solve_min_time(EARTH_MARS, Collocation(phase_intervals=120, degree=5))
+    assert finer.success and finer.verification.ok
+    assert abs(finer.flight_time - earth_mars.flight_time) / DAY < 0.01
+
+
+@pytest.mark.slow
+def test_earth_mars_is_converged_on_a_much_finer_mesh(earth_mars):
+    finest = solve_min_time(EARTH_MARS, Collocation(intervals=80, degree=6, phase_intervals=200, mesh_tolerance=1e-9))
+    assert finest.success and finest.verification.ok
+    assert abs(finest.flight_time - earth_mars.flight_time) / DAY < 0.01
+
+
+def _guesses():
+    t5 = 1616.81 * DAY
+    return {
+        "spiral, t_f = 0.9 T5": lambda: analytic_guess(EARTH_MARS, 0.9 * t5),
+        "spiral, t_f = 1.3 T5": lambda: analytic_guess(EARTH_MARS, 1.3 * t5),
+        "linear, t_f = 1.1 T5": lambda: linear_guess(EARTH_MARS, 1.1 * t5),
+        "linear, t_f = 1.5 T5, 3 rev": lambda: linear_guess(EARTH_MARS, 1.5 * t5, 3.0),
+        "coarse 8-sample linear, 2000 d": lambda: linear_guess(EARTH_MARS, 2000 * DAY, samples=8),
+    }
+
+
+@pytest.mark.parametrize("name", list(_guesses()))
+def test_same_optimum_from_different_initial_guesses(earth_mars, name):
+    # earth_mars itself is the default analytic-spiral guess (t_f = T5): with these five, six guesses
+    r = solve_min_time(EARTH_MARS, initial_guess=_guesses()[name]())
+    assert r.success and r.verification.ok
+    assert abs(r.flight_time - earth_mars.flight_time) / DAY < 0.01
+    assert len(r.arcs) == len(earth_mars.arcs)
+
+
+def test_warm_start_from_a_result_reaches_the_same_optimum(earth_mars):
+    r = solve_min_time(EARTH_MARS, initial_guess=earth_mars)
+    assert r.success and abs(r.flight_time - earth_mars.flight_time) / DAY < 0.01
+
+
+def test_costates_satisfy_the_necessary_conditions(earth_mars):
+    r = earth_mars
+    # free final time, J = t_f, autonomous dynamics: H = lambda . f = -1 all along
+    assert np.max(np.abs(r.hamiltonian + 1.0)) < 1e-3
+    # coasting where the switching function is negative, thrusting where it is positive
+    s = r.switching_function / np.max(np.abs(r.switching_function))
+    clear = np.abs(s) > 1e-3
+    assert np.all((s[clear] > 0) == (r.throttle[clear] > 0.5))
+
+
+def test_phased_rendezvous_meets_the_body():
+    r = solve_min_time(EARTH_MARS_PHASED)
+    assert r.success and r.verification.ok, r.summary()
+    assert r.verification.miss_phase is not None and r.verification.miss_phase < 1e-6
+    n_mars = math.sqrt(1.32712440018e20 / EARTH_MARS_PHASED.target_radius**3)
+    body = EARTH_MARS_PHASED.target_phase + n_mars * r.flight_time
+    assert abs(np.angle(np.exp(1j * (r.states[-1, 1] - body)))) < 1e-6
+    assert r.flight_time >= solve_min_time(EARTH_MARS, Collocation(max_refinements=0)).flight_time - DAY
+
+
+def test_no_coasting_means_one_thrust_arc():
+    # without coasting the pitch must switch instead; only the structure is checked here
+    r = solve_min_time(EARTH_VENUS.with_overrides(coasting=False), Collocation(intervals=20, max_refinements=0))
+    assert r.success
+    assert r.coast_arcs == 0 and np.all(r.throttle > 1 - 1e-6)
+    assert r.thrust_time == pytest.approx(r.flight_time)
+
+
+def test_ipopt_failure_is_a_result_not_an_exception():
+    r = solve_min_time(EARTH_MARS, Collocation(max_iterations=3))
+    assert not r.success
+    assert "Maximum_Iterations_Exceeded" in r.status and "Ipopt" in r.message
+    assert "FAILED" in r.summary()
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "name"),
+    [
+        ({"problem": "earth-mars"}, "problem"),
+        ({"problem": EARTH_MARS, "options": {"intervals": 10}}, "options"),
+        ({"problem": EARTH_MARS, "initial_guess": InitialGuess(np.array([0.0, 1.0]), np.zeros((2, 3)),
+                                                               np.zeros((2, 2)))}, "initial_guess"),
+        ({"problem": EARTH_MARS, "initial_guess": object()}, "initial_guess"),
+    ],
+)
+def test_bad_input_names_the_parameter(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        solve_min_time(**kwargs)
+
+
+def test_save_load_round_trip_is_exact(earth_mars, tmp_path):
+    path = earth_mars.save(tmp_path / "em.json")
+    back = MinTimeResult.load(path)
+    for key in ("t", "states", "controls", "pitch_angle", "throttle", "costates", "switching_function"):
+        assert np.array_equal(getattr(back, key), getattr(earth_mars, key), equal_nan=True)
+    assert back.arcs == earth_mars.arcs and back.problem == earth_mars.problem
+    assert back.verification == earth_mars.verification and back.stages == earth_mars.stages
+    assert back.flight_time == earth_mars.flight_time and back.summary() == earth_mars.summary()
+
+
+def test_record_and_summary(earth_mars):
+    rec = earth_mars.to_record()
+    assert all(isinstance(v, (int, float, str, bool, np.floating, np.integer, np.bool_)) for v in rec.values())
+    assert rec["flight_time_days"] == pytest.approx(earth_mars.flight_time / DAY)
+    assert rec["target_radius_au"] == pytest.approx(1.524)
+    assert rec["characteristic_acceleration_mm_s2"] == pytest.approx(0.1)
+    text = earth_mars.summary()
+    assert "flight time" in text and "Eq. 5" in text and "verification" in text
+    assert earth_mars.problem.target_radius == pytest.approx(1.524 * AU)
+    assert earth_mars.problem.characteristic_acceleration == pytest.approx(0.1 * MM_PER_S2)
