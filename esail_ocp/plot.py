@@ -1,0 +1,142 @@
+"""Figures of a minimum-time result; they compute nothing and never call ``plt.show()``.
+
+Every function takes a :class:`~esail_ocp.result.MinTimeResult` and returns
+``(fig, ax)``; figures are :class:`matplotlib.figure.Figure` objects built
+without pyplot, so they work on any backend (Agg included) and are not kept
+alive by a global figure manager.
+
+References
+----------
+Quarta & Mengali, Fig. 3 (trajectory in the plane) for the style of the
+trajectory plot.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+
+from .constants import AU, DAY
+
+__all__ = ["plot_trajectory", "plot_states_controls", "plot_switching_function"]
+
+_THRUST_COLOR = "tab:red"
+_COAST_COLOR = "tab:blue"
+
+
+def _arc_masks(result):
+    """Node masks of each arc (boundary nodes belong to both neighbours)."""
+    for arc in result.arcs:
+        yield arc, (result.t >= arc.start) & (result.t <= arc.end)
+
+
+def plot_trajectory(result, ax: Axes | None = None):
+    """Trajectory in the orbital plane, thrust arcs solid red, coast arcs dashed blue.
+
+    Parameters
+    ----------
+    result : MinTimeResult
+    ax : matplotlib Axes, optional
+        Drawn into if given.
+
+    Returns
+    -------
+    (Figure, Axes)
+    """
+    fig, ax = (ax.figure, ax) if ax is not None else _new(1)
+    p = result.problem
+    phi = np.linspace(0.0, 2.0 * np.pi, 361)
+    for radius, label in ((p.initial_radius, "parking orbit"), (p.target_radius, "target orbit")):
+        ax.plot(radius / AU * np.cos(phi), radius / AU * np.sin(phi), color="0.75", lw=0.8, ls=":", label=label)
+    r, theta = result.states[:, 0] / AU, result.states[:, 1]
+    x, y = r * np.cos(theta), r * np.sin(theta)
+    labelled = set()
+    for arc, mask in _arc_masks(result):
+        thrust = arc.kind == "thrust"
+        ax.plot(x[mask], y[mask], color=_THRUST_COLOR if thrust else _COAST_COLOR, ls="-" if thrust else "--",
+                lw=1.4, label=None if arc.kind in labelled else f"{arc.kind} arc")
+        labelled.add(arc.kind)
+    if x.size:
+        ax.plot([x[0]], [y[0]], "o", color="k", ms=4, label="departure")
+        ax.plot([x[-1]], [y[-1]], "s", color="k", ms=4, label="arrival")
+    ax.plot([0.0], [0.0], "*", color="orange", ms=10)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [AU]")
+    ax.set_ylabel("y [AU]")
+    ax.set_title(f"{p.name}: t_f = {result.flight_time / DAY:.2f} d, {result.revolutions:.2f} rev")
+    ax.legend(loc="upper right", fontsize="small")
+    return fig, ax
+
+
+def plot_states_controls(result):
+    """States (r, theta, r_dot, h) and controls (pitch angle, throttle) against time in days.
+
+    Returns
+    -------
+    (Figure, ndarray of Axes)
+        Six axes in a 3 x 2 grid sharing the time axis.
+    """
+    fig = Figure(figsize=(10, 8), layout="constrained")
+    axes = fig.subplots(3, 2, sharex=True)
+    days = result.t / DAY
+    s = result.states
+    series = (
+        (s[:, 0] / AU, "r [AU]"),
+        (np.degrees(s[:, 1]), "theta [deg]"),
+        (s[:, 2], "r_dot [m/s]"),
+        (s[:, 3] / 1e15, "h [1e15 m^2/s]"),
+        (np.degrees(result.pitch_angle), "pitch angle alpha [deg]"),
+        (result.throttle, "throttle"),
+    )
+    for ax, (values, label) in zip(axes.flat, series):
+        ax.plot(days, values, color="k", lw=1.0)
+        ax.set_ylabel(label)
+        _shade_coasts(ax, result)
+    alpha_max = np.degrees(result.problem.alpha_max)
+    axes[2, 0].axhline(alpha_max, color="0.6", lw=0.6, ls=":")
+    axes[2, 0].axhline(-alpha_max, color="0.6", lw=0.6, ls=":")
+    for ax in axes[-1]:
+        ax.set_xlabel("time [days]")
+    fig.suptitle(f"{result.problem.name}: states and controls (coast arcs shaded)")
+    return fig, axes
+
+
+def plot_switching_function(result):
+    """Switching function from the NLP costates beside the throttle.
+
+    Thrust should be on where the switching function is positive and off
+    where it is negative (minimum principle); the shared time axis lets the
+    reader check it.
+
+    Returns
+    -------
+    (Figure, ndarray of two Axes)
+    """
+    fig = Figure(figsize=(9, 5), layout="constrained")
+    axes = fig.subplots(2, 1, sharex=True)
+    days = result.t / DAY
+    sw = result.switching_function
+    scale = np.max(np.abs(sw)) if sw.size and np.any(np.isfinite(sw)) else 1.0
+    axes[0].plot(days, sw / scale, color="k", lw=1.0)
+    axes[0].axhline(0.0, color="0.5", lw=0.6)
+    axes[0].set_ylabel("switching function S / max|S|")
+    axes[1].plot(days, result.throttle, color=_THRUST_COLOR, lw=1.2)
+    axes[1].set_ylabel("throttle")
+    axes[1].set_ylim(-0.05, 1.05)
+    axes[1].set_xlabel("time [days]")
+    for ax in axes:
+        _shade_coasts(ax, result)
+    fig.suptitle(f"{result.problem.name}: thrust where S > 0, coast where S < 0")
+    return fig, axes
+
+
+def _shade_coasts(ax: Axes, result) -> None:
+    for arc in result.arcs:
+        if arc.kind == "coast":
+            ax.axvspan(arc.start / DAY, arc.end / DAY, color=_COAST_COLOR, alpha=0.12, lw=0)
+
+
+def _new(n: int):
+    fig = Figure(figsize=(6.5, 6.0), layout="constrained")
+    return fig, fig.add_subplot(1, 1, n)

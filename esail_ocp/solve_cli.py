@@ -1,0 +1,116 @@
+"""``esail-ocp solve NAME``: solve a named minimum-time rendezvous, print and save it.
+
+Writes ``<out>/<name>.json`` (the :class:`~esail_ocp.result.MinTimeResult`),
+``<name>_record.json`` (the flat record) and three figures (trajectory,
+states and controls, switching function).  Exit code 0 only for a converged
+and verified optimum; 1 when Ipopt failed or the verification failed; 2 for
+bad input.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+from pathlib import Path
+
+from .constants import AU, MM_PER_S2
+
+__all__ = ["add_arguments", "main"]
+
+
+def add_arguments(parser: argparse.ArgumentParser) -> None:
+    """Arguments of ``esail-ocp solve``."""
+    parser.add_argument("name", help="problem name, e.g. earth-mars, earth-venus, earth-mars-phased")
+    parser.add_argument("--ac", type=float, metavar="MM_PER_S2", help="characteristic acceleration [mm/s^2]")
+    parser.add_argument("--alpha-max", type=float, metavar="DEG", help="largest pitch angle [deg]")
+    parser.add_argument("--target-au", type=float, metavar="AU", help="target orbit radius [AU]")
+    parser.add_argument("--target-phase", type=float, metavar="DEG",
+                        help="target body's polar angle at departure [deg] (phased rendezvous)")
+    parser.add_argument("--no-coasting", action="store_true", help="thrust all the time (throttle fixed to 1)")
+    parser.add_argument("--intervals", type=int, help="mesh intervals of the first mesh")
+    parser.add_argument("--degree", type=int, help="LGR points per interval")
+    parser.add_argument("--phase-intervals", type=int, help="mesh intervals of the multi-phase re-solve")
+    parser.add_argument("--no-structure", action="store_true", help="skip the multi-phase switch-time refinement")
+    parser.add_argument("--control-form", choices=("sector", "pitch"), help="control parametrisation of the NLP")
+    parser.add_argument("--out", default="results/solve", help="output directory (default results/solve)")
+    parser.add_argument("--no-plots", action="store_true", help="do not write figures")
+    parser.add_argument("--verbose", action="store_true", help="print Ipopt's iterations")
+
+
+def _build(args: argparse.Namespace):
+    from problems import get_problem
+
+    from .problem import Collocation
+
+    problem = get_problem(args.name)
+    changes = {}
+    if args.ac is not None:
+        changes["characteristic_acceleration"] = args.ac * MM_PER_S2
+    if args.alpha_max is not None:
+        changes["alpha_max"] = math.radians(args.alpha_max)
+    if args.target_au is not None:
+        changes["target_radius"] = args.target_au * AU
+    if args.target_phase is not None:
+        changes["target_phase"] = math.radians(args.target_phase)
+    if args.no_coasting:
+        changes["coasting"] = False
+    if changes:
+        problem = problem.with_overrides(**changes)
+    numerics = {
+        "intervals": args.intervals, "degree": args.degree, "phase_intervals": args.phase_intervals,
+        "control_form": args.control_form,
+    }
+    options = Collocation(**{k: v for k, v in numerics.items() if v is not None},
+                          refine_structure=not args.no_structure, verbose=args.verbose)
+    return problem, options
+
+
+def main(args: argparse.Namespace) -> int:
+    """Run ``esail-ocp solve``; returns the exit code."""
+    from .mintime import solve_min_time
+
+    try:
+        problem, options = _build(args)
+    except ValueError as exc:
+        print(f"esail-ocp solve: error: {exc}", file=sys.stderr)
+        return 2
+    result = solve_min_time(problem, options, progress=True)
+    print(result.summary())
+    out = Path(args.out)
+    stem = problem.name if not _overridden(args) else _stem(problem)
+    path = result.save(out / f"{stem}.json")
+    (out / f"{stem}_record.json").write_text(json.dumps(result.to_record(), indent=1, default=float))
+    written = [path]
+    if not args.no_plots and result.t.size:
+        from .plot import plot_states_controls, plot_switching_function, plot_trajectory
+
+        for suffix, fn in (("trajectory", plot_trajectory), ("states", plot_states_controls),
+                           ("switching", plot_switching_function)):
+            fig, _ = fn(result)
+            fig.savefig(out / f"{stem}_{suffix}.png", dpi=130)
+            written.append(out / f"{stem}_{suffix}.png")
+    print("wrote " + ", ".join(str(p) for p in written))
+    if not result.success:
+        print(f"esail-ocp solve: no optimum: {result.status}: {result.message}", file=sys.stderr)
+        return 1
+    if not result.verification.ok:
+        print(f"esail-ocp solve: verification failed: {result.verification.message}", file=sys.stderr)
+        return 1
+    return 0
+
+
+def _overridden(args: argparse.Namespace) -> bool:
+    return any(getattr(args, k) is not None for k in ("ac", "alpha_max", "target_au", "target_phase")) or \
+        args.no_coasting
+
+
+def _stem(problem) -> str:
+    parts = [problem.name, f"ac{problem.characteristic_acceleration / MM_PER_S2:g}",
+             f"alpha{math.degrees(problem.alpha_max):g}", f"rf{problem.target_radius / AU:g}"]
+    if problem.phased:
+        parts.append(f"phase{math.degrees(problem.target_phase):g}")
+    if not problem.coasting:
+        parts.append("nocoast")
+    return "_".join(parts)
