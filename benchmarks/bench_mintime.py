@@ -1,0 +1,98 @@
+"""Benchmark of the minimum-time solver (not a test; run it and read the table).
+
+    python benchmarks/bench_mintime.py            # timings, control forms, convergence
+    python benchmarks/bench_mintime.py --quick    # timings only
+
+Reports, for Earth-Mars (a_c = 0.1 mm/s^2, alpha_max = 30 deg):
+
+* cold start to a verified, structure-refined optimum (the default pipeline),
+  wall time (best and median of ``--repeat`` runs) and Ipopt iterations per solve;
+* a plain single-mesh solve (40 x 4 LGR, no refinement, no structure);
+* the two control parametrisations on single meshes of 20-60 intervals;
+* the convergence of t_f on finer multi-phase meshes.
+
+The paper's values: 1782 days flight, 1617 days thrusting (Quarta & Mengali).
+"""
+
+from __future__ import annotations
+
+import argparse
+import statistics
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from esail_ocp.constants import DAY, MM_PER_S2  # noqa: E402
+from esail_ocp.mintime import solve_min_time  # noqa: E402
+from esail_ocp.problem import Collocation  # noqa: E402
+from problems import EARTH_MARS, EARTH_VENUS  # noqa: E402
+
+
+def _timed(problem, options=None, repeat=1):
+    walls, result = [], None
+    for _ in range(repeat):
+        tic = time.perf_counter()
+        result = solve_min_time(problem, options)
+        walls.append(time.perf_counter() - tic)
+    return result, walls
+
+
+def pipeline(repeat: int) -> None:
+    print(f"== cold start to verified structure-refined optimum (best / median of {repeat}) ==")
+    print(f"{'problem':14s} {'t_f [d]':>11s} {'thrust [d]':>11s} {'Eq.5 [d]':>10s} {'miss r [m]':>10s} "
+          f"{'verified':>8s} {'Ipopt it':>8s} {'best [s]':>8s} {'median [s]':>10s}  iterations per solve")
+    for problem in (EARTH_MARS, EARTH_VENUS, EARTH_MARS.with_overrides(characteristic_acceleration=0.2 * MM_PER_S2)):
+        r, walls = _timed(problem, repeat=repeat)
+        label = problem.name + ("" if problem.characteristic_acceleration == 1e-4 else
+                                f" ac={problem.characteristic_acceleration / MM_PER_S2:g}")
+        per = " + ".join(f"{s.iterations}" for s in r.stages)
+        print(f"{label:14s} {r.flight_time / DAY:11.2f} {r.thrust_time / DAY:11.2f} {r.thrust_time_eq5 / DAY:10.2f} "
+              f"{r.verification.miss_radius:10.2e} {str(r.verification.ok):>8s} {r.iterations:8d} "
+              f"{min(walls):8.2f} {statistics.median(walls):10.2f}  {per} ({', '.join(s.name for s in r.stages)})")
+    plain = Collocation(refine_structure=False, max_refinements=0)
+    r, walls = _timed(EARTH_MARS, plain, repeat=repeat)
+    print(f"{'plain 40x4':14s} {r.flight_time / DAY:11.2f} {r.thrust_time / DAY:11.2f} {r.thrust_time_eq5 / DAY:10.2f} "
+          f"{r.verification.miss_radius:10.2e} {str(r.verification.ok):>8s} {r.iterations:8d} "
+          f"{min(walls):8.2f} {statistics.median(walls):10.2f}  single mesh, switches inside intervals")
+
+
+def control_forms() -> None:
+    print("\n== control parametrisation, Earth-Mars, single mesh of N x 4 LGR (analytic guess) ==")
+    print(f"{'N':>4s} {'sector t_f [d]':>15s} {'it':>5s} {'pitch/throttle t_f [d]':>23s} {'it':>5s}")
+    for n in (20, 30, 40, 50, 60):
+        row = []
+        for form in ("sector", "pitch"):
+            r = solve_min_time(EARTH_MARS, Collocation(intervals=n, max_refinements=0, refine_structure=False,
+                                                       control_form=form))
+            row += [r.flight_time / DAY, r.iterations, r.success]
+        print(f"{n:4d} {row[0]:15.3f} {row[1]:5d} {row[3]:23.3f} {row[4]:5d}")
+
+
+def convergence() -> None:
+    print("\n== convergence of the structure-refined Earth-Mars optimum ==")
+    print(f"{'intervals':>9s} {'degree':>6s} {'phase int.':>10s} {'t_f [d]':>12s} {'thrust/Eq.5':>12s} "
+          f"{'mesh err':>9s} {'miss r [m]':>10s} {'wall [s]':>8s}")
+    for kw in ({}, {"degree": 5, "phase_intervals": 120}, {"intervals": 80, "degree": 6, "phase_intervals": 200,
+                                                          "mesh_tolerance": 1e-9}):
+        o = Collocation(**kw)
+        r = solve_min_time(EARTH_MARS, o)
+        print(f"{o.intervals:9d} {o.degree:6d} {o.phase_intervals:10d} {r.flight_time / DAY:12.5f} "
+              f"{r.thrust_ratio:12.8f} {r.max_mesh_error:9.1e} {r.verification.miss_radius:10.2e} {r.wall_time:8.2f}")
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--repeat", type=int, default=3)
+    parser.add_argument("--quick", action="store_true")
+    args = parser.parse_args()
+    pipeline(args.repeat)
+    if not args.quick:
+        control_forms()
+        convergence()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
