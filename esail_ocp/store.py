@@ -66,6 +66,15 @@ TIMING_COLUMNS: tuple[str, ...] = ("wall_time_s",)
 """Columns that depend on the machine's load rather than on the case."""
 
 
+def _current_umask() -> int:
+    mask = os.umask(0)
+    os.umask(mask)
+    return mask
+
+
+_UMASK = _current_umask()
+
+
 def _fsync_dir(directory: Path) -> None:
     try:
         fd = os.open(directory, os.O_RDONLY)
@@ -84,6 +93,7 @@ def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
     path = Path(path)
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     try:
+        os.chmod(tmp, 0o666 & ~_UMASK)  # mkstemp makes it private; results are ordinary files
         with os.fdopen(fd, "wb") as handle:
             handle.write(data)
             handle.flush()
@@ -306,6 +316,11 @@ def constant_pitch_comparison(problem: Any) -> dict[str, Any]:
     }
 
 
+def _label(value: float) -> float:
+    """A parameter in display units without the last-bit noise of the conversion (0.06116, not 0.06116000000000001)."""
+    return float(f"{value:.12g}")
+
+
 def _get(obj: Any, name: str, default: Any = math.nan) -> Any:
     value = getattr(obj, name, default)
     return default if value is None else value
@@ -318,9 +333,10 @@ def case_record(study_name: str, case: Any, result: Any, error: str | None, wall
     record: dict[str, Any] = {
         "study": study_name, "index": case.index, "case_id": case.case_id, "problem": p.name,
         "chain": case.chain, "chain_position": case.chain_position, "warm_start_from": warm_start_from,
-        "initial_radius_au": p.initial_radius / AU, "target_radius_au": p.target_radius / AU,
-        "a_c_mm_s2": p.characteristic_acceleration / MM_PER_S2, "alpha_max_deg": math.degrees(p.alpha_max),
-        "target_phase_deg": None if p.target_phase is None else math.degrees(p.target_phase),
+        "initial_radius_au": _label(p.initial_radius / AU), "target_radius_au": _label(p.target_radius / AU),
+        "a_c_mm_s2": _label(p.characteristic_acceleration / MM_PER_S2),
+        "alpha_max_deg": _label(math.degrees(p.alpha_max)),
+        "target_phase_deg": None if p.target_phase is None else _label(math.degrees(p.target_phase)),
         "coasting": bool(p.coasting), "solver": solver_id,
     }
     record.update(constant_pitch_comparison(p))
