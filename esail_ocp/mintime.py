@@ -25,8 +25,8 @@ from __future__ import annotations
 
 import math
 import time
+from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Callable
 
 import casadi as ca
 import numpy as np
@@ -34,7 +34,19 @@ import numpy as np
 from .constants import SUN_AU
 from .guess import InitialGuess, analytic_guess, eq5_thrust_time, linear_guess
 from .model import N_CONTROLS, N_STATES, controls_to_pitch, esail_ode
-from .nlp import MultiPhaseCollocation, Phase, PhaseGuess, Solution
+from .nlp import MultiPhaseCollocation, Solution
+from .phases import (
+    COAST,
+    FREE,
+    FREE_PITCH,
+    STATE_SCALE,
+    THRUST,
+    final_constraint,
+    make_phase,
+    model_controls,
+    to_phase_guess,
+    vectorised_rhs,
+)
 from .problem import Collocation, Transfer
 from .result import MinTimeResult, Stage
 from .structure import Arc, arc_meshes, detect_arcs, switch_times_of
@@ -43,8 +55,6 @@ from .verify import Verification, hamiltonian, switching_function, verify_contro
 
 __all__ = ["InitialGuess", "analytic_guess", "linear_guess", "solve_min_time", "FREE", "THRUST", "COAST"]
 
-FREE, FREE_PITCH, THRUST, COAST = "free", "free-pitch", "thrust", "coast"
-_SCALE = np.array(SUN_AU.state_scale())
 _STATE_LOWER = np.array([0.05, -1e4, -10.0, 0.05])  # canonical; keeps r, h away from the singularity
 _STATE_UPPER = np.array([100.0, 1e4, 10.0, 100.0])
 # A warm start from a converged solution must not be pushed off its active bounds by the barrier.
@@ -54,106 +64,6 @@ _WARM = {"mu_init": 1e-6, "bound_push": 1e-9, "bound_frac": 1e-9}
 # coarse mesh buys a spurious (discretisation) gain.  A bound that ends up active is reported.
 _ARC_FREEDOM = (0.25, 0.02)
 _WARM_MAX_ITER = 400
-
-
-# --------------------------------------------------------------------------- phases
-def _model_u(kind: str, v):
-    """Model control ``u = throttle (cos alpha, sin alpha)`` from a phase's decision controls ``v``.
-
-    Works on a CasADi column ``v`` or on an ``(m, nv)`` numpy array.
-    """
-    if isinstance(v, np.ndarray):
-        if kind in (FREE, COAST):
-            return v if kind == FREE else np.zeros((v.shape[0], N_CONTROLS))
-        alpha = v[:, 0]
-        eta = v[:, 1] if kind == FREE_PITCH else np.ones_like(alpha)
-        return np.column_stack([eta * np.cos(alpha), eta * np.sin(alpha)])
-    if kind == FREE:
-        return v
-    if kind == COAST:
-        return ca.DM.zeros(N_CONTROLS)
-    eta = v[1] if kind == FREE_PITCH else 1.0
-    return ca.vertcat(eta * ca.cos(v[0]), eta * ca.sin(v[0]))
-
-
-def _phase_ode(kind: str) -> ca.Function:
-    """``(x, v, a_c) -> x_dot`` for the decision controls ``v`` of a phase kind.
-
-    ``free``: v = (u_r, u_theta) in the convex sector; ``free-pitch``: v = (alpha,
-    throttle); ``thrust``: v = (alpha,) at full throttle; ``coast``: no control.
-    """
-    x = ca.SX.sym("x", N_STATES)
-    a_c = ca.SX.sym("a_c")
-    v = ca.SX.sym("v", {COAST: 0, THRUST: 1}.get(kind, 2))
-    return ca.Function(f"esail_{kind.replace('-', '_')}", [x, v, a_c], [esail_ode()(x, _model_u(kind, v), a_c)])
-
-
-def _sector_path(alpha_max: float) -> ca.Function:
-    """(|u|^2, u_theta - u_r tan(alpha_max), -u_theta - u_r tan(alpha_max)): the convex sector."""
-    x = ca.SX.sym("x", N_STATES)
-    v = ca.SX.sym("v", N_CONTROLS)
-    a_c = ca.SX.sym("a_c")
-    tan_a = math.tan(alpha_max)
-    g = ca.vertcat(v[0] ** 2 + v[1] ** 2, v[1] - tan_a * v[0], -v[1] - tan_a * v[0])
-    return ca.Function("sector", [x, v, a_c], [g])
-
-
-def _phase(problem: Transfer, mesh: Mesh, kind: str, bounds: tuple[float, float]) -> Phase:
-    a = problem.alpha_max
-    eta_lower = 0.0 if problem.coasting else 1.0
-    if kind == COAST:
-        return Phase(_phase_ode(COAST), mesh, duration_lower=bounds[0], duration_upper=bounds[1])
-    if kind == THRUST:
-        return Phase(_phase_ode(THRUST), mesh, (-a,), (a,), duration_lower=bounds[0], duration_upper=bounds[1])
-    if kind == FREE_PITCH:
-        return Phase(_phase_ode(FREE_PITCH), mesh, (-a, eta_lower), (a, 1.0), duration_lower=bounds[0], duration_upper=bounds[1])
-    s = math.sin(a)
-    return Phase(
-        _phase_ode(FREE), mesh, (0.0, -s), (1.0, s), _sector_path(a),
-        (eta_lower**2 if not problem.coasting else -np.inf, -np.inf, -np.inf), (1.0, 0.0, 0.0),
-        duration_lower=bounds[0], duration_upper=bounds[1],
-    )
-
-
-def _final_constraint(problem: Transfer, phase_turns: int | None) -> tuple[ca.Function, int]:
-    xf = ca.SX.sym("xf", N_STATES)
-    tf = ca.SX.sym("tf")
-    rf = problem.target_radius / SUN_AU.length
-    g = [xf[0] - rf, xf[2], xf[3] - math.sqrt(rf)]
-    if problem.phased:
-        # theta_f = target body's polar angle + 2 pi k, with k fixed by the guess
-        g.append(xf[1] - rf**-1.5 * tf - problem.target_phase - 2.0 * math.pi * phase_turns)
-    return ca.Function("final", [xf, tf], [ca.vertcat(*g)]), len(g)
-
-
-def _to_phase_guess(guess, start: float, duration: float, mesh: Mesh, kind: str) -> PhaseGuess:
-    """Sample a guess (SI) on a phase's nodes and convert to canonical decision variables."""
-    t_nodes = start + duration * mesh.nodes()
-    t_g = np.asarray(guess.t, dtype=float)
-    x = np.column_stack([np.interp(t_nodes, t_g, np.asarray(guess.states)[:, j]) for j in range(N_STATES)])
-    u = np.column_stack([np.interp(t_nodes[:-1], t_g, np.asarray(guess.controls)[:, j]) for j in range(2)])
-    return PhaseGuess(x / _SCALE, _decision_controls(kind, u), duration / SUN_AU.time)
-
-
-def _decision_controls(kind: str, u: np.ndarray) -> np.ndarray:
-    """Inverse of :func:`_model_u` for a guess (pitch of a zero thrust taken as the throttle-weighted default)."""
-    if kind == FREE:
-        return u
-    if kind == COAST:
-        return np.zeros((u.shape[0], 0))
-    alpha, eta = controls_to_pitch(u)
-    alpha = np.where(np.isfinite(alpha), alpha, 0.0)
-    return alpha[:, None] if kind == THRUST else np.column_stack([alpha, eta])
-
-
-def _rhs(kind: str, a_c: float) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
-    ode = _phase_ode(kind)
-
-    def rhs(x: np.ndarray, v: np.ndarray) -> np.ndarray:
-        f = ode.map(x.shape[0])
-        return np.asarray(f(x.T, v.T if v.shape[1] else ca.DM.zeros(0, x.shape[0]), a_c)).T
-
-    return rhs
 
 
 @dataclass(frozen=True)
@@ -180,8 +90,8 @@ def _solve_phases(problem: Transfer, options: Collocation, kinds, meshes, guess,
     else:  # arcs may move, not wander off their mesh: see _ARC_FREEDOM
         spread = [_ARC_FREEDOM[0] * d + _ARC_FREEDOM[1] * sum(durations) for d in durations]
         bounds = [(max(0.0, d - s) / SUN_AU.time, (d + s) / SUN_AU.time) for d, s in zip(durations, spread)]
-    phases = [_phase(problem, m, k, b) for k, m, b in zip(kinds, meshes, bounds)]
-    final, n_final = _final_constraint(problem, phase_turns)
+    phases = [make_phase(problem, m, k, b) for k, m, b in zip(kinds, meshes, bounds)]
+    final, n_final = final_constraint(problem, phase_turns)
     tf = ca.SX.sym("tf")
     objective = ca.Function("J", [ca.SX.sym("xf", N_STATES), tf], [tf])
     x0 = np.array([problem.initial_radius / SUN_AU.length, 0.0, 0.0,
@@ -193,10 +103,10 @@ def _solve_phases(problem: Transfer, options: Collocation, kinds, meshes, guess,
          "max_iter": min(options.max_iterations, _WARM_MAX_ITER) if len(kinds) > 1 else options.max_iterations,
          "print_level": 5 if options.verbose else 0, **(_WARM if warm else {})},
     )
-    guesses = [_to_phase_guess(guess, s, d, m, k) for s, d, m, k in zip(starts, durations, meshes, kinds)]
+    guesses = [to_phase_guess(guess, s, d, m, k) for s, d, m, k in zip(starts, durations, meshes, kinds)]
     sol = ocp.solve(guesses)
     errors = tuple(
-        interval_errors(ph.mesh, ph.states, ph.controls, ph.duration, _rhs(k, a_c))
+        interval_errors(ph.mesh, ph.states, ph.controls, ph.duration, vectorised_rhs(k, a_c))
         for ph, k in zip(sol.phases, kinds)
     ) if sol.phases else ()
     return _Attempt(sol, tuple(kinds), errors, time.perf_counter() - tic, _at_bound(sol, bounds))
@@ -279,8 +189,8 @@ def _as_guess(att: _Attempt) -> InitialGuess:
     t, x, u = [], [], []
     for ph, kind in zip(att.solution.phases, att.kinds):
         t.append(ph.t * SUN_AU.time)
-        x.append(ph.states * _SCALE)
-        v = _model_u(kind, ph.controls)
+        x.append(ph.states * STATE_SCALE)
+        v = model_controls(kind, ph.controls)
         u.append(np.vstack([v, v[-1:]]))
     return InitialGuess(np.concatenate(t), np.vstack(x), np.vstack(u))
 
@@ -410,7 +320,7 @@ def _nodes(att: _Attempt):
     t, x, u, lam, kind = [], [], [], [], []
     phases = att.solution.phases
     for j, (ph, k) in enumerate(zip(phases, att.kinds)):
-        v = _model_u(k, ph.controls)
+        v = model_controls(k, ph.controls)
         t.append(ph.t * SUN_AU.time)
         x.append(ph.states)
         u.append(np.vstack([v, v[-1:]]))
@@ -436,7 +346,7 @@ def _control_interpolant(att: _Attempt) -> Callable[[np.ndarray], np.ndarray]:
             lo, hi, deg, v, kind = next((p for p in pieces if p[0] <= tq <= p[1] and p[1] > p[0]), pieces[-1])
             s = np.clip(2.0 * (tq - lo) / (hi - lo) - 1.0, -1.0, 1.0)
             vq = lagrange_matrix(lgr_points(deg), [s]) @ v if deg > 1 else v[:1]
-            out[j] = _model_u(kind, vq)[0]
+            out[j] = model_controls(kind, vq)[0]
         norm = np.hypot(out[:, 0], out[:, 1])
         out[norm > 1.0] /= norm[norm > 1.0, None]
         return out
@@ -463,7 +373,7 @@ def _arcs_of(att: _Attempt, problem: Transfer) -> tuple[Arc, ...]:
         if k == COAST:
             arcs.append(Arc("coast", lo, hi))
             continue
-        p, eta = _pitch_throttle(_model_u(k, ph.controls))
+        p, eta = _pitch_throttle(model_controls(k, ph.controls))
         finite = p[np.isfinite(p)]
         if finite.size:
             arcs.append(Arc("thrust", lo, hi, float(finite.mean()), float(finite.min()), float(finite.max()),
@@ -516,7 +426,7 @@ def assemble(problem: Transfer, options: Collocation, att: _Attempt, stages, tic
         options=options,
         flight_time=flight_time,
         t=t,
-        states=x * _SCALE,
+        states=x * STATE_SCALE,
         controls=u,
         pitch_angle=pitch,
         throttle=throttle,

@@ -151,7 +151,8 @@ class MinTimeResult:
                     f"    {a.kind:6s} {a.start / DAY:10.3f} -> {a.end / DAY:10.3f} days "
                     f"({a.duration / DAY:9.3f} d) {pitch}"
                 )
-            lines.append(f"  verification     {'ok' if self.verification.ok else 'FAILED'}: {self.verification.message}")
+            verdict = "ok" if self.verification.ok else "FAILED"
+            lines.append(f"  verification     {verdict}: {self.verification.message}")
         lines.append(
             f"  solver           {self.iterations} Ipopt iterations in {len(self.stages)} solves, "
             f"{self.wall_time:.2f} s wall, max mesh error {self.max_mesh_error:.2e}"
@@ -217,7 +218,7 @@ class MinTimeResult:
         return out
 
     @classmethod
-    def from_dict(cls, data: dict[str, Any]) -> "MinTimeResult":
+    def from_dict(cls, data: dict[str, Any]) -> MinTimeResult:
         """Inverse of :meth:`to_dict`."""
         kw: dict[str, Any] = {}
         for f in fields(cls):
@@ -247,7 +248,7 @@ class MinTimeResult:
         return path
 
     @classmethod
-    def load(cls, path: str | Path) -> "MinTimeResult":
+    def load(cls, path: str | Path) -> MinTimeResult:
         """Read a result written by :meth:`save`."""
         data = json.loads(Path(path).read_text())
         data.pop("format", None)
