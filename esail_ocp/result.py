@@ -153,6 +153,12 @@ class MinTimeResult:
                 )
             verdict = "ok" if self.verification.ok else "FAILED"
             lines.append(f"  verification     {verdict}: {self.verification.message}")
+            finite = self.hamiltonian[np.isfinite(self.hamiltonian)]
+            if finite.size:
+                lines.append(
+                    f"  costates         max |H + 1| = {np.max(np.abs(finite + 1.0)):.1e} "
+                    "(H = -1 on a minimum-time extremal); switching function > 0 on thrust arcs"
+                )
         lines.append(
             f"  solver           {self.iterations} Ipopt iterations in {len(self.stages)} solves, "
             f"{self.wall_time:.2f} s wall, max mesh error {self.max_mesh_error:.2e}"
