@@ -155,9 +155,13 @@ class MinTimeResult:
             lines.append(f"  verification     {verdict}: {self.verification.message}")
             finite = self.hamiltonian[np.isfinite(self.hamiltonian)]
             if finite.size:
+                sw = self.switching_function
+                clear = np.abs(sw) > 1e-3 * np.max(np.abs(sw))  # nodes at a switch have S ~ 0
+                wrong = int(np.sum((sw[clear] > 0) != (self.throttle[clear] > 0.5)))
                 lines.append(
                     f"  costates         max |H + 1| = {np.max(np.abs(finite + 1.0)):.1e} "
-                    "(H = -1 on a minimum-time extremal); switching function > 0 on thrust arcs"
+                    "(H = -1 on a minimum-time extremal); sign of the switching function "
+                    + ("matches the throttle" if wrong == 0 else f"CONTRADICTS the throttle at {wrong} nodes")
                 )
         lines.append(
             f"  solver           {self.iterations} Ipopt iterations in {len(self.stages)} solves, "
