@@ -151,7 +151,44 @@ class ResultStore:
         self.cases_dir = self.directory / "cases"
         self.cases_dir.mkdir(parents=True, exist_ok=True)
         self.summary_path = self.directory / "summary.csv"
-        self._remove_stale_temporaries()
+        self._lock_fd: int | None = None
+
+    def lock(self) -> None:
+        """Take the folder for this process, or raise RuntimeError if another run holds it.
+
+        A POSIX record lock (``lockf``) on ``.lock``: the system releases it
+        when the holder dies, even by ``kill -9``, so a killed study never
+        leaves a stale lock, and forked pool workers do not inherit it.  (No
+        locking where ``fcntl`` is missing, i.e. on Windows.)
+        """
+        try:
+            import fcntl
+        except ImportError:
+            fcntl = None
+        fd = os.open(self.directory / ".lock", os.O_RDWR | os.O_CREAT, 0o644)
+        if fcntl is not None:
+            try:
+                fcntl.lockf(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            except OSError:
+                os.close(fd)
+                raise RuntimeError(
+                    f"another run is writing to {self.directory}; wait for it or use another folder"
+                ) from None
+        self._lock_fd = fd
+        self._remove_stale_temporaries()  # safe now: no other writer
+
+    def unlock(self) -> None:
+        """Release the folder."""
+        if self._lock_fd is not None:
+            os.close(self._lock_fd)
+            self._lock_fd = None
+
+    def __enter__(self) -> ResultStore:
+        self.lock()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.unlock()
 
     def _remove_stale_temporaries(self) -> None:
         # Left behind only by a process killed between mkstemp and os.replace.

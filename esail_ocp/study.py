@@ -572,12 +572,21 @@ def run_study(
     StudyExecutionError
         If the executor itself fails (a worker process dies, the scheduler is
         lost); every case finished before is stored.
+    RuntimeError
+        If another run is writing to the same folder.
     """
-    cases = study.cases()
-    chains = study.chains()
     solver = MinTimeSolver(study.options) if solve_case is None else solve_case
     solver_id = _solver_id(solver)
     store = ResultStore(Path(out_dir) if out_dir is not None else Path("results") / "studies" / study.name)
+    with store:
+        return _run_locked(study, store, solver, solver_id, executor, workers, resume, retry_failed, progress, plots)
+
+
+def _run_locked(study: Study, store: ResultStore, solver: SolveCase, solver_id: str, executor: Any,
+                workers: int | None, resume: bool, retry_failed: bool, progress: bool | Any,
+                plots: bool) -> StudyResult:
+    cases = study.cases()
+    chains = study.chains()
     store.write_definition({**study.to_dict(), "solver": solver_id})
     known = store.load_records() if resume else {}
     records: dict[str, dict[str, Any]] = {}

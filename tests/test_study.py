@@ -326,6 +326,53 @@ def test_kill_minus_9_then_restart_gives_the_uninterrupted_table(tmp_path):
     assert _csv(out) == _csv(reference)
 
 
+DIE_AC = 0.12 * MM_PER_S2
+
+
+def dying_solve(problem, warm_start):
+    """fake_solve, but with ESAIL_FAKE_DIE set the worker process dies on one case (use a process pool)."""
+    if os.environ.get("ESAIL_FAKE_DIE") and math.isclose(problem.characteristic_acceleration, DIE_AC):
+        os._exit(3)
+    return fake_solve(problem, warm_start)
+
+
+def test_a_dead_worker_stops_the_study_and_keeps_what_is_done(tmp_path, monkeypatch):
+    from esail_ocp.study import StudyExecutionError
+
+    monkeypatch.setenv("ESAIL_FAKE_DIE", "1")
+    study = Study("die", "earth-mars", characteristic_acceleration=_ac(0.25, 0.15, 0.12, 0.1), chain_length=4)
+    with pytest.raises(StudyExecutionError, match="executor failed"):
+        run_study(study, tmp_path, solve_case=dying_solve, executor="process", progress=False, plots=False)
+    assert [r["a_c_mm_s2"] for r in read_summary(tmp_path)] == [0.25, 0.15]
+    monkeypatch.delenv("ESAIL_FAKE_DIE")
+    finished = run_study(study, tmp_path, solve_case=dying_solve, executor="serial", progress=False, plots=False)
+    assert finished.solved_now == 2 and finished.count("ok") == 4
+
+
+_LOCK_SCRIPT = """
+import sys, time
+sys.path.insert(0, {repo!r})
+from esail_ocp.store import ResultStore
+ResultStore({out!r}).lock()
+print("locked", flush=True)
+time.sleep(60)
+"""
+
+
+def test_two_runs_cannot_write_one_folder(tmp_path):
+    holder = subprocess.Popen([sys.executable, "-c", _LOCK_SCRIPT.format(repo=str(REPO), out=str(tmp_path))],
+                              stdout=subprocess.PIPE, text=True)
+    try:
+        assert holder.stdout.readline().strip() == "locked"
+        with pytest.raises(RuntimeError, match="another run is writing"):
+            run_study(_small_study(), tmp_path, solve_case=fake_solve, executor="serial", progress=False)
+    finally:
+        holder.kill()
+        holder.wait()
+    assert run_study(_small_study(), tmp_path, solve_case=fake_solve, executor="serial", progress=False,
+                     plots=False).solved_now == 12  # the lock died with its holder
+
+
 def test_progress_bar_shows_count_and_eta():
     stream = io.StringIO()
     bar = ProgressBar(4, done=1, label="demo", stream=stream)

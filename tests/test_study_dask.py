@@ -56,3 +56,17 @@ def test_dask_failures_are_recorded(tmp_path, cluster):
         result = run_study(study, tmp_path, solve_case=test_study.fake_solve, executor=client, progress=False,
                            plots=False)
     assert [r["status"] for r in result.records] == ["ok", "error", "failed", "ok"]
+
+
+def test_cli_scheduler_option(tmp_path, cluster, capsys):
+    import argparse
+
+    from esail_ocp import study_cli
+
+    parser = argparse.ArgumentParser()
+    study_cli.add_arguments(parser)
+    args = parser.parse_args(["ac-sweep", "--ac", "0.1", "0.2", "--out", str(tmp_path), "--no-progress",
+                              "--scheduler", cluster.scheduler_address,
+                              "--solver", f"{test_study.fake_solve.__module__}:fake_solve"])
+    assert study_cli.main(args) == 0
+    assert "4/4 cases, 4 ok" in capsys.readouterr().out
