@@ -44,13 +44,13 @@ __all__ = [
 
 RECORD_COLUMNS: tuple[str, ...] = (
     # identity and continuation
-    "study", "index", "case_id", "problem", "chain", "chain_position", "warm_start_from",
+    "study", "index", "case_id", "problem", "chain", "chain_position", "warm_start_from", "start",
     # parameters of the case
     "initial_radius_au", "target_radius_au", "a_c_mm_s2", "alpha_max_deg", "target_phase_deg", "coasting",
     # outcome
     "status", "reason", "solver_status",
     # minimum-time optimum
-    "t_f_days", "thrust_time_days", "thrust_time_eq5_days", "thrust_ratio_eq5", "coast_fraction",
+    "t_f_days", "t_f_other_days", "thrust_time_days", "thrust_time_eq5_days", "thrust_ratio_eq5", "coast_fraction",
     "coast_arcs", "switch_times_days", "revolutions",
     # constant pitch alpha = +-alpha_max to the target radius: Eqs. (5)-(6) against propagation
     "pitch_angle_deg", "t_constant_pitch_analytic_days", "t_constant_pitch_numerical_days",
@@ -60,7 +60,20 @@ RECORD_COLUMNS: tuple[str, ...] = (
     # cost
     "iterations", "wall_time_s", "solver",
 )
-"""Columns of the summary table, in order; also the keys of every case record."""
+"""Columns of the summary table, in order; also the keys of every case record.
+
+Units are in the names.  ``warm_start_from``: case id of the solved neighbour
+offered as guess ("" for a cold start); ``start``: which solve the record keeps
+("warm" or "cold"; see ``Study.compare_cold``, with which ``t_f_other_days`` is
+the t_f of the other solve and ``iterations``/``wall_time_s`` count both);
+``status``: "ok", "failed" (Ipopt did not converge), "unverified" (the
+re-integration misses the target) or "error" (the solver raised), with
+``reason``; ``thrust_ratio_eq5``: thrust time over the Eq. (5) thrust time;
+``coast_fraction``: 1 - thrust time / t_f; ``pitch_angle_deg`` and the
+``*constant_pitch*`` columns: flight time to the target radius at constant
+pitch +-alpha_max, Eqs. (5)-(6) against propagation of Eqs. (2)-(4), relative
+error (analytic - numerical) / numerical.
+"""
 
 TIMING_COLUMNS: tuple[str, ...] = ("wall_time_s",)
 """Columns that depend on the machine's load rather than on the case."""

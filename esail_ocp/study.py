@@ -154,7 +154,14 @@ class Study:
         many-revolution ones).
     chain_length : int
         Largest number of cases in one continuation chain; longer lines of the
-        grid are cut into near-equal chains that run in parallel.
+        grid are cut into near-equal chains that run in parallel (1: every
+        case cold).
+    compare_cold : bool
+        Solve every warm-started case cold as well and keep the lower t_f (and
+        continue the chain from it).  Continuation follows one branch of local
+        optima, past the point where another branch becomes better (the
+        phasing revolution count of a phased rendezvous, say); this takes the
+        better of the two at twice the cost.
     options : Collocation, optional
         Numerical options handed to the solver (part of each case's key).
     description : str
@@ -179,6 +186,7 @@ class Study:
     continuation_axis: str | None = None
     descending: bool = True
     chain_length: int = 10
+    compare_cold: bool = False
     options: Any = None
     description: str = ""
     _cases: tuple = field(default=(), init=False, repr=False, compare=False)
@@ -219,6 +227,8 @@ class Study:
             )
         if isinstance(self.chain_length, bool) or not isinstance(self.chain_length, int) or self.chain_length < 1:
             raise ValueError(f"chain_length must be an integer >= 1, got {self.chain_length!r}")
+        if not isinstance(self.compare_cold, bool):
+            raise ValueError(f"compare_cold must be True or False, got {self.compare_cold!r}")
         set_("_cases", self._build_cases())
 
     # -- axes and cases
@@ -314,6 +324,7 @@ class Study:
             "continuation_axis": self.sweep_axis,
             "descending": self.descending,
             "chain_length": self.chain_length,
+            "compare_cold": self.compare_cold,
             "options": _asdict(self.options),
             "cases": len(self._cases),
             "chains": len(self.chains()),
@@ -368,21 +379,45 @@ def _solver_id(solver: Any) -> str:
 # --------------------------------------------------------------------------- worker task
 
 
-def _run_case(solve_case: SolveCase, study_name: str, case: Case, warm_start: Any,
-              warm_start_from: str, solver_id: str) -> tuple[dict[str, Any], Any]:
-    """Worker task: solve one case; never raises for a failure of the case itself."""
+def _solve_once(solve_case: SolveCase, study_name: str, case: Case, guess: Any, source: str,
+                solver_id: str) -> tuple[dict[str, Any], Any]:
     start = time.perf_counter()
     try:
-        result, error = solve_case(case.problem, warm_start), None
+        result, error = solve_case(case.problem, guess), None
     except Exception as exc:
         result, error = None, f"{type(exc).__name__}: {exc}"
     wall = time.perf_counter() - start
     try:
-        record = case_record(study_name, case, result, error, wall, warm_start_from, solver_id)
+        record = case_record(study_name, case, result, error, wall, source, solver_id)
     except Exception as exc:  # a malformed result is a failure of the case, not of the study
-        record = case_record(study_name, case, None, f"bad result: {type(exc).__name__}: {exc}", wall,
-                             warm_start_from, solver_id)
+        record = case_record(study_name, case, None, f"bad result: {type(exc).__name__}: {exc}", wall, source,
+                             solver_id)
+    record["start"] = "cold" if guess is None else "warm"
     return record, (result if record["status"] == "ok" else None)
+
+
+def _run_case(solve_case: SolveCase, study_name: str, case: Case, warm_start: Any, warm_start_from: str,
+              solver_id: str, compare_cold: bool = False) -> tuple[dict[str, Any], Any]:
+    """Worker task: solve one case; never raises for a failure of the case itself.
+
+    With ``compare_cold`` a warm-started case is solved cold as well and the
+    lower t_f is kept; ``iterations`` and ``wall_time_s`` then count both solves.
+    """
+    record, solution = _solve_once(solve_case, study_name, case, warm_start, warm_start_from, solver_id)
+    if not compare_cold or warm_start is None:
+        return record, solution
+    cold, cold_solution = _solve_once(solve_case, study_name, case, None, warm_start_from, solver_id)
+    # a margin, so that round-off never flips the choice between equal optima
+    cold_wins = cold["status"] == "ok" and (
+        record["status"] != "ok" or cold["t_f_days"] < record["t_f_days"] * (1.0 - 1e-9))
+    chosen, other = (cold, record) if cold_wins else (record, cold)
+    chosen = {
+        **chosen,
+        "t_f_other_days": other["t_f_days"] if other["status"] == "ok" else None,
+        "iterations": (chosen["iterations"] or 0) + (other["iterations"] or 0),
+        "wall_time_s": chosen["wall_time_s"] + other["wall_time_s"],
+    }
+    return chosen, (cold_solution if cold_wins else solution)
 
 
 # --------------------------------------------------------------------------- execution
@@ -623,7 +658,7 @@ def _run_locked(study: Study, store: ResultStore, solver: SolveCase, solver_id: 
         if position[k] < len(chain):
             case = chain[position[k]]
             source, guess = warm[k]
-            future = pool.submit(_run_case, solver, study.name, case, guess, source, solver_id)
+            future = pool.submit(_run_case, solver, study.name, case, guess, source, solver_id, study.compare_cold)
             in_flight[future] = k
 
     try:

@@ -10,7 +10,7 @@ outputs go to ``results/studies/NAME/``.
 - ``alpha-max``: the pitch limit alpha_max from 10 to 35 deg at the paper's
   a_c = 0.1 mm/s^2, for both targets.
 - ``phased-mars``: Earth-Mars meeting Mars itself, over Mars' initial phase
-  angle, at a_c = 0.1 mm/s^2.
+  angle, at a_c = 0.1 mm/s^2 (continuation and cold start, the better kept).
 
 References
 ----------
@@ -60,9 +60,17 @@ PHASED_MARS = Study(
     problem=EARTH_MARS_PHASED,
     target_phase=tuple(math.radians(d) for d in range(0, 360, 30)),
     descending=False,
+    chain_length=12,
+    compare_cold=True,
     description="minimum-time Earth-Mars rendezvous with Mars itself, over Mars' initial phase angle, a_c = 0.1 mm/s^2",
 )
-"""Phased Earth-Mars rendezvous, Mars' initial phase angle 0 to 330 deg in 30 deg steps."""
+"""Phased Earth-Mars rendezvous, Mars' initial phase angle 0 to 330 deg in 30 deg steps.
+
+One continuation chain in increasing phase, each case also solved cold, keeping
+the lower t_f: the solver fixes the number of phasing revolutions from its
+guess, so continuation alone follows one revolution branch past the angle where
+the other one becomes faster.
+"""
 
 STUDIES: dict[str, Study] = {s.name: s for s in (AC_SWEEP, ALPHA_MAX_SWEEP, PHASED_MARS)}
 """All shipped studies, by name."""

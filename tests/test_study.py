@@ -18,7 +18,7 @@ import signal
 import subprocess
 import sys
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 import pytest
@@ -248,6 +248,30 @@ def test_failed_cases_are_recorded_and_the_study_goes_on(tmp_path):
     retried = run_study(study, tmp_path, solve_case=fake_solve, executor="serial", progress=False, plots=False,
                         retry_failed=True)
     assert retried.solved_now == 2
+
+
+def sticky_solve(problem, warm_start):
+    """fake_solve whose warm starts land on a worse local optimum (100 days longer)."""
+    result = fake_solve(problem, warm_start)
+    return replace(result, flight_time=result.flight_time + 100 * DAY) if warm_start is not None else result
+
+
+def test_compare_cold_keeps_the_better_of_warm_and_cold(tmp_path):
+    study = _small_study(compare_cold=True)
+    both = run_study(study, tmp_path / "both", solve_case=sticky_solve, executor="serial", progress=False,
+                     plots=False)
+    cold = run_study(study.with_overrides(chain_length=1, compare_cold=False), tmp_path / "cold",
+                     solve_case=sticky_solve, executor="serial", progress=False, plots=False)
+    assert [r["t_f_days"] for r in both.records] == [r["t_f_days"] for r in cold.records]
+    for r in both.records:
+        assert r["start"] == "cold"
+        if r["chain_position"] > 0:
+            assert r["t_f_other_days"] == pytest.approx(r["t_f_days"] + 100)
+            assert r["iterations"] == 8 + 30  # both solves counted
+    plain = run_study(study.with_overrides(compare_cold=False), tmp_path / "plain", solve_case=sticky_solve,
+                      executor="serial", progress=False, plots=False)
+    assert {r["start"] for r in plain.records} == {"cold", "warm"}
+    assert sum(r["t_f_days"] for r in plain.records) > sum(r["t_f_days"] for r in both.records)
 
 
 def test_restart_skips_done_cases_and_reuses_them_on_a_new_grid(tmp_path):
