@@ -91,6 +91,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     grid.add_argument("--target-radius", nargs="+", metavar="AU", help="target radii [AU], or LOW:HIGH:N")
     grid.add_argument("--phase", nargs="+", metavar="DEG", help="target initial phase angles [deg], or LOW:HIGH:N")
     grid.add_argument("--chain-length", type=int, metavar="N", help="largest number of cases in one continuation chain")
+    grid.add_argument("--compare-cold", action="store_true",
+                      help="also solve every warm-started case cold and keep the lower t_f")
     grid.add_argument("--collocation", action="append", default=[], metavar="KEY=VALUE",
                       help="numerical option of the solver, e.g. intervals=30 (repeatable)")
     run = parser.add_argument_group("execution")
@@ -128,12 +130,15 @@ def _study_from_args(args: argparse.Namespace):
         changes["target_phase"] = tuple(math.radians(v) for v in parse_values(args.phase, "--phase"))
     if args.chain_length is not None:
         changes["chain_length"] = args.chain_length
+    if args.compare_cold:
+        changes["compare_cold"] = True
     if args.collocation:
         from .problem import Collocation
 
         base = study.options if study.options is not None else Collocation()
         changes["options"] = base.with_overrides(**_collocation_overrides(args.collocation))
-    if any(k != "chain_length" and k != "options" for k in changes) and study.product == "zip":
+    if any(k in ("characteristic_acceleration", "alpha_max", "target_radius", "target_phase") for k in changes) \
+            and study.product == "zip":
         changes["product"] = "grid"
     return study.with_overrides(**changes) if changes else study
 
