@@ -5,13 +5,24 @@ The solve runs in three steps, each warm-started from the previous one:
 1. a single-phase LGR collocation with free final time and the control
    ``u = (u_r, u_theta)`` in the convex sector ``u_r >= 0``, ``|u| <= 1``,
    ``|u_theta| <= u_r tan(alpha_max)`` (Eq. 1 with a throttle), started from
-   the analytic constant-pitch spiral of Eqs. (5)-(10);
+   the analytic constant-pitch spiral of Eqs. (5)-(10).  The sector is used
+   rather than (alpha, throttle) because the latter stalls in spurious local
+   optima (Earth-Mars on 30-60 x 4 meshes: 1786.6-1787.1 d against 1782.2-1782.5 d
+   for the sector; ``benchmarks/bench_mintime.py``);
 2. mesh refinement: intervals whose error estimate exceeds the tolerance are
-   split and the NLP re-solved;
+   split and the NLP re-solved (``Collocation.max_refinements`` times);
 3. switch-time refinement: the thrust/coast arcs are read off the solution
-   and the problem re-solved with one phase per arc, free arc durations, the
-   sector control on thrust arcs and ``u = 0`` on coast arcs, so the switches
-   no longer sit inside a mesh interval.
+   and the problem re-solved with one phase per arc and free arc durations:
+   full throttle with a free pitch angle in [-alpha_max, alpha_max] on thrust
+   arcs, ``u = 0`` on coast arcs, so no switch sits inside a mesh interval.
+   Each arc duration may move by ``0.25 d + 0.02 t_f`` (a trust region: the
+   phase meshes were sized for the detected arcs); an active bound, or a failed
+   re-solve, is reported and, if an arc shorter than 2 % of t_f exists, that arc
+   is dropped and the re-solve retried.  The phase meshes are then refined
+   (``Collocation.phase_refinements`` times).
+
+This bang-coast re-solve is a restriction of step 1 (throttle 0 or 1); the
+pitch stays free, so a thrust arc whose pitch leaves +-alpha_max shows it.
 
 Every returned optimum is re-integrated at 1e-12 (:mod:`esail_ocp.verify`).
 

@@ -267,7 +267,8 @@ class MultiPhaseCollocation:
             start += duration
         status = str(stats.get("return_status", "unknown"))
         return Solution(
-            success=bool(stats.get("success", False)),
+            # only a full convergence counts: "Solved_To_Acceptable_Level" is not presented as an optimum
+            success=bool(stats.get("success", False)) and status == "Solve_Succeeded",
             status=status,
             iterations=int(stats.get("iter_count", 0)),
             objective=float(out["f"]),

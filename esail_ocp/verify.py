@@ -128,14 +128,26 @@ def verify_controls(
         tolerance is ``tolerance / target_radius`` rad.
     control_at : callable, optional
         ``control_at(times [s]) -> (m, 2)`` control of the solution at any time,
-        used on thrust arcs whose pitch or throttle varies.
+        used on thrust arcs whose pitch or throttle varies.  Such arcs are held
+        piecewise constant (midpoint values, 16 pieces per node step); if the
+        miss exceeds the tolerance the hold is refined to 64 pieces once, so a
+        failure is not an artefact of the hold alone.
     """
-    switch, u = piecewise_controls(t, controls, arcs, control_at)
-    switch[-1] = flight_time
-    traj = propagate_piecewise(
-        problem.characteristic_acceleration, switch, u, circular_state(problem.initial_radius), rtol=1e-12, atol=1e-12
-    )
-    r, theta, r_dot, h = traj.final_state
+    for substeps in (16, 64):  # the hold of a varying control is second order: refine it once if needed
+        switch, u = piecewise_controls(t, controls, arcs, control_at, substeps)
+        switch[-1] = flight_time
+        traj = propagate_piecewise(
+            problem.characteristic_acceleration, switch, u, circular_state(problem.initial_radius),
+            rtol=1e-12, atol=1e-12,
+        )
+        ver = _compare(problem, traj.final_state, flight_time, tolerance, len(u))
+        if ver.ok or control_at is None or len(u) == len(arcs):
+            return ver
+    return ver
+
+
+def _compare(problem, final_state, flight_time: float, tolerance: float, pieces: int) -> Verification:
+    r, theta, r_dot, h = final_state
     target_h = np.sqrt(SUN_AU.mu * problem.target_radius)
     miss = (abs(r - problem.target_radius), abs(r_dot), abs(h - target_h))
     frac = tolerance / SUN_AU.length
@@ -149,12 +161,12 @@ def verify_controls(
         ok = ok and miss_phase <= tolerance / problem.target_radius
     verdict = "within" if ok else "EXCEEDS"
     message = (
-        f"re-integration (CVODES Adams, 1e-12, {len(u)} pieces) {verdict} tolerance: "
+        f"re-integration (CVODES Adams, 1e-12, {pieces} pieces) {verdict} tolerance: "
         f"miss r {miss[0]:.3e} m (tol {tols[0]:.3e}), r_dot {miss[1]:.3e} m/s (tol {tols[1]:.3e}), "
         f"h {miss[2]:.3e} m^2/s (tol {tols[2]:.3e})"
         + (f", phase {miss_phase:.3e} rad" if miss_phase is not None else "")
     )
-    return Verification(float(miss[0]), float(miss[1]), float(miss[2]), miss_phase, bool(ok), message, len(u))
+    return Verification(float(miss[0]), float(miss[1]), float(miss[2]), miss_phase, bool(ok), message, pieces)
 
 
 def switching_function(states_canonical: np.ndarray, costates: np.ndarray, a_c: float, alpha_max: float):
