@@ -75,6 +75,8 @@ _WARM = {"mu_init": 1e-6, "bound_push": 1e-9, "bound_frac": 1e-9}
 # coarse mesh buys a spurious (discretisation) gain.  A bound that ends up active is reported.
 _ARC_FREEDOM = (0.25, 0.02)
 _WARM_MAX_ITER = 400
+# A coarse first mesh of a many-revolution transfer wastes Ipopt iterations; Earth-Mars (3.4 rev) is unaffected.
+_INTERVALS_PER_REVOLUTION = 8
 
 
 @dataclass(frozen=True)
@@ -190,7 +192,13 @@ def solve_min_time(
     Quarta & Mengali, Eqs. (1)-(5) and the minimum-time rendezvous paragraph.
     """
     options = _check_inputs(problem, options, initial_guess)
-    guess = initial_guess if initial_guess is not None else analytic_guess(problem)
+    if initial_guess is not None:
+        return _run(problem, options, initial_guess, progress)
+    try:
+        guess = analytic_guess(problem)
+    except ValueError as exc:  # the target lies beyond t* of Eq. (13): Eq. (6) has no real root there
+        note = f"analytic spiral unusable ({exc}); linear initial guess used"
+        return _run(problem, options, linear_guess(problem, eq5_thrust_time(problem)), progress, note)
     return _run(problem, options, guess, progress)
 
 
@@ -223,11 +231,17 @@ def _phase_turns(problem: Transfer, guess) -> int | None:
     return int(round((theta_f - n_target * float(guess.t[-1]) - problem.target_phase) / (2.0 * math.pi)))
 
 
-def _run(problem: Transfer, options: Collocation, guess, progress: bool):
+def _intervals_for(intervals: int, guess) -> int:
+    """At least ``_INTERVALS_PER_REVOLUTION`` intervals per revolution of the guess (many-revolution transfers)."""
+    revolutions = abs(float(np.asarray(guess.states)[-1, 1] - np.asarray(guess.states)[0, 1])) / (2.0 * math.pi)
+    return max(intervals, int(math.ceil(_INTERVALS_PER_REVOLUTION * revolutions)))
+
+
+def _run(problem: Transfer, options: Collocation, guess, progress: bool, note: str | None = None):
     tic = time.perf_counter()
     turns = _phase_turns(problem, guess)
     stages: list[Stage] = []
-    notes: list[str] = []
+    notes: list[str] = [note] if note else []
 
     def log(name: str, att: _Attempt) -> None:
         stages.append(_stage(name, att))
@@ -237,7 +251,7 @@ def _run(problem: Transfer, options: Collocation, guess, progress: bool):
                   f"t_f {s.flight_time / 86400.0:.4f} d, mesh error {s.max_mesh_error:.1e}, "
                   f"{s.wall_time:.2f} s", flush=True)
 
-    mesh = Mesh.uniform(options.intervals, options.degree)
+    mesh = Mesh.uniform(_intervals_for(options.intervals, guess), options.degree)
     best: _Attempt | None = None
     t_f = float(guess.t[-1])
     for k in range(options.max_refinements + 1):
@@ -258,7 +272,12 @@ def _run(problem: Transfer, options: Collocation, guess, progress: bool):
         mesh = mesh.refine(att.errors[0], options.mesh_tolerance)
 
     if options.refine_structure and problem.coasting:
+        single = best
         best = _refine_structure(problem, options, best, guess, turns, log, notes)
+        if best is not single and best.max_error > max(single.max_error, options.mesh_tolerance):
+            notes.append(f"multi-phase solution less accurate (mesh error {best.max_error:.1e}) than the "
+                         f"single-phase one ({single.max_error:.1e}); kept the single-phase solution")
+            best = single
     if best.max_error > options.mesh_tolerance:
         notes.append(f"mesh error {best.max_error:.1e} above tolerance {options.mesh_tolerance:.1e}")
     return assemble(problem, options, best, stages, tic, True, "; ".join(notes) or "converged")
@@ -395,6 +414,16 @@ def _arcs_of(att: _Attempt, problem: Transfer) -> tuple[Arc, ...]:
     for a in arcs:  # neighbours of one kind after a vanished arc
         if merged and merged[-1].kind == a.kind == "coast":
             merged[-1] = Arc("coast", merged[-1].start, a.end)
+        elif merged and merged[-1].kind == a.kind == "thrust":
+            b = merged[-1]
+            pitch = [p for p in (b.pitch_angle, a.pitch_angle) if p is not None]
+            merged[-1] = Arc(
+                "thrust", b.start, a.end,
+                float(np.average(pitch, weights=[b.duration, a.duration][:len(pitch)])) if pitch else None,
+                min((p for p in (b.pitch_min, a.pitch_min) if p is not None), default=None),
+                max((p for p in (b.pitch_max, a.pitch_max) if p is not None), default=None),
+                min((p for p in (b.throttle_min, a.throttle_min) if p is not None), default=None),
+            )
         else:
             merged.append(a)
     return tuple(merged)
