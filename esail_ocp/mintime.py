@@ -259,15 +259,20 @@ def _run(problem: Transfer, options: Collocation, guess, progress: bool, note: s
         att = _solve_phases(problem, options, (free,), (mesh,), guess, (0.0,), (t_f,), turns,
                             warm=k > 0)
         log(f"mesh {k}", att)
-        if not att.solution.success:
+        # an "acceptable" (not fully converged) iterate may seed the next mesh, never end the solve
+        usable = att.solution.success or att.solution.status == "Solved_To_Acceptable_Level"
+        if not usable:
             if best is None:
                 return assemble(problem, options, att, stages, tic, False,
-                                f"Ipopt failed on the first mesh: {att.solution.status}")
+                                "; ".join(notes + [f"Ipopt failed on the first mesh: {att.solution.status}"]))
             notes.append(f"mesh refinement {k} failed ({att.solution.status}); kept mesh {k - 1}")
             break
-        best, guess = att, _as_guess(att)
+        if best is None or att.solution.success or not best.solution.success:
+            best = att
+        guess = _as_guess(att)
         t_f = float(guess.t[-1])
-        if att.max_error <= options.mesh_tolerance or k == options.max_refinements:
+        done = att.solution.success and att.max_error <= options.mesh_tolerance
+        if done or k == options.max_refinements:
             break
         mesh = mesh.refine(att.errors[0], options.mesh_tolerance)
 
@@ -280,7 +285,9 @@ def _run(problem: Transfer, options: Collocation, guess, progress: bool, note: s
             best = single
     if best.max_error > options.mesh_tolerance:
         notes.append(f"mesh error {best.max_error:.1e} above tolerance {options.mesh_tolerance:.1e}")
-    return assemble(problem, options, best, stages, tic, True, "; ".join(notes) or "converged")
+    if not best.solution.success:
+        notes.append(f"Ipopt did not fully converge ({best.solution.status})")
+    return assemble(problem, options, best, stages, tic, best.solution.success, "; ".join(notes) or "converged")
 
 
 def _drop_arc(arcs: list[Arc], i: int) -> list[Arc]:

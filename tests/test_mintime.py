@@ -165,3 +165,37 @@ def test_record_and_summary(earth_mars):
     assert "flight time" in text and "Eq. 5" in text and "verification" in text
     assert earth_mars.problem.target_radius == pytest.approx(1.524 * AU)
     assert earth_mars.problem.characteristic_acceleration == pytest.approx(0.1 * MM_PER_S2)
+
+
+@pytest.mark.parametrize(
+    "problem",
+    [
+        EARTH_MARS.with_overrides(characteristic_acceleration=0.3 * MM_PER_S2, name="mars-0.3"),
+        EARTH_VENUS.with_overrides(alpha_max=math.radians(45.0), name="venus-45deg"),
+        EARTH_MARS.with_overrides(target_radius=1.2 * AU, alpha_max=math.radians(20.0), name="1.2au-20deg"),
+    ],
+    ids=lambda p: p.name,
+)
+def test_eq5_is_a_lower_bound_on_the_thrust_time(problem):
+    # dh/dt = a_c r_earth u_theta with |u_theta| <= sin(alpha_max) (Eq. 4): no transfer thrusts for less than Eq. 5
+    r = solve_min_time(problem)
+    assert r.success and r.verification.ok, r.summary()
+    assert r.thrust_time >= r.thrust_time_eq5 * (1 - 1e-6)
+    assert r.flight_time >= r.thrust_time
+    assert np.all(np.abs(r.pitch_angle[np.isfinite(r.pitch_angle)]) <= problem.alpha_max + 1e-7)
+
+
+def test_more_acceleration_never_takes_longer(earth_mars):
+    # a larger a_c can always emulate a smaller one by throttling, so t_f(a_c) is non-increasing
+    faster = solve_min_time(EARTH_MARS.with_overrides(characteristic_acceleration=0.11 * MM_PER_S2))
+    assert faster.success and faster.flight_time < earth_mars.flight_time
+
+
+def test_target_beyond_the_analytic_critical_time_uses_a_linear_guess():
+    # a_c = 1 mm/s^2, alpha = 30 deg: Eq. (6) has no real root at 2.5 AU (t > t*, Eq. 13)
+    problem = EARTH_MARS.with_overrides(characteristic_acceleration=1.0 * MM_PER_S2, target_radius=2.5 * AU)
+    with pytest.raises(ValueError):
+        analytic_guess(problem)
+    r = solve_min_time(problem)
+    assert "linear initial guess" in r.message
+    assert r.success and r.verification.ok, r.summary()
