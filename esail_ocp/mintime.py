@@ -76,7 +76,7 @@ _WARM = {"mu_init": 1e-6, "bound_push": 1e-9, "bound_frac": 1e-9}
 _ARC_FREEDOM = (0.25, 0.02)
 _WARM_MAX_ITER = 400
 # A coarse first mesh of a many-revolution transfer wastes Ipopt iterations; Earth-Mars (3.4 rev) is unaffected.
-_INTERVALS_PER_REVOLUTION = 8
+_INTERVALS_PER_REVOLUTION = 6
 
 
 @dataclass(frozen=True)
@@ -231,10 +231,10 @@ def _phase_turns(problem: Transfer, guess) -> int | None:
     return int(round((theta_f - n_target * float(guess.t[-1]) - problem.target_phase) / (2.0 * math.pi)))
 
 
-def _intervals_for(intervals: int, guess) -> int:
-    """At least ``_INTERVALS_PER_REVOLUTION`` intervals per revolution of the guess (many-revolution transfers)."""
+def _intervals_for(intervals: int, guess, factor: float = 1.0) -> int:
+    """At least ``factor * _INTERVALS_PER_REVOLUTION`` intervals per revolution of the guess."""
     revolutions = abs(float(np.asarray(guess.states)[-1, 1] - np.asarray(guess.states)[0, 1])) / (2.0 * math.pi)
-    return max(intervals, int(math.ceil(_INTERVALS_PER_REVOLUTION * revolutions)))
+    return max(intervals, int(math.ceil(factor * _INTERVALS_PER_REVOLUTION * revolutions)))
 
 
 def _run(problem: Transfer, options: Collocation, guess, progress: bool, note: str | None = None):
@@ -321,7 +321,7 @@ def _refine_structure(problem, options, best, guess, turns, log, notes) -> _Atte
     while True:
         kinds = tuple(THRUST if a.kind == "thrust" else COAST for a in arcs)
         if meshes is None or len(meshes) != len(arcs):
-            meshes = arc_meshes(tuple(arcs), options.phase_intervals, options.degree)
+            meshes = arc_meshes(tuple(arcs), _intervals_for(options.phase_intervals, guess, 2), options.degree)
         att = _solve_phases(problem, options, kinds, meshes, guess, [a.start for a in arcs],
                             [a.duration for a in arcs], turns, warm=True)
         log(f"phases {k}" + (f" (retry {retries})" if retries else ""), att)

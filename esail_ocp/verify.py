@@ -23,6 +23,8 @@ import numpy as np
 from .constants import SUN_AU
 from .propagate import circular_state, propagate_piecewise
 
+_MAX_PIECES = 40_000  # about 10 s of CVODES restarts: the refined hold is skipped beyond this
+
 __all__ = ["Verification", "verify_controls", "switching_function", "hamiltonian", "piecewise_controls"]
 
 
@@ -141,7 +143,7 @@ def verify_controls(
             rtol=1e-12, atol=1e-12,
         )
         ver = _compare(problem, traj.final_state, flight_time, tolerance, len(u))
-        if ver.ok or control_at is None or len(u) == len(arcs):
+        if ver.ok or control_at is None or len(u) == len(arcs) or len(u) > _MAX_PIECES // 4:
             return ver
     return ver
 
