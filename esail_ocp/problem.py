@@ -154,7 +154,8 @@ class Collocation:
     Parameters
     ----------
     intervals : int
-        Number of mesh intervals of the first (uniform) mesh, in [2, 2000].
+        Number of mesh intervals of the first (uniform) mesh, in [2, 2000];
+        the solver raises it to 6 per revolution of the initial guess.
     degree : int
         Legendre-Gauss-Radau points per interval, in [1, 12].
     mesh_tolerance : float
@@ -172,7 +173,7 @@ class Collocation:
         with one phase per arc and free switch times.
     phase_intervals : int
         Intervals of the multi-phase solve (shared among the arcs by duration),
-        in [2, 2000].
+        in [2, 2000]; raised to 12 per revolution.
     control_form : str
         ``"sector"`` (convex acceleration-vector sector) or ``"pitch"``
         (pitch angle and throttle).
