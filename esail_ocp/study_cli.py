@@ -13,7 +13,7 @@ Examples
 A study that is stopped (Ctrl-C, kill -9, a lost machine) is started again
 with the same command: finished cases are skipped.  Exit status: 0 if every
 case is ok, 1 if some case failed or did not verify, 2 for a bad command line
-or study definition, 3 if the executor itself failed.
+or study definition, 3 if the executor itself failed, 130 if interrupted.
 """
 
 from __future__ import annotations
@@ -173,6 +173,10 @@ def main(args: argparse.Namespace) -> int:
     except StudyExecutionError as exc:
         print(f"esail-ocp study: {exc}", file=sys.stderr)
         return 3
+    except KeyboardInterrupt:
+        print("\nesail-ocp study: interrupted; finished cases are stored, run the same command to resume",
+              file=sys.stderr)
+        return 130
     print(result.summary())
     return 0 if result.count("ok") == len(result.records) == len(study.cases()) else 1
 
