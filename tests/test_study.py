@@ -505,3 +505,22 @@ def test_continuation_takes_fewer_iterations(warm_and_cold):
     warm_iterations = sum(r["iterations"] for r in warm.records[1:])
     cold_iterations = sum(r["iterations"] for r in cold.records[1:])
     assert warm_iterations < cold_iterations
+
+
+@pytest.mark.slow
+def test_continuation_converges_where_the_cold_start_does_not(tmp_path):
+    """Phased Earth-Mars at Mars phases 90-180 deg: continuation from 90 deg verifies every case.
+
+    Measured (commit 183cc39): cold 169/336/234 iterations at 120/150/180 deg with one Ipopt
+    failure and two unverified optima; warm 93/114/69 iterations, all verified.
+    """
+    pytest.importorskip("esail_ocp.mintime")
+    study = Study("phase", "earth-mars-phased", target_phase=tuple(math.radians(d) for d in (90, 120, 150, 180)),
+                  descending=False, chain_length=4)
+    warm = run_study(study, tmp_path / "warm", executor="serial", progress=False, plots=False)
+    cold = run_study(study.with_overrides(chain_length=1), tmp_path / "cold", executor="serial", progress=False,
+                     plots=False)
+    assert warm.count("ok") == 4 and cold.count("ok") < 4
+    assert sum(r["iterations"] for r in warm.records[1:]) < sum(r["iterations"] for r in cold.records[1:])
+    t_f = [r["t_f_days"] for r in warm.records]
+    assert t_f == sorted(t_f)  # one phasing branch: t_f grows with the phase lead to make up
