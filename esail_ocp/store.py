@@ -178,8 +178,11 @@ class ResultStore:
             import fcntl
         except ImportError:
             fcntl = None
-        fd = os.open(self.directory / ".lock", os.O_RDWR | os.O_CREAT, 0o644)
-        if fcntl is not None:
+        path = self.directory / ".lock"
+        while True:
+            fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o644)
+            if fcntl is None:
+                break
             try:
                 fcntl.lockf(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
             except OSError:
@@ -187,12 +190,22 @@ class ResultStore:
                 raise RuntimeError(
                     f"another run is writing to {self.directory}; wait for it or use another folder"
                 ) from None
+            try:  # the holder before us may have removed the file after we opened it: lock the new one
+                if os.stat(path).st_ino == os.fstat(fd).st_ino:
+                    break
+            except FileNotFoundError:
+                pass
+            os.close(fd)
         self._lock_fd = fd
         self._remove_stale_temporaries()  # safe now: no other writer
 
     def unlock(self) -> None:
-        """Release the folder."""
+        """Release the folder (and remove the lock file, which a killed run leaves behind harmlessly)."""
         if self._lock_fd is not None:
+            try:
+                os.unlink(self.directory / ".lock")
+            except OSError:
+                pass
             os.close(self._lock_fd)
             self._lock_fd = None
 

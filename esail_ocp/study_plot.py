@@ -179,7 +179,13 @@ def plot_flight_time_vs_phase(records: Sequence[Record], ax=None):
     fig, ax = _axes(ax)
     split = _others(records, "target_phase_deg")
     for label, (x, y) in _series(records, "target_phase_deg", "t_f_days", split).items():
-        ax.plot(x, y, "o-", ms=3, label=label)
+        (line,) = ax.plot(x, y, "o-", ms=3, label=label)
+        # with Study.compare_cold: the optimum of the other solve, on another local branch
+        xs, ys = _series(records, "target_phase_deg", "t_f_other_days", split).get(label, ([], []))
+        shown = [(a, b) for a, b, in zip(xs, ys) if not any(a == u and abs(b - v) < 1e-6 * v for u, v in zip(x, y))]
+        if shown:
+            ax.plot(*zip(*shown), "x", ms=5, color=line.get_color(), alpha=0.6,
+                    label=f"{label}: other start (not kept)")
     unphased = [r["t_f_days"] for r in records if r.get("status") == "ok" and r.get("target_phase_deg") is None]
     if unphased:
         ax.axhline(min(unphased), color="k", lw=0.8, ls="--", label="orbit rendezvous, no phasing")
