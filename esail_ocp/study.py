@@ -435,6 +435,14 @@ class SerialExecutor(cf.Executor):
         return future
 
 
+def _usable_cores() -> int:
+    """Cores this process may run on (the affinity mask, which a container or taskset narrows)."""
+    try:
+        return len(os.sched_getaffinity(0)) or 1
+    except AttributeError:  # not on every platform
+        return os.cpu_count() or 1
+
+
 def _is_dask_client(obj: Any) -> bool:
     return type(obj).__module__.startswith("distributed") and hasattr(obj, "get_executor")
 
@@ -457,7 +465,7 @@ def _resolve_executor(executor: Any, workers: int | None, n_chains: int):
     if executor in (None, "process"):
         if workers is not None and (isinstance(workers, bool) or not isinstance(workers, int) or workers < 1):
             raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
-        n = min(workers or os.cpu_count() or 1, n_chains)
+        n = min(workers or _usable_cores(), n_chains)
         if n <= 1 and executor is None:
             return SerialExecutor(), lambda: None
         pool = cf.ProcessPoolExecutor(max_workers=max(n, 1))
