@@ -340,6 +340,15 @@ def _asdict(obj: Any) -> Any:
 
 
 def _case_key(problem: Any, options: Any) -> str:
+    """Hash of the physics and the effective numerics of a case: the key of its record.
+
+    ``options=None`` is hashed as the solver's default ``Collocation()``, so that
+    records solved under old defaults are not taken for new ones.
+    """
+    if options is None:
+        from .problem import Collocation
+
+        options = Collocation()
     payload = json.dumps({"problem": _asdict(problem), "options": _asdict(options)}, sort_keys=True, default=repr)
     return "c" + hashlib.sha1(payload.encode()).hexdigest()[:12]
 
