@@ -53,6 +53,11 @@ AXES: tuple[str, ...] = ("characteristic_acceleration", "target_radius", "alpha_
 
 SolveCase = Callable[[Any, Any], Any]
 
+_SUMMARY_EVERY_CASE = 500
+"""Up to this many cases the summary table is rewritten after every case ..."""
+_SUMMARY_INTERVAL = 5.0
+"""... beyond, at most every so many seconds [s] (and always at the end)."""
+
 
 class StudyExecutionError(RuntimeError):
     """The executor itself failed (lost worker, broken pool); finished cases are kept."""
@@ -662,6 +667,7 @@ def _run_locked(study: Study, store: ResultStore, solver: SolveCase, solver_id: 
     open_chains = sum(1 for chain in chains if any(c.case_id not in records for c in chain))
     pool, close = _resolve_executor(executor, workers, open_chains)
     solved_now = 0
+    last_summary = time.monotonic()
 
     def submit_next(k: int) -> None:
         chain = chains[k]
@@ -694,7 +700,10 @@ def _run_locked(study: Study, store: ResultStore, solver: SolveCase, solver_id: 
                 store.write_record(record, solution)
                 records[record["case_id"]] = record
                 solved_now += 1
-                store.write_summary(ordered())
+                # the table is derived from the records; for big studies rewriting it is throttled
+                if len(cases) <= _SUMMARY_EVERY_CASE or time.monotonic() - last_summary > _SUMMARY_INTERVAL:
+                    store.write_summary(ordered())
+                    last_summary = time.monotonic()
                 if solution is not None:
                     warm[k] = (record["case_id"], solution)
                 position[k] += 1
@@ -705,6 +714,7 @@ def _run_locked(study: Study, store: ResultStore, solver: SolveCase, solver_id: 
         for future in in_flight:
             future.cancel()
         close()
+        store.write_summary(ordered())
         if bar is not None:
             bar.close()
     figures: tuple[Path, ...] = ()
