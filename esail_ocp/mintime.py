@@ -77,6 +77,7 @@ _ARC_FREEDOM = (0.25, 0.02)
 _WARM_MAX_ITER = 400
 # A coarse first mesh of a many-revolution transfer wastes Ipopt iterations; Earth-Mars (3.4 rev) is unaffected.
 _INTERVALS_PER_REVOLUTION = 6
+_MAX_ARCS = 60  # more arcs than this means chattering or a singular throttle, not bang-coast
 
 
 @dataclass(frozen=True)
@@ -316,6 +317,10 @@ def _refine_structure(problem, options, best, guess, turns, log, notes) -> _Atte
     kept solution is always a converged one.
     """
     arcs = list(_arcs_of(best, problem))
+    if len(arcs) > _MAX_ARCS:
+        notes.append(f"{len(arcs)} arcs detected: the throttle chatters or is singular, which a bang-coast "
+                     "multi-phase re-solve cannot represent; structure refinement skipped")
+        return best
     meshes = None
     retries, k = 0, 0
     while True:

@@ -118,6 +118,14 @@ class MinTimeResult:
         return sum(a.kind == "thrust" for a in self.arcs)
 
     @property
+    def throttle_time(self) -> float:
+        """Integral of the throttle over time [s] (equals thrust_time on a bang-coast solution)."""
+        if self.t.size < 2:
+            return float("nan")
+        eta = np.where(np.isfinite(self.throttle), self.throttle, 0.0)
+        return float(np.sum(0.5 * (eta[1:] + eta[:-1]) * np.diff(self.t)))
+
+    @property
     def thrust_ratio(self) -> float:
         """thrust_time / thrust_time_eq5 (one when every thrust arc is at |alpha| = alpha_max)."""
         return self.thrust_time / self.thrust_time_eq5
@@ -137,6 +145,7 @@ class MinTimeResult:
                 f"  flight time      {self.flight_time / DAY:12.2f} days",
                 f"  thrust time      {self.thrust_time / DAY:12.2f} days "
                 f"(Eq. 5: {self.thrust_time_eq5 / DAY:.2f} days, ratio {self.thrust_ratio:.6f})",
+                f"  throttle time    {self.throttle_time / DAY:12.2f} days (integral of the throttle)",
                 f"  arcs             {self.thrust_arcs} thrust, {self.coast_arcs} coast; "
                 f"{self.revolutions:.3f} revolutions",
             ]
@@ -193,6 +202,7 @@ class MinTimeResult:
             "thrust_time_days": self.thrust_time / DAY,
             "thrust_time_eq5_days": self.thrust_time_eq5 / DAY,
             "thrust_ratio": self.thrust_ratio,
+            "throttle_time_days": self.throttle_time / DAY,
             "thrust_arcs": self.thrust_arcs,
             "coast_arcs": self.coast_arcs,
             "revolutions": self.revolutions,

@@ -63,7 +63,7 @@ def piecewise_controls(t: np.ndarray, controls: np.ndarray, arcs, control_at=Non
                        substeps: int = 16) -> tuple[np.ndarray, np.ndarray]:
     """Piecewise-constant version of a collocation control history.
 
-    A coast arc is one piece with ``u = 0``; a thrust arc whose pitch angle is
+    A coast arc (throttle below 1e-6 at its nodes) is one piece with ``u = 0``; a thrust arc whose pitch angle is
     constant (to 1e-7 rad) at full throttle (to 1e-7) is one piece at that pitch;
     otherwise each node-to-node step of the arc is split into ``substeps``
     pieces holding ``control_at`` (the collocation control polynomial) at the
@@ -87,7 +87,11 @@ def piecewise_controls(t: np.ndarray, controls: np.ndarray, arcs, control_at=Non
             and arc.throttle_min is not None
             and arc.throttle_min > 1.0 - 1e-7
         )
-        if arc.kind == "coast" or constant:
+        if arc.kind == "coast":
+            # a coast arc of a single-phase solution may hide a small throttle: hold it as it is
+            inside = (t > arc.start) & (t < arc.end)  # a boundary node carries its neighbour's control
+            constant = not np.any(np.hypot(controls[inside, 0], controls[inside, 1]) > 1e-6)
+        if constant:
             u = np.zeros(2) if arc.kind == "coast" else np.array([np.cos(arc.pitch_angle), np.sin(arc.pitch_angle)])
             times.append(arc.end)
             pieces.append(u)
