@@ -509,10 +509,10 @@ def test_continuation_takes_fewer_iterations(warm_and_cold):
 
 @pytest.mark.slow
 def test_continuation_converges_where_the_cold_start_does_not(tmp_path):
-    """Phased Earth-Mars at Mars phases 90-180 deg: continuation from 90 deg verifies every case.
+    """Phased Earth-Mars at Mars phases 90-180 deg: continuation from 90 deg stays on the fast branch.
 
-    Measured (commit 183cc39): cold 169/336/234 iterations at 120/150/180 deg with one Ipopt
-    failure and two unverified optima; warm 93/114/69 iterations, all verified.
+    Measured (commit 1830944): cold 169/336/234 iterations at 120/150/180 deg, an Ipopt failure at
+    120 deg and t_f 3124/2904 d at 150/180 deg; warm 93/114/69 iterations, t_f 2055/2108/2159 d.
     """
     pytest.importorskip("esail_ocp.mintime")
     study = Study("phase", "earth-mars-phased", target_phase=tuple(math.radians(d) for d in (90, 120, 150, 180)),
@@ -520,7 +520,10 @@ def test_continuation_converges_where_the_cold_start_does_not(tmp_path):
     warm = run_study(study, tmp_path / "warm", executor="serial", progress=False, plots=False)
     cold = run_study(study.with_overrides(chain_length=1), tmp_path / "cold", executor="serial", progress=False,
                      plots=False)
-    assert warm.count("ok") == 4 and cold.count("ok") < 4
+    assert warm.count("ok") == 4
+    pairs = [(w["t_f_days"], c["t_f_days"]) for w, c in zip(warm.records, cold.records) if c["status"] == "ok"]
+    assert all(w <= c * (1 + 1e-9) for w, c in pairs)  # never worse than the cold start
+    assert cold.count("ok") < 4 or any(w < c * (1 - 1e-6) for w, c in pairs)  # and better somewhere
     assert sum(r["iterations"] for r in warm.records[1:]) < sum(r["iterations"] for r in cold.records[1:])
     t_f = [r["t_f_days"] for r in warm.records]
     assert t_f == sorted(t_f)  # one phasing branch: t_f grows with the phase lead to make up
