@@ -463,11 +463,15 @@ def assemble(problem: Transfer, options: Collocation, att: _Attempt, stages, tic
     flight_time = float(t[-1])
     s_fun, _ = switching_function(x, lam, a_c, problem.alpha_max)
     ham = hamiltonian(x, lam, u, a_c, esail_ode())
-    try:
-        ver = verify_controls(problem, t, u, arcs, flight_time, options.verify_tolerance, _control_interpolant(att))
-    except Exception as exc:  # a propagator failure must not hide the NLP outcome
-        nan = float("nan")
-        ver = Verification(nan, nan, nan, None, False, f"re-integration failed: {exc}")
+    nan = float("nan")
+    if not success:  # an unconverged iterate is no optimum to verify
+        ver = Verification(nan, nan, nan, None, False, "not verified: Ipopt did not converge")
+    else:
+        try:
+            ver = verify_controls(problem, t, u, arcs, flight_time, options.verify_tolerance,
+                                  _control_interpolant(att))
+        except Exception as exc:  # a propagator failure must not hide the NLP outcome
+            ver = Verification(nan, nan, nan, None, False, f"re-integration failed: {exc}")
     if success and not ver.ok:
         message = f"{message}; verification FAILED" if message else "verification FAILED"
     return MinTimeResult(
