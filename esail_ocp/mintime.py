@@ -36,15 +36,13 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
-from dataclasses import dataclass
 
 import casadi as ca
 import numpy as np
 
 from .constants import SUN_AU
 from .guess import InitialGuess, analytic_guess, eq5_thrust_time, linear_guess
-from .model import N_CONTROLS, N_STATES, controls_to_pitch, esail_ode
+from .model import N_STATES
 from .nlp import MultiPhaseCollocation, Solution
 from .phases import (
     COAST,
@@ -60,9 +58,9 @@ from .phases import (
 )
 from .problem import Collocation, Transfer
 from .result import MinTimeResult, Stage
-from .structure import Arc, arc_meshes, detect_arcs, switch_times_of
-from .transcription import Mesh, interval_errors, lagrange_matrix, lgr_points
-from .verify import Verification, hamiltonian, switching_function, verify_controls
+from .solution import Attempt, arcs_of, assemble, pmp_violations
+from .structure import arc_meshes, drop_arc
+from .transcription import Mesh, interval_errors
 
 __all__ = ["InitialGuess", "analytic_guess", "linear_guess", "solve_min_time", "FREE", "THRUST", "COAST"]
 
@@ -80,23 +78,8 @@ _INTERVALS_PER_REVOLUTION = 6
 _MAX_ARCS = 60  # more arcs than this means chattering or a singular throttle, not bang-coast
 
 
-@dataclass(frozen=True)
-class _Attempt:
-    """One Ipopt solve and what it produced (canonical)."""
-
-    solution: Solution
-    kinds: tuple[str, ...]
-    errors: tuple[np.ndarray, ...]
-    wall_time: float
-    at_bound: tuple[int, ...] = ()
-
-    @property
-    def max_error(self) -> float:
-        return float(max((e.max() for e in self.errors if e.size), default=0.0))
-
-
 def _solve_phases(problem: Transfer, options: Collocation, kinds, meshes, guess, starts, durations,
-                  phase_turns, warm: bool = False) -> _Attempt:
+                  phase_turns, warm: bool = False) -> Attempt:
     tic = time.perf_counter()
     a_c = problem.characteristic_acceleration / SUN_AU.acceleration
     if len(kinds) == 1:
@@ -123,7 +106,7 @@ def _solve_phases(problem: Transfer, options: Collocation, kinds, meshes, guess,
         interval_errors(ph.mesh, ph.states, ph.controls, ph.duration, vectorised_rhs(k, a_c))
         for ph, k in zip(sol.phases, kinds)
     ) if sol.phases else ()
-    return _Attempt(sol, tuple(kinds), errors, time.perf_counter() - tic, _at_bound(sol, bounds))
+    return Attempt(sol, tuple(kinds), errors, time.perf_counter() - tic, _at_bound(sol, bounds))
 
 
 def _at_bound(sol: Solution, bounds) -> tuple[int, ...]:
@@ -204,7 +187,7 @@ def solve_min_time(
 
 
 # --------------------------------------------------------------------------- orchestration
-def _as_guess(att: _Attempt) -> InitialGuess:
+def _as_guess(att: Attempt) -> InitialGuess:
     """The solution of an attempt as an SI guess (phase boundaries appear twice)."""
     t, x, u = [], [], []
     for ph, kind in zip(att.solution.phases, att.kinds):
@@ -215,7 +198,7 @@ def _as_guess(att: _Attempt) -> InitialGuess:
     return InitialGuess(np.concatenate(t), np.vstack(x), np.vstack(u))
 
 
-def _stage(name: str, att: _Attempt) -> Stage:
+def _stage(name: str, att: Attempt) -> Stage:
     sol = att.solution
     t_f = sum(ph.duration for ph in sol.phases) * SUN_AU.time if sol.phases else float("nan")
     return Stage(
@@ -244,7 +227,7 @@ def _run(problem: Transfer, options: Collocation, guess, progress: bool, note: s
     stages: list[Stage] = []
     notes: list[str] = [note] if note else []
 
-    def log(name: str, att: _Attempt) -> None:
+    def log(name: str, att: Attempt) -> None:
         stages.append(_stage(name, att))
         if progress:
             s = stages[-1]
@@ -252,8 +235,14 @@ def _run(problem: Transfer, options: Collocation, guess, progress: bool, note: s
                   f"t_f {s.flight_time / 86400.0:.4f} d, mesh error {s.max_mesh_error:.1e}, "
                   f"{s.wall_time:.2f} s", flush=True)
 
+    if options.refine_structure and problem.coasting and getattr(guess, "success", False) and \
+            getattr(guess, "arcs", ()):
+        warm = _warm_structure(problem, options, guess, turns, log, notes)
+        if warm is not None:
+            return assemble(problem, options, warm, stages, tic, True, "; ".join(notes))
+
     mesh = Mesh.uniform(_intervals_for(options.intervals, guess), options.degree)
-    best: _Attempt | None = None
+    best: Attempt | None = None
     t_f = float(guess.t[-1])
     for k in range(options.max_refinements + 1):
         free = FREE if options.control_form == "sector" else FREE_PITCH
@@ -291,32 +280,40 @@ def _run(problem: Transfer, options: Collocation, guess, progress: bool, note: s
     return assemble(problem, options, best, stages, tic, best.solution.success, "; ".join(notes) or "converged")
 
 
-def _drop_arc(arcs: list[Arc], i: int) -> list[Arc]:
-    """Remove arc ``i``, its time going to the neighbours (merged if of one kind)."""
-    out = arcs[:i] + arcs[i + 1:]
-    if 0 < i < len(arcs) - 1 and arcs[i - 1].kind == arcs[i + 1].kind:
-        left, right = arcs[i - 1], arcs[i + 1]
-        out[i - 1:i + 1] = [Arc(left.kind, left.start, right.end, left.pitch_angle, left.pitch_min, left.pitch_max,
-                                left.throttle_min)]
-    elif i == 0:
-        out[0] = Arc(**{**out[0].__dict__, "start": arcs[0].start})
-    elif i == len(arcs) - 1:
-        out[-1] = Arc(**{**out[-1].__dict__, "end": arcs[-1].end})
-    else:
-        mid = 0.5 * (arcs[i].start + arcs[i].end)
-        out[i - 1] = Arc(**{**out[i - 1].__dict__, "end": mid})
-        out[i] = Arc(**{**out[i].__dict__, "start": mid})
-    return out
+def _warm_structure(problem, options, guess, turns, log, notes) -> Attempt | None:
+    """Continuation: re-solve directly with the arc structure of a converged neighbouring result.
+
+    Accepted only if the re-solve converges with no duration on its trust-region
+    bound, meets the mesh tolerance, and the switching function from its own
+    costates agrees in sign with its throttle at every node (the minimum
+    principle: no arc is missing or superfluous).  Otherwise None, and the
+    caller runs the full single-phase pipeline from the same guess.
+    """
+    arcs = [a for a in guess.arcs if a.end > a.start]
+    local: list[str] = []
+    att = _refine_structure(problem, options, None, guess, turns, log, local, arcs=arcs, label="warm phases")
+    if att is None:
+        notes.append(f"warm start: the guess's arc structure did not re-solve ({'; '.join(local)}); full solve")
+        return None
+    wrong = pmp_violations(att, problem)
+    if wrong or att.max_error > options.mesh_tolerance:
+        why = f"switching function contradicts the throttle at {wrong} nodes" if wrong else \
+            f"mesh error {att.max_error:.1e}"
+        notes.append(f"warm start: guess's arc structure rejected ({why}); full solve")
+        return None
+    notes.extend(local)
+    notes.append("warm start: arc structure of the initial guess kept (switching function agrees)")
+    return att
 
 
-def _refine_structure(problem, options, best, guess, turns, log, notes) -> _Attempt:
+def _refine_structure(problem, options, best, guess, turns, log, notes, arcs=None, label="phases"):
     """Re-solve with one phase per detected arc and free switch times; refine the phase meshes.
 
     An arc shorter than 2 % of t_f that makes the re-solve fail (or pins a
     duration bound) is dropped and the re-solve retried, at most twice; the
     kept solution is always a converged one.
     """
-    arcs = list(_arcs_of(best, problem))
+    arcs = list(arcs_of(best, problem) if arcs is None else arcs)
     if len(arcs) > _MAX_ARCS:
         notes.append(f"{len(arcs)} arcs detected: the throttle chatters or is singular, which a bang-coast "
                      "multi-phase re-solve cannot represent; structure refinement skipped")
@@ -329,7 +326,7 @@ def _refine_structure(problem, options, best, guess, turns, log, notes) -> _Atte
             meshes = arc_meshes(tuple(arcs), _intervals_for(options.phase_intervals, guess, 2), options.degree)
         att = _solve_phases(problem, options, kinds, meshes, guess, [a.start for a in arcs],
                             [a.duration for a in arcs], turns, warm=True)
-        log(f"phases {k}" + (f" (retry {retries})" if retries else ""), att)
+        log(f"{label} {k}" + (f" (retry {retries})" if retries else ""), att)
         if not att.solution.success or att.at_bound:
             why = att.solution.status if not att.solution.success else f"arc durations {list(att.at_bound)} on bounds"
             t_f = arcs[-1].end
@@ -338,12 +335,12 @@ def _refine_structure(problem, options, best, guess, turns, log, notes) -> _Atte
                 i = min(short, key=lambda j: arcs[j].duration)
                 notes.append(f"multi-phase re-solve failed ({why}); dropped the {arcs[i].duration / 86400.0:.2f}-day "
                              f"{arcs[i].kind} arc at {arcs[i].start / 86400.0:.1f} d and retried")
-                arcs, meshes, retries = _drop_arc(arcs, i), None, retries + 1
+                arcs, meshes, retries = drop_arc(arcs, i), None, retries + 1
                 continue
             notes.append(f"multi-phase re-solve failed ({why}); kept the previous solution")
             return best
         best, guess = att, _as_guess(att)
-        new_arcs = list(_arcs_of(att, problem))
+        new_arcs = list(arcs_of(att, problem))
         if len(new_arcs) != len(arcs):  # an arc collapsed: re-mesh the surviving ones
             arcs, meshes = new_arcs, None
         else:
@@ -354,150 +351,3 @@ def _refine_structure(problem, options, best, guess, turns, log, notes) -> _Atte
         if k == options.phase_refinements:
             return best
         k += 1
-
-
-# --------------------------------------------------------------------------- results
-def _nodes(att: _Attempt):
-    """Concatenated SI node data of an attempt: t, states, controls, costates, phase kind per node."""
-    t, x, u, lam, kind = [], [], [], [], []
-    phases = att.solution.phases
-    for j, (ph, k) in enumerate(zip(phases, att.kinds)):
-        v = model_controls(k, ph.controls)
-        t.append(ph.t * SUN_AU.time)
-        x.append(ph.states)
-        u.append(np.vstack([v, v[-1:]]))
-        # the phase end is the next phase's start, or t_f (transversality condition)
-        end = phases[j + 1].costates[:1] if j + 1 < len(phases) else att.solution.final_costate[None, :]
-        lam.append(np.vstack([ph.costates, end]))
-        kind += [k] * ph.mesh.n_nodes
-    return np.concatenate(t), np.vstack(x), np.vstack(u), np.vstack(lam), np.array(kind)
-
-
-def _control_interpolant(att: _Attempt) -> Callable[[np.ndarray], np.ndarray]:
-    """``u(t)`` [t in s] from the LGR control polynomials of every mesh interval of every phase."""
-    pieces = []
-    for ph, kind in zip(att.solution.phases, att.kinds):
-        t0, dur = ph.start * SUN_AU.time, ph.duration * SUN_AU.time
-        for i, (off, deg) in enumerate(zip(ph.mesh.offsets, ph.mesh.degrees)):
-            lo, hi = t0 + dur * ph.mesh.breaks[i], t0 + dur * ph.mesh.breaks[i + 1]
-            pieces.append((lo, hi, deg, ph.controls[off:off + deg], kind))
-
-    def control_at(times: np.ndarray) -> np.ndarray:
-        out = np.zeros((len(times), N_CONTROLS))
-        for j, tq in enumerate(times):
-            lo, hi, deg, v, kind = next((p for p in pieces if p[0] <= tq <= p[1] and p[1] > p[0]), pieces[-1])
-            s = np.clip(2.0 * (tq - lo) / (hi - lo) - 1.0, -1.0, 1.0)
-            vq = lagrange_matrix(lgr_points(deg), [s]) @ v if deg > 1 else v[:1]
-            out[j] = model_controls(kind, vq)[0]
-        norm = np.hypot(out[:, 0], out[:, 1])
-        out[norm > 1.0] /= norm[norm > 1.0, None]
-        return out
-
-    return control_at
-
-
-def _pitch_throttle(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    pitch, throttle = controls_to_pitch(u)
-    pitch = np.where(throttle > 1e-6, pitch, np.nan)  # the pitch of a (numerically) zero thrust is meaningless
-    return pitch, throttle
-
-
-def _arcs_of(att: _Attempt, problem: Transfer) -> tuple[Arc, ...]:
-    t, _, u, _, kind = _nodes(att)
-    pitch, throttle = _pitch_throttle(u)
-    if att.kinds in ((FREE,), (FREE_PITCH,)):
-        return detect_arcs(t, throttle, pitch)
-    arcs = []
-    for ph, k in zip(att.solution.phases, att.kinds):
-        lo, hi = ph.start * SUN_AU.time, (ph.start + ph.duration) * SUN_AU.time
-        if hi - lo <= 1e-9 * t[-1]:
-            continue  # an arc the re-solve shrank to nothing
-        if k == COAST:
-            arcs.append(Arc("coast", lo, hi))
-            continue
-        p, eta = _pitch_throttle(model_controls(k, ph.controls))
-        finite = p[np.isfinite(p)]
-        if finite.size:
-            arcs.append(Arc("thrust", lo, hi, float(finite.mean()), float(finite.min()), float(finite.max()),
-                            float(eta.min())))
-        else:
-            arcs.append(Arc("thrust", lo, hi, throttle_min=float(eta.min())))
-    merged: list[Arc] = []
-    for a in arcs:  # neighbours of one kind after a vanished arc
-        if merged and merged[-1].kind == a.kind == "coast":
-            merged[-1] = Arc("coast", merged[-1].start, a.end)
-        elif merged and merged[-1].kind == a.kind == "thrust":
-            b = merged[-1]
-            pitch = [p for p in (b.pitch_angle, a.pitch_angle) if p is not None]
-            merged[-1] = Arc(
-                "thrust", b.start, a.end,
-                float(np.average(pitch, weights=[b.duration, a.duration][:len(pitch)])) if pitch else None,
-                min((p for p in (b.pitch_min, a.pitch_min) if p is not None), default=None),
-                max((p for p in (b.pitch_max, a.pitch_max) if p is not None), default=None),
-                min((p for p in (b.throttle_min, a.throttle_min) if p is not None), default=None),
-            )
-        else:
-            merged.append(a)
-    return tuple(merged)
-
-
-def assemble(problem: Transfer, options: Collocation, att: _Attempt, stages, tic: float, converged: bool,
-             message: str) -> MinTimeResult:
-    """Build the :class:`MinTimeResult` of an attempt, with verification, costates and structure."""
-    sol = att.solution
-    t5 = eq5_thrust_time(problem)
-    success = bool(converged and sol.success)
-    if not sol.phases:
-        nan = float("nan")
-        empty = np.zeros((0,))
-        ver = Verification(nan, nan, nan, None, False, "no solution to verify")
-        return MinTimeResult(
-            False, sol.status, message, problem, options, nan, empty, np.zeros((0, 4)), np.zeros((0, 2)), empty,
-            empty, np.zeros((0, 4)), empty, empty, (), nan, t5, (), 0, nan, ver,
-            sum(s.iterations for s in stages), time.perf_counter() - tic, nan, tuple(stages),
-        )
-    a_c = problem.characteristic_acceleration / SUN_AU.acceleration
-    t, x, u, lam, _ = _nodes(att)
-    pitch, throttle = _pitch_throttle(u)
-    arcs = _arcs_of(att, problem)
-    flight_time = float(t[-1])
-    s_fun, _ = switching_function(x, lam, a_c, problem.alpha_max)
-    ham = hamiltonian(x, lam, u, a_c, esail_ode())
-    nan = float("nan")
-    if not success:  # an unconverged iterate is no optimum to verify
-        ver = Verification(nan, nan, nan, None, False, "not verified: Ipopt did not converge")
-    else:
-        try:
-            ver = verify_controls(problem, t, u, arcs, flight_time, options.verify_tolerance,
-                                  _control_interpolant(att))
-        except Exception as exc:  # a propagator failure must not hide the NLP outcome
-            ver = Verification(nan, nan, nan, None, False, f"re-integration failed: {exc}")
-    if success and not ver.ok:
-        message = f"{message}; verification FAILED" if message else "verification FAILED"
-    return MinTimeResult(
-        success=success,
-        status=sol.status,
-        message=message,
-        problem=problem,
-        options=options,
-        flight_time=flight_time,
-        t=t,
-        states=x * STATE_SCALE,
-        controls=u,
-        pitch_angle=pitch,
-        throttle=throttle,
-        costates=lam,
-        switching_function=s_fun,
-        hamiltonian=ham,
-        arcs=arcs,
-        thrust_time=float(sum(a.duration for a in arcs if a.kind == "thrust")),
-        thrust_time_eq5=t5,
-        switch_times=switch_times_of(arcs),
-        coast_arcs=sum(a.kind == "coast" for a in arcs),
-        revolutions=float((x[-1, 1] - x[0, 1]) / (2.0 * math.pi)),
-        verification=ver,
-        iterations=sum(s.iterations for s in stages),
-        wall_time=time.perf_counter() - tic,
-        max_mesh_error=att.max_error,
-        stages=tuple(stages),
-    )

@@ -23,7 +23,7 @@ import numpy as np
 
 from .transcription import Mesh
 
-__all__ = ["Arc", "detect_arcs", "arc_meshes", "switch_times_of", "THRUST", "COAST"]
+__all__ = ["Arc", "detect_arcs", "arc_meshes", "switch_times_of", "drop_arc", "THRUST", "COAST"]
 
 THRUST = "thrust"
 COAST = "coast"
@@ -159,3 +159,21 @@ def arc_meshes(arcs: tuple[Arc, ...], intervals: int, degree: int) -> tuple[Mesh
     share = durations / max(durations.sum(), np.finfo(float).tiny)
     counts = np.maximum(2, np.round(share * intervals).astype(int))
     return tuple(Mesh.uniform(int(c), degree) for c in counts)
+
+
+def drop_arc(arcs: list[Arc], i: int) -> list[Arc]:
+    """Remove arc ``i``, its time going to the neighbours (merged if of one kind)."""
+    out = arcs[:i] + arcs[i + 1:]
+    if 0 < i < len(arcs) - 1 and arcs[i - 1].kind == arcs[i + 1].kind:
+        left, right = arcs[i - 1], arcs[i + 1]
+        out[i - 1:i + 1] = [Arc(left.kind, left.start, right.end, left.pitch_angle, left.pitch_min, left.pitch_max,
+                                left.throttle_min)]
+    elif i == 0:
+        out[0] = Arc(**{**out[0].__dict__, "start": arcs[0].start})
+    elif i == len(arcs) - 1:
+        out[-1] = Arc(**{**out[-1].__dict__, "end": arcs[-1].end})
+    else:
+        mid = 0.5 * (arcs[i].start + arcs[i].end)
+        out[i - 1] = Arc(**{**out[i - 1].__dict__, "end": mid})
+        out[i] = Arc(**{**out[i].__dict__, "start": mid})
+    return out

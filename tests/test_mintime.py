@@ -92,7 +92,20 @@ def test_same_optimum_from_different_initial_guesses(earth_mars, name):
 
 def test_warm_start_from_a_result_reaches_the_same_optimum(earth_mars):
     r = solve_min_time(EARTH_MARS, initial_guess=earth_mars)
-    assert r.success and abs(r.flight_time - earth_mars.flight_time) / DAY < 0.01
+    assert r.success and r.verification.ok
+    assert abs(r.flight_time - earth_mars.flight_time) / DAY < 1e-6
+    assert r.iterations < 20 and "structure of the initial guess kept" in r.message
+
+
+def test_warm_start_with_a_wrong_structure_falls_back_to_the_full_solve(earth_mars):
+    # measured: from the a_c = 0.1 optimum, the kept 5-arc structure converges at a_c = 0.105 to 1593.07 d
+    # with an arc duration on its trust-region bound; the cold solve finds 1588.98 d
+    problem = EARTH_MARS.with_overrides(characteristic_acceleration=0.105 * MM_PER_S2)
+    warm = solve_min_time(problem, initial_guess=earth_mars)
+    cold = solve_min_time(problem)
+    assert warm.success and cold.success and warm.verification.ok
+    assert abs(warm.flight_time - cold.flight_time) / DAY < 0.01
+    assert "full solve" in warm.message
 
 
 def test_costates_satisfy_the_necessary_conditions(earth_mars):
