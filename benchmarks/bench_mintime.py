@@ -39,10 +39,15 @@ def _timed(problem, options=None, repeat=1):
     return result, walls
 
 
+def _nlp_time(result) -> float:
+    return sum(s.wall_time for s in result.stages)
+
+
 def pipeline(repeat: int) -> None:
     print(f"== cold start to verified structure-refined optimum (best / median of {repeat}) ==")
     print(f"{'problem':14s} {'t_f [d]':>11s} {'thrust [d]':>11s} {'Eq.5 [d]':>10s} {'miss r [m]':>10s} "
-          f"{'verified':>8s} {'Ipopt it':>8s} {'best [s]':>8s} {'median [s]':>10s}  iterations per solve")
+          f"{'verified':>8s} {'Ipopt it':>8s} {'best [s]':>8s} {'median [s]':>10s} {'NLPs [s]':>8s}  "
+          "iterations per solve")
     for problem in (EARTH_MARS, EARTH_VENUS, EARTH_MARS.with_overrides(characteristic_acceleration=0.2 * MM_PER_S2)):
         r, walls = _timed(problem, repeat=repeat)
         label = problem.name + ("" if problem.characteristic_acceleration == 1e-4 else
@@ -50,12 +55,16 @@ def pipeline(repeat: int) -> None:
         per = " + ".join(f"{s.iterations}" for s in r.stages)
         print(f"{label:14s} {r.flight_time / DAY:11.2f} {r.thrust_time / DAY:11.2f} {r.thrust_time_eq5 / DAY:10.2f} "
               f"{r.verification.miss_radius:10.2e} {str(r.verification.ok):>8s} {r.iterations:8d} "
-              f"{min(walls):8.2f} {statistics.median(walls):10.2f}  {per} ({', '.join(s.name for s in r.stages)})")
+              f"{min(walls):8.2f} {statistics.median(walls):10.2f} {_nlp_time(r):8.2f}  {per} "
+              f"({', '.join(s.name for s in r.stages)})")
     plain = Collocation(refine_structure=False, max_refinements=0)
     r, walls = _timed(EARTH_MARS, plain, repeat=repeat)
     print(f"{'plain 40x4':14s} {r.flight_time / DAY:11.2f} {r.thrust_time / DAY:11.2f} {r.thrust_time_eq5 / DAY:10.2f} "
           f"{r.verification.miss_radius:10.2e} {str(r.verification.ok):>8s} {r.iterations:8d} "
-          f"{min(walls):8.2f} {statistics.median(walls):10.2f}  single mesh, switches inside intervals")
+          f"{min(walls):8.2f} {statistics.median(walls):10.2f} {_nlp_time(r):8.2f}  single mesh, switches inside "
+          "intervals (wall includes re-integrating its node-wise control)")
+    print("NLPs [s]: NLP construction + Ipopt + mesh error estimate of the last run; the rest of the wall time is "
+          "the verification and the result assembly")
 
 
 def control_forms() -> None:
