@@ -34,7 +34,12 @@ __all__ = ["Attempt", "assemble", "arcs_of", "node_data", "pmp_violations"]
 
 @dataclass(frozen=True)
 class Attempt:
-    """One Ipopt solve and what it produced (canonical)."""
+    """One Ipopt solve and what it produced (canonical units).
+
+    ``kinds`` names the phase kinds (:mod:`esail_ocp.phases`), ``errors`` the
+    per-interval error estimates of each phase, ``at_bound`` the phases whose
+    duration ended on its trust-region bound.
+    """
 
     solution: Solution
     kinds: tuple[str, ...]
@@ -44,12 +49,16 @@ class Attempt:
 
     @property
     def max_error(self) -> float:
+        """Largest per-interval error estimate over all phases."""
         return float(max((e.max() for e in self.errors if e.size), default=0.0))
 
 
-
 def node_data(att: Attempt):
-    """Concatenated SI node data of an attempt: t, states, controls, costates, phase kind per node."""
+    """Node data of an attempt, phases concatenated: t [s], states and costates (canonical), controls, kinds.
+
+    A phase boundary appears twice (end of one phase, start of the next), with
+    the same state and each phase's own control.
+    """
     t, x, u, lam, kind = [], [], [], [], []
     phases = att.solution.phases
     for j, (ph, k) in enumerate(zip(phases, att.kinds)):
@@ -134,7 +143,11 @@ def arcs_of(att: Attempt, problem: Transfer) -> tuple[Arc, ...]:
 
 def assemble(problem: Transfer, options: Collocation, att: Attempt, stages, tic: float, converged: bool,
              message: str) -> MinTimeResult:
-    """Build the :class:`MinTimeResult` of an attempt, with verification, costates and structure."""
+    """Build the :class:`MinTimeResult` of an attempt, with verification, costates and structure.
+
+    ``converged`` says whether the attempt may be presented as an optimum; if not, it is
+    reported with ``success=False`` and not re-integrated.
+    """
     sol = att.solution
     t5 = eq5_thrust_time(problem)
     success = bool(converged and sol.success)
@@ -195,7 +208,10 @@ def assemble(problem: Transfer, options: Collocation, att: Attempt, stages, tic:
 
 
 def pmp_violations(att: Attempt, problem: Transfer) -> int:
-    """Nodes where the sign of the switching function contradicts the throttle (|S| > 1e-3 max|S|)."""
+    """Nodes where the sign of the switching function contradicts the throttle (|S| > 1e-3 max|S|).
+
+    Zero on a bang-coast extremal of the minimum principle (thrust iff S > 0).
+    """
     _, x, u, lam, _ = node_data(att)
     a_c = problem.characteristic_acceleration / SUN_AU.acceleration
     s_fun, _ = switching_function(x, lam, a_c, problem.alpha_max)
