@@ -73,13 +73,14 @@ _WARM = {"mu_init": 1e-6, "bound_push": 1e-9, "bound_frac": 1e-9}
 # coarse mesh buys a spurious (discretisation) gain.  A bound that ends up active is reported.
 _ARC_FREEDOM = (0.25, 0.02)
 _WARM_MAX_ITER = 400
+_CONTINUATION_MAX_ITER = 60
 # A coarse first mesh of a many-revolution transfer wastes Ipopt iterations; Earth-Mars (3.4 rev) is unaffected.
 _INTERVALS_PER_REVOLUTION = 6
 _MAX_ARCS = 60  # more arcs than this means chattering or a singular throttle, not bang-coast
 
 
 def _solve_phases(problem: Transfer, options: Collocation, kinds, meshes, guess, starts, durations,
-                  phase_turns, warm: bool = False) -> Attempt:
+                  phase_turns, warm: bool = False, max_iter: int = _WARM_MAX_ITER) -> Attempt:
     tic = time.perf_counter()
     a_c = problem.characteristic_acceleration / SUN_AU.acceleration
     if len(kinds) == 1:
@@ -97,7 +98,7 @@ def _solve_phases(problem: Transfer, options: Collocation, kinds, meshes, guess,
         phases, [a_c], x0, _STATE_LOWER, _STATE_UPPER, final, np.zeros(n_final), np.zeros(n_final), objective,
         {"tol": options.ipopt_tol, "linear_solver": options.linear_solver,
          # a warm-started multi-phase re-solve converges in tens of iterations or not at all
-         "max_iter": min(options.max_iterations, _WARM_MAX_ITER) if len(kinds) > 1 else options.max_iterations,
+         "max_iter": min(options.max_iterations, max_iter) if len(kinds) > 1 else options.max_iterations,
          "print_level": 5 if options.verbose else 0, **(_WARM if warm else {})},
     )
     guesses = [to_phase_guess(guess, s, d, m, k) for s, d, m, k in zip(starts, durations, meshes, kinds)]
@@ -291,7 +292,11 @@ def _warm_structure(problem, options, guess, turns, log, notes) -> Attempt | Non
     """
     arcs = [a for a in guess.arcs if a.end > a.start]
     local: list[str] = []
-    att = _refine_structure(problem, options, None, guess, turns, log, local, arcs=arcs, label="warm phases")
+    # the optimum of another problem is infeasible here: start with Ipopt's ordinary barrier
+    same = getattr(guess, "problem", None) == problem
+    # a continuation that keeps its structure converges in tens of iterations; a changed one is left early
+    att = _refine_structure(problem, options, None, guess, turns, log, local, arcs=arcs, label="warm phases",
+                            first_warm=same, max_retries=0, max_iter=_CONTINUATION_MAX_ITER)
     if att is None:
         notes.append(f"warm start: the guess's arc structure did not re-solve ({'; '.join(local)}); full solve")
         return None
@@ -306,7 +311,8 @@ def _warm_structure(problem, options, guess, turns, log, notes) -> Attempt | Non
     return att
 
 
-def _refine_structure(problem, options, best, guess, turns, log, notes, arcs=None, label="phases"):
+def _refine_structure(problem, options, best, guess, turns, log, notes, arcs=None, label="phases",
+                      first_warm=True, max_retries=2, max_iter=_WARM_MAX_ITER):
     """Re-solve with one phase per detected arc and free switch times; refine the phase meshes.
 
     An arc shorter than 2 % of t_f that makes the re-solve fail (or pins a
@@ -325,13 +331,14 @@ def _refine_structure(problem, options, best, guess, turns, log, notes, arcs=Non
         if meshes is None or len(meshes) != len(arcs):
             meshes = arc_meshes(tuple(arcs), _intervals_for(options.phase_intervals, guess, 2), options.degree)
         att = _solve_phases(problem, options, kinds, meshes, guess, [a.start for a in arcs],
-                            [a.duration for a in arcs], turns, warm=True)
+                            [a.duration for a in arcs], turns, warm=first_warm or k > 0 or retries > 0,
+                            max_iter=max_iter)
         log(f"{label} {k}" + (f" (retry {retries})" if retries else ""), att)
         if not att.solution.success or att.at_bound:
             why = att.solution.status if not att.solution.success else f"arc durations {list(att.at_bound)} on bounds"
             t_f = arcs[-1].end
             short = [i for i, a in enumerate(arcs) if a.duration < 0.02 * t_f]
-            if short and retries < 2 and len(arcs) > 1:
+            if short and retries < max_retries and len(arcs) > 1:
                 i = min(short, key=lambda j: arcs[j].duration)
                 notes.append(f"multi-phase re-solve failed ({why}); dropped the {arcs[i].duration / 86400.0:.2f}-day "
                              f"{arcs[i].kind} arc at {arcs[i].start / 86400.0:.1f} d and retried")

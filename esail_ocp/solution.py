@@ -73,8 +73,9 @@ def node_data(att: Attempt):
     return np.concatenate(t), np.vstack(x), np.vstack(u), np.vstack(lam), np.array(kind)
 
 
-def _control_interpolant(att: Attempt) -> Callable[[np.ndarray], np.ndarray]:
-    """``u(t)`` [t in s] from the LGR control polynomials of every mesh interval of every phase."""
+def _control_interpolant(att: Attempt) -> tuple[Callable[[np.ndarray], np.ndarray], np.ndarray]:
+    """``u(t)`` [t in s] from the LGR control polynomials of every mesh interval of every phase,
+    and the interval boundaries [s] between which it is smooth."""
     pieces = []
     for ph, kind in zip(att.solution.phases, att.kinds):
         t0, dur = ph.start * SUN_AU.time, ph.duration * SUN_AU.time
@@ -93,7 +94,7 @@ def _control_interpolant(att: Attempt) -> Callable[[np.ndarray], np.ndarray]:
         out[norm > 1.0] /= norm[norm > 1.0, None]
         return out
 
-    return control_at
+    return control_at, np.array(sorted({p[0] for p in pieces} | {p[1] for p in pieces}))
 
 
 def _pitch_throttle(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -172,8 +173,8 @@ def assemble(problem: Transfer, options: Collocation, att: Attempt, stages, tic:
         ver = Verification(nan, nan, nan, None, False, "not verified: Ipopt did not converge")
     else:
         try:
-            ver = verify_controls(problem, t, u, arcs, flight_time, options.verify_tolerance,
-                                  _control_interpolant(att))
+            control_at, breaks = _control_interpolant(att)
+            ver = verify_controls(problem, t, u, arcs, flight_time, options.verify_tolerance, control_at, breaks)
         except Exception as exc:  # a propagator failure must not hide the NLP outcome
             ver = Verification(nan, nan, nan, None, False, f"re-integration failed: {exc}")
     if success and not ver.ok:

@@ -17,13 +17,14 @@ simulations section (Adams-Bashforth-Moulton, tolerances 1e-12).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import lru_cache
 
+import casadi as ca
 import numpy as np
 
 from .constants import SUN_AU
-from .propagate import circular_state, propagate_piecewise
-
-_MAX_PIECES = 40_000  # about 10 s of CVODES restarts: the refined hold is skipped beyond this
+from .model import N_STATES, esail_ode
+from .propagate import circular_state, propagate_piecewise, to_canonical_state, to_si_state
 
 __all__ = ["Verification", "verify_controls", "switching_function", "hamiltonian", "piecewise_controls"]
 
@@ -115,7 +116,8 @@ def piecewise_controls(t: np.ndarray, controls: np.ndarray, arcs, control_at=Non
 
 
 def verify_controls(
-    problem, t: np.ndarray, controls: np.ndarray, arcs, flight_time: float, tolerance: float, control_at=None
+    problem, t: np.ndarray, controls: np.ndarray, arcs, flight_time: float, tolerance: float, control_at=None,
+    control_breaks=None,
 ) -> Verification:
     """Re-integrate the control at 1e-12 and measure the miss on the target.
 
@@ -133,23 +135,78 @@ def verify_controls(
         angular-momentum units as ``tolerance`` is of 1 AU, and the phase
         tolerance is ``tolerance / target_radius`` rad.
     control_at : callable, optional
-        ``control_at(times [s]) -> (m, 2)`` control of the solution at any time,
-        used on thrust arcs whose pitch or throttle varies.  Such arcs are held
-        piecewise constant (midpoint values, 16 pieces per node step); if the
-        miss exceeds the tolerance the hold is refined to 64 pieces once, so a
-        failure is not an artefact of the hold alone.
+        ``control_at(times [s]) -> (m, 2)``: the solution's control at any time.
+    control_breaks : array_like, optional
+        Times [s] between which ``control_at`` is smooth (the mesh interval
+        boundaries).
+
+    Notes
+    -----
+    Coast arcs and constant-pitch full-throttle thrust arcs are integrated as
+    one constant-control piece each by :func:`esail_ocp.propagate.propagate_piecewise`
+    (CVODES Adams, 1e-12).  An arc whose control varies is integrated, with
+    ``control_at`` and ``control_breaks``, interval by interval under the
+    degree-11 Chebyshev interpolant of ``control_at`` (CVODES Adams, 1e-12), so
+    no hold error enters; without them, it is held piecewise constant at the
+    node values (first order, see :func:`piecewise_controls`).
     """
-    for substeps in (16, 64):  # the hold of a varying control is second order: refine it once if needed
-        switch, u = piecewise_controls(t, controls, arcs, control_at, substeps)
+    a_c = problem.characteristic_acceleration
+    x = circular_state(problem.initial_radius)
+    if control_at is None or control_breaks is None:
+        switch, u = piecewise_controls(t, controls, arcs)
         switch[-1] = flight_time
-        traj = propagate_piecewise(
-            problem.characteristic_acceleration, switch, u, circular_state(problem.initial_radius),
-            rtol=1e-12, atol=1e-12,
-        )
-        ver = _compare(problem, traj.final_state, flight_time, tolerance, len(u))
-        if ver.ok or control_at is None or len(u) == len(arcs) or len(u) > _MAX_PIECES // 4:
-            return ver
-    return ver
+        traj = propagate_piecewise(a_c, switch, u, x, rtol=1e-12, atol=1e-12)
+        return _compare(problem, traj.final_state, flight_time, tolerance, len(u))
+    breaks = np.asarray(control_breaks, dtype=float)
+    pieces = 0
+    for arc in arcs:
+        if arc.end <= arc.start:
+            continue
+        sub_t, sub_u = piecewise_controls(t, controls, (arc,))
+        if len(sub_u) == 1:  # coast, or constant pitch at full throttle
+            x = propagate_piecewise(a_c, [arc.start, arc.end], sub_u, x, rtol=1e-12, atol=1e-12).final_state
+            pieces += 1
+            continue
+        edges = np.unique(np.concatenate([[arc.start, arc.end], breaks[(breaks > arc.start) & (breaks < arc.end)]]))
+        for lo, hi in zip(edges[:-1], edges[1:]):
+            x = _integrate_polynomial_control(a_c, x, lo, hi, control_at)
+            pieces += 1
+    return _compare(problem, x, flight_time, tolerance, pieces)
+
+
+_CHEBYSHEV_POINTS = 12
+
+
+@lru_cache(maxsize=4)
+def _polynomial_integrator(m: int) -> ca.Function:
+    """CVODES-Adams integrator on tau in [0, 1] of dt f(x, u(tau), a_c), u the Lagrange
+    interpolant through ``m`` Chebyshev points; ``p = (a_c, dt, u_r[0..m), u_theta[0..m))``."""
+    x = ca.SX.sym("x", N_STATES)
+    tau = ca.SX.sym("tau")
+    p = ca.SX.sym("p", 2 + 2 * m)
+    nodes = _chebyshev(m)
+    u = ca.SX.zeros(2)
+    for j in range(m):
+        basis = 1.0
+        for k in range(m):
+            if k != j:
+                basis = basis * (tau - nodes[k]) / (nodes[j] - nodes[k])
+        u = u + basis * ca.vertcat(p[2 + j], p[2 + m + j])
+    dae = {"x": x, "t": tau, "p": p, "ode": p[1] * esail_ode()(x, u, p[0])}
+    opts = {"abstol": 1e-12, "reltol": 1e-12, "linear_multistep_method": "adams", "max_num_steps": 100000}
+    return ca.integrator("verify_polynomial", "cvodes", dae, 0.0, 1.0, opts)
+
+
+def _chebyshev(m: int) -> np.ndarray:
+    return 0.5 * (1.0 - np.cos((2.0 * np.arange(m) + 1.0) * np.pi / (2.0 * m)))
+
+
+def _integrate_polynomial_control(a_c: float, x_si: np.ndarray, lo: float, hi: float, control_at) -> np.ndarray:
+    m = _CHEBYSHEV_POINTS
+    u = np.asarray(control_at(lo + (hi - lo) * _chebyshev(m)), dtype=float)
+    p = np.concatenate([[a_c / SUN_AU.acceleration, (hi - lo) / SUN_AU.time], u[:, 0], u[:, 1]])
+    out = _polynomial_integrator(m)(x0=to_canonical_state(x_si), p=p)
+    return to_si_state(np.asarray(out["xf"]).ravel())
 
 
 def _compare(problem, final_state, flight_time: float, tolerance: float, pieces: int) -> Verification:
