@@ -92,3 +92,20 @@ def test_switching_function_agrees_with_the_optimal_pitch(result):
     _, alpha = switching_function(x, result.costates, a_c, result.problem.alpha_max)
     on = result.throttle > 0.5
     assert np.allclose(alpha[on], result.pitch_angle[on], atol=1e-6)
+
+
+def test_varying_pitch_arc_is_reintegrated_exactly():
+    # a_c = 0.2 mm/s^2 to Mars is not bang-coast at |alpha| = alpha_max: measured, the first thrust arc sweeps
+    # its pitch from +30 to -30 deg just before the coast; its thrust time is 2.75 % above Eq. (5)
+    r = solve_min_time(EARTH_MARS.with_overrides(characteristic_acceleration=0.2e-3))
+    assert r.success and r.verification.ok, r.summary()
+    first = r.arcs[0]
+    assert first.kind == "thrust" and first.pitch_min < -0.9 * ALPHA and first.pitch_max > 0.9 * ALPHA
+    assert r.thrust_time > 1.01 * r.thrust_time_eq5
+    # the sweep is integrated under the collocation control itself, not a hold: few pieces, a small miss
+    assert r.verification.pieces < 100 and r.verification.miss_radius < 1e-7 * AU
+    # and the sweep is what the costates ask for (alpha* of the switching function)
+    a_c = r.problem.characteristic_acceleration / SUN_AU.acceleration
+    _, alpha = switching_function(r.states / np.array(SUN_AU.state_scale()), r.costates, a_c, r.problem.alpha_max)
+    on = r.throttle > 0.5
+    assert np.allclose(alpha[on], r.pitch_angle[on], atol=1e-4)
