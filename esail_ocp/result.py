@@ -141,6 +141,8 @@ class MinTimeResult:
             f"  {'OPTIMAL' if self.success else 'FAILED'}: {self.status} -- {self.message}",
         ]
         if math.isfinite(self.flight_time):
+            if not self.success:
+                lines.append("  (the figures below describe the last iterate, NOT an optimum)")
             lines += [
                 f"  flight time      {self.flight_time / DAY:12.2f} days",
                 f"  thrust time      {self.thrust_time / DAY:12.2f} days "
