@@ -74,6 +74,7 @@ _WARM = {"mu_init": 1e-6, "bound_push": 1e-9, "bound_frac": 1e-9}
 _ARC_FREEDOM = (0.25, 0.02)
 _WARM_MAX_ITER = 400
 _CONTINUATION_MAX_ITER = 60
+_MAX_COLLAPSES = 4  # re-meshes after vanished arcs that do not count against Collocation.phase_refinements
 # A coarse first mesh of a many-revolution transfer wastes Ipopt iterations; Earth-Mars (3.4 rev) is unaffected.
 _INTERVALS_PER_REVOLUTION = 6
 _MAX_ARCS = 60  # more arcs than this means chattering or a singular throttle, not bang-coast
@@ -325,7 +326,7 @@ def _refine_structure(problem, options, best, guess, turns, log, notes, arcs=Non
                      "multi-phase re-solve cannot represent; structure refinement skipped")
         return best
     meshes = None
-    retries, k = 0, 0
+    retries, k, collapses = 0, 0, 0
     while True:
         kinds = tuple(THRUST if a.kind == "thrust" else COAST for a in arcs)
         if meshes is None or len(meshes) != len(arcs):
@@ -333,7 +334,7 @@ def _refine_structure(problem, options, best, guess, turns, log, notes, arcs=Non
         att = _solve_phases(problem, options, kinds, meshes, guess, [a.start for a in arcs],
                             [a.duration for a in arcs], turns, warm=first_warm or k > 0 or retries > 0,
                             max_iter=max_iter)
-        log(f"{label} {k}" + (f" (retry {retries})" if retries else ""), att)
+        log(f"{label} {k + collapses}" + (f" (retry {retries})" if retries else ""), att)
         if not att.solution.success or att.at_bound:
             why = att.solution.status if not att.solution.success else f"arc durations {list(att.at_bound)} on bounds"
             t_f = arcs[-1].end
@@ -348,8 +349,12 @@ def _refine_structure(problem, options, best, guess, turns, log, notes, arcs=Non
             return best
         best, guess = att, _as_guess(att)
         new_arcs = list(arcs_of(att, problem))
-        if len(new_arcs) != len(arcs):  # an arc collapsed: re-mesh the surviving ones
+        if len(new_arcs) != len(arcs):  # an arc collapsed: re-mesh the surviving ones (not a refinement step)
+            shrunk = len(new_arcs) < len(arcs)
             arcs, meshes = new_arcs, None
+            if shrunk and collapses < _MAX_COLLAPSES:
+                collapses += 1
+                continue
         else:
             arcs = new_arcs
             if att.max_error <= options.mesh_tolerance:

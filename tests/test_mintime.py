@@ -212,3 +212,31 @@ def test_target_beyond_the_analytic_critical_time_uses_a_linear_guess():
     r = solve_min_time(problem)
     assert "linear initial guess" in r.message
     assert r.success and r.verification.ok, r.summary()
+
+
+_GRID = [  # (a_c [mm/s^2], target [AU], alpha_max [deg]); measured all converged and verified
+    (0.05, 0.5, 10), (0.05, 5.2, 60), (0.1, 2.5, 10), (0.1, 5.2, 60), (0.3, 0.723, 60), (0.3, 5.2, 10),
+    (1.0, 0.5, 60), (1.0, 2.5, 30),
+]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("ac", "target", "alpha"), _GRID)
+def test_converged_and_verified_across_the_parameter_space(ac, target, alpha):
+    problem = EARTH_MARS.with_overrides(characteristic_acceleration=ac * MM_PER_S2, target_radius=target * AU,
+                                        alpha_max=math.radians(alpha), name="grid")
+    r = solve_min_time(problem)
+    assert r.success and r.verification.ok, r.summary()
+    assert r.max_mesh_error <= r.options.mesh_tolerance
+    assert r.thrust_time >= r.thrust_time_eq5 * (1 - 1e-6)
+    assert np.max(np.abs(r.hamiltonian + 1.0)) < 1e-2
+
+
+@pytest.mark.slow
+def test_chattering_throttle_is_reported_not_hidden():
+    # a_c = 1 mm/s^2, alpha_max = 10 deg to 1.524 AU: measured 257 arcs on the single-phase mesh, i.e. a
+    # chattering or singular throttle; the solver must say so and the re-integration must not pass
+    problem = EARTH_MARS.with_overrides(characteristic_acceleration=1.0 * MM_PER_S2, alpha_max=math.radians(10.0))
+    r = solve_min_time(problem)
+    assert "chatters or is singular" in r.message
+    assert not r.verification.ok and "verification FAILED" in r.message
