@@ -77,7 +77,7 @@ _CONTINUATION_MAX_ITER = 60
 _MAX_COLLAPSES = 4  # re-meshes after vanished arcs that do not count against Collocation.phase_refinements
 # A coarse first mesh of a many-revolution transfer wastes Ipopt iterations; Earth-Mars (3.4 rev) is unaffected.
 _INTERVALS_PER_REVOLUTION = 6
-_MAX_ARCS = 60  # more arcs than this means chattering or a singular throttle, not bang-coast
+_MAX_ARCS = 100  # more arcs than this means chattering or a singular throttle, not bang-coast
 
 
 def _solve_phases(problem: Transfer, options: Collocation, kinds, meshes, guess, starts, durations,
