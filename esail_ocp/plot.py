@@ -13,11 +13,16 @@ trajectory plot.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from .constants import AU, DAY
+
+if TYPE_CHECKING:
+    from .result import MinTimeResult
 
 __all__ = ["plot_trajectory", "plot_states_controls", "plot_switching_function"]
 
@@ -31,7 +36,7 @@ def _arc_masks(result):
         yield arc, (result.t >= arc.start) & (result.t <= arc.end)
 
 
-def plot_trajectory(result, ax: Axes | None = None):
+def plot_trajectory(result: MinTimeResult, ax: Axes | None = None) -> tuple[Figure, Axes]:
     """Trajectory in the orbital plane, thrust arcs solid red, coast arcs dashed blue.
 
     Parameters
@@ -69,7 +74,7 @@ def plot_trajectory(result, ax: Axes | None = None):
     return fig, ax
 
 
-def plot_states_controls(result):
+def plot_states_controls(result: MinTimeResult) -> tuple[Figure, np.ndarray]:
     """States (r, theta, r_dot, h) and controls (pitch angle, throttle) against time in days.
 
     Returns
@@ -102,7 +107,7 @@ def plot_states_controls(result):
     return fig, axes
 
 
-def plot_switching_function(result):
+def plot_switching_function(result: MinTimeResult) -> tuple[Figure, np.ndarray]:
     """Switching function from the NLP costates beside the throttle.
 
     Thrust should be on where the switching function is positive and off

@@ -34,6 +34,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--phase-intervals", type=int, help="mesh intervals of the multi-phase re-solve")
     parser.add_argument("--no-structure", action="store_true", help="skip the multi-phase switch-time refinement")
     parser.add_argument("--control-form", choices=("sector", "pitch"), help="control parametrisation of the NLP")
+    parser.add_argument("--initial-guess", metavar="JSON",
+                        help="warm start from a result saved by a previous solve (its .json file)")
     parser.add_argument("--out", default="results/solve", help="output directory (default results/solve)")
     parser.add_argument("--no-plots", action="store_true", help="do not write figures")
     parser.add_argument("--verbose", action="store_true", help="print Ipopt's iterations")
@@ -70,13 +72,15 @@ def _build(args: argparse.Namespace):
 def main(args: argparse.Namespace) -> int:
     """Run ``esail-ocp solve``; returns the exit code."""
     from .mintime import solve_min_time
+    from .result import MinTimeResult
 
     try:
         problem, options = _build(args)
-    except ValueError as exc:
+        guess = MinTimeResult.load(args.initial_guess) if getattr(args, "initial_guess", None) else None
+    except (ValueError, OSError, KeyError) as exc:
         print(f"esail-ocp solve: error: {exc}", file=sys.stderr)
         return 2
-    result = solve_min_time(problem, options, progress=True)
+    result = solve_min_time(problem, options, initial_guess=guess, progress=True)
     print(result.summary())
     out = Path(args.out)
     stem = problem.name if not _overridden(args) else _stem(problem)

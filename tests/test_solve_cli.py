@@ -51,3 +51,12 @@ def test_ipopt_failure_exits_nonzero(tmp_path, capsys, monkeypatch):
     monkeypatch.setattr(solve_cli, "_build", starved)
     assert _run(["earth-mars", "--out", str(tmp_path), "--no-plots"]) == 1
     assert "no optimum" in capsys.readouterr().err
+
+
+def test_warm_start_from_a_saved_result(tmp_path, capsys):
+    assert _run(["earth-venus", "--out", str(tmp_path / "a"), "--no-plots"]) == 0
+    capsys.readouterr()
+    saved = tmp_path / "a" / "earth-venus.json"
+    assert _run(["earth-venus", "--initial-guess", str(saved), "--out", str(tmp_path / "b"), "--no-plots"]) == 0
+    assert "structure of the initial guess kept" in capsys.readouterr().out
+    assert _run(["earth-venus", "--initial-guess", str(tmp_path / "missing.json"), "--out", str(tmp_path)]) == 2
