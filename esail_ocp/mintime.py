@@ -173,6 +173,20 @@ def solve_min_time(
     ValueError
         For a bad ``problem``, ``options`` or ``initial_guess``, naming it.
 
+    Notes
+    -----
+    Trust a result when ``success`` (Ipopt converged, ``Solve_Succeeded``) and
+    ``verification.ok`` (the re-integration meets the target) both hold;
+    ``message`` says what else happened (mesh error above tolerance, a dropped
+    arc, a chattering throttle, a rejected warm structure).  A converged
+    ``MinTimeResult`` as ``initial_guess`` is first re-solved with its own arc
+    structure (continuation, a few iterations when the structure persists);
+    that answer is kept only if it converges inside the trust region, meets the
+    mesh tolerance and its switching function agrees with its throttle,
+    otherwise the full solve runs from the same guess.  The problem is
+    nonconvex: from every guess tried for Earth-Mars the same optimum was
+    found, but a global optimum is not guaranteed.
+
     References
     ----------
     Quarta & Mengali, Eqs. (1)-(5) and the minimum-time rendezvous paragraph.
