@@ -1,0 +1,317 @@
+"""Study definitions: a base transfer plus the axes to sweep, cut into continuation chains.
+
+A :class:`Study` validates itself when it is built, before any solve, and names
+the offending field.  :mod:`esail_ocp.study` runs it.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import itertools
+import json
+import math
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass, field, is_dataclass, replace
+from typing import Any
+
+__all__ = ["AXES", "Case", "Study"]
+
+AXES: tuple[str, ...] = ("characteristic_acceleration", "target_radius", "alpha_max", "target_phase")
+"""Sweepable fields of :class:`esail_ocp.problem.Transfer`, in grid order."""
+
+
+# --------------------------------------------------------------------------- definition
+
+
+def _axis_values(name: str, values: Any) -> tuple[float, ...] | None:
+    if values is None:
+        return None
+    if isinstance(values, (int, float)):
+        values = (values,)
+    try:
+        values = tuple(values)
+    except TypeError:
+        raise ValueError(f"{name} must be a sequence of numbers or None, got {values!r}") from None
+    if not values:
+        raise ValueError(f"{name}: the axis is empty; give at least one value or None to keep the base value")
+    out = []
+    for k, v in enumerate(values):
+        try:
+            v = float(v)
+        except (TypeError, ValueError):
+            raise ValueError(f"{name}[{k}] must be a real number, got {v!r}") from None
+        if not math.isfinite(v):
+            raise ValueError(f"{name}[{k}] must be finite, got {v!r}")
+        out.append(v)
+    if len(set(out)) != len(out):
+        raise ValueError(f"{name} has repeated values {out}; each case must be distinct")
+    return tuple(out)
+
+
+def _resolve_problem(problem: Any) -> Any:
+    if isinstance(problem, str):
+        from problems.transfers import get_problem
+
+        try:
+            return get_problem(problem)
+        except ValueError as exc:
+            raise ValueError(f"problem: {exc}") from None
+    if not hasattr(problem, "with_overrides"):
+        raise ValueError(f"problem must be a problem name or a Transfer, got {problem!r}")
+    return problem
+
+
+@dataclass(frozen=True)
+class Case:
+    """One solve of a study.
+
+    Attributes
+    ----------
+    index : int
+        Position in the study's case order (row of the summary table).
+    case_id : str
+        Hash of the case's physics and numerics: the key of its stored record.
+    problem : Transfer
+        The transfer to solve.
+    chain, chain_position : int
+        Continuation chain and position in it (0 = cold start).
+    """
+
+    index: int
+    case_id: str
+    problem: Any
+    chain: int = 0
+    chain_position: int = 0
+
+
+@dataclass(frozen=True)
+class Study:
+    """A parameter sweep of the minimum-time transfer.
+
+    Parameters
+    ----------
+    name : str
+        Label of the study; also its default output folder name.
+    problem : str, Transfer, or sequence of them
+        Base transfer(s), by name (see :mod:`problems.transfers`) or as
+        objects.  Several base problems are an outermost axis (for instance
+        Earth-Mars and Earth-Venus over the same a_c grid).
+    characteristic_acceleration : sequence of float, optional
+        a_c values [m/s^2], each > 0.
+    target_radius : sequence of float, optional
+        Target orbit radii [m].
+    alpha_max : sequence of float, optional
+        Pitch limits [rad], each in (0, 90) deg.
+    target_phase : sequence of float, optional
+        Initial phase angles of the target body [rad] (phased rendezvous).
+    product : {"grid", "zip"}
+        ``"grid"``: every combination of the given axes; ``"zip"``: the axes
+        taken together, element by element (all of the same length).
+    continuation_axis : str, optional
+        Axis along which each case warm-starts from its solved neighbour; by
+        default the longest given axis.
+    descending : bool
+        Run each chain from the largest value of the continuation axis down
+        (the default: for a_c, from the short easy transfers to the long
+        many-revolution ones).
+    chain_length : int
+        Largest number of cases in one continuation chain; longer lines of the
+        grid are cut into near-equal chains that run in parallel (1: every
+        case cold).
+    compare_cold : bool
+        Solve every warm-started case cold as well and keep the lower t_f (and
+        continue the chain from it).  Continuation follows one branch of local
+        optima, past the point where another branch becomes better (the
+        phasing revolution count of a phased rendezvous, say); this takes the
+        better of the two at twice the cost.
+    options : Collocation, optional
+        Numerical options handed to the solver (part of each case's key).
+    description : str
+        One line for humans.
+
+    Raises
+    ------
+    ValueError
+        Before any solve, naming the bad field: an empty axis, an invalid
+        value (for instance a negative a_c), an unknown problem name, axes of
+        different lengths with ``product="zip"``, or any case that the
+        transfer itself rejects.
+    """
+
+    name: str
+    problem: Any
+    characteristic_acceleration: Sequence[float] | None = None
+    target_radius: Sequence[float] | None = None
+    alpha_max: Sequence[float] | None = None
+    target_phase: Sequence[float] | None = None
+    product: str = "grid"
+    continuation_axis: str | None = None
+    descending: bool = True
+    chain_length: int = 10
+    compare_cold: bool = False
+    options: Any = None
+    description: str = ""
+    _cases: tuple = field(default=(), init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731
+        if not isinstance(self.name, str) or not self.name.strip() or "/" in self.name:
+            raise ValueError(f"name must be a non-empty string without '/', got {self.name!r}")
+        problems = self.problem if isinstance(self.problem, (list, tuple)) else (self.problem,)
+        if not problems:
+            raise ValueError("problem: the list of base problems is empty")
+        resolved = tuple(_resolve_problem(p) for p in problems)
+        set_("problem", resolved if len(resolved) > 1 else resolved[0])
+        for axis in AXES:
+            set_(axis, _axis_values(axis, getattr(self, axis)))
+        if self.characteristic_acceleration is not None:
+            for k, a_c in enumerate(self.characteristic_acceleration):
+                if a_c <= 0.0:
+                    raise ValueError(f"characteristic_acceleration[{k}] must be > 0 m/s^2, got {a_c!r}")
+        if self.target_radius is not None:
+            for k, r in enumerate(self.target_radius):
+                if r <= 0.0:
+                    raise ValueError(f"target_radius[{k}] must be > 0 m, got {r!r}")
+        if self.alpha_max is not None:
+            for k, a in enumerate(self.alpha_max):
+                if not 0.0 < a < 0.5 * math.pi:
+                    raise ValueError(f"alpha_max[{k}] must be in (0, 90) deg, got {math.degrees(a):.6g} deg")
+        if self.product not in ("grid", "zip"):
+            raise ValueError(f"product must be 'grid' or 'zip', got {self.product!r}")
+        given = self.axes
+        if self.product == "zip":
+            lengths = {axis: len(values) for axis, values in given.items()}
+            if len(set(lengths.values())) > 1:
+                raise ValueError(f"product='zip' needs axes of one length, got lengths {lengths}")
+        if self.continuation_axis is not None and self.continuation_axis not in given:
+            raise ValueError(
+                f"continuation_axis must be one of the given axes {tuple(given)}, got {self.continuation_axis!r}"
+            )
+        if isinstance(self.chain_length, bool) or not isinstance(self.chain_length, int) or self.chain_length < 1:
+            raise ValueError(f"chain_length must be an integer >= 1, got {self.chain_length!r}")
+        if not isinstance(self.compare_cold, bool):
+            raise ValueError(f"compare_cold must be True or False, got {self.compare_cold!r}")
+        set_("_cases", self._build_cases())
+
+    # -- axes and cases
+
+    @property
+    def base_problems(self) -> tuple[Any, ...]:
+        """The base transfer(s) as a tuple."""
+        return self.problem if isinstance(self.problem, tuple) else (self.problem,)
+
+    @property
+    def axes(self) -> dict[str, tuple[float, ...]]:
+        """The given (non-None) axes, by field name."""
+        return {axis: getattr(self, axis) for axis in AXES if getattr(self, axis) is not None}
+
+    @property
+    def sweep_axis(self) -> str | None:
+        """The continuation axis (given, or the longest given axis)."""
+        given = self.axes
+        if self.continuation_axis is not None or not given:
+            return self.continuation_axis
+        return max(given, key=lambda axis: len(given[axis]))  # first of the longest, in AXES order
+
+    def _build_cases(self) -> tuple[Case, ...]:
+        given = self.axes
+        names = tuple(given)
+        if self.product == "zip":
+            combos = list(zip(*given.values())) if given else [()]
+        else:
+            combos = list(itertools.product(*given.values()))
+        cases = []
+        base_of: list[int] = []
+        for b, base in enumerate(self.base_problems):
+            for values in combos:
+                overrides = dict(zip(names, values))
+                try:
+                    transfer = base.with_overrides(**overrides)
+                except ValueError as exc:
+                    shown = ", ".join(f"{k}={v:.6g}" for k, v in overrides.items())
+                    raise ValueError(f"study {self.name!r}, case {len(cases)} ({base.name}; {shown}): {exc}") from None
+                cases.append(Case(index=len(cases), case_id=_case_key(transfer, self.options), problem=transfer))
+                base_of.append(b)
+        if len({c.case_id for c in cases}) != len(cases):
+            raise ValueError(f"study {self.name!r} defines the same case twice; check the axes and base problems")
+        return self._assign_chains(cases, base_of)
+
+    def _assign_chains(self, cases: list[Case], base_of: list[int]) -> tuple[Case, ...]:
+        axis = self.sweep_axis
+        if axis is None:
+            return tuple(replace(c, chain=k) for k, c in enumerate(cases))
+        others = [a for a in self.axes if a != axis]
+        lines: dict[tuple, list[Case]] = {}
+        for c in cases:
+            if self.product == "zip":  # one line per base problem: the zipped order
+                key: tuple = (base_of[c.index],)
+            else:
+                key = (base_of[c.index],) + tuple(getattr(c.problem, a) for a in others)
+            lines.setdefault(key, []).append(c)
+        out: dict[int, Case] = {}
+        chain = 0
+        for line in lines.values():
+            line.sort(key=lambda c: getattr(c.problem, axis), reverse=self.descending)
+            pieces = math.ceil(len(line) / self.chain_length)
+            bounds = [round(k * len(line) / pieces) for k in range(pieces + 1)]
+            for a, b in zip(bounds[:-1], bounds[1:]):
+                for position, c in enumerate(line[a:b]):
+                    out[c.index] = replace(c, chain=chain, chain_position=position)
+                chain += 1
+        return tuple(out[k] for k in range(len(cases)))
+
+    def cases(self) -> tuple[Case, ...]:
+        """All cases, in table order (base problem, then the axes in :data:`AXES` order)."""
+        return self._cases
+
+    def chains(self) -> tuple[tuple[Case, ...], ...]:
+        """The continuation chains, each in solve order."""
+        chains: dict[int, list[Case]] = {}
+        for c in self._cases:
+            chains.setdefault(c.chain, []).append(c)
+        return tuple(tuple(sorted(v, key=lambda c: c.chain_position)) for _, v in sorted(chains.items()))
+
+    def with_overrides(self, **changes: Any) -> Study:
+        """A copy with some fields replaced (validated again)."""
+        return replace(self, **changes)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-friendly definition (SI units)."""
+        return {
+            "name": self.name,
+            "description": self.description,
+            "problem": [_asdict(p) for p in self.base_problems],
+            **{axis: list(values) for axis, values in self.axes.items()},
+            "product": self.product,
+            "continuation_axis": self.sweep_axis,
+            "descending": self.descending,
+            "chain_length": self.chain_length,
+            "compare_cold": self.compare_cold,
+            "options": _asdict(self.options),
+            "cases": len(self._cases),
+            "chains": len(self.chains()),
+        }
+
+
+def _asdict(obj: Any) -> Any:
+    if obj is None:
+        return None
+    if is_dataclass(obj) and not isinstance(obj, type):
+        return asdict(obj)
+    return repr(obj)
+
+
+def _case_key(problem: Any, options: Any) -> str:
+    """Hash of the physics and the effective numerics of a case: the key of its record.
+
+    ``options=None`` is hashed as the solver's default ``Collocation()``, so that
+    records solved under old defaults are not taken for new ones.
+    """
+    if options is None:
+        from .problem import Collocation
+
+        options = Collocation()
+    payload = json.dumps({"problem": _asdict(problem), "options": _asdict(options)}, sort_keys=True, default=repr)
+    return "c" + hashlib.sha1(payload.encode()).hexdigest()[:12]
+
+
