@@ -58,7 +58,7 @@ from .phases import (
 )
 from .problem import Collocation, Transfer
 from .result import MinTimeResult, Stage
-from .solution import Attempt, arcs_of, assemble, pmp_violations
+from .solution import Attempt, arcs_of, assemble, missing_arcs, pmp_violations
 from .structure import arc_meshes, drop_arc
 from .transcription import Mesh, interval_errors
 
@@ -74,6 +74,7 @@ _WARM = {"mu_init": 1e-6, "bound_push": 1e-9, "bound_frac": 1e-9}
 _ARC_FREEDOM = (0.25, 0.02)
 _WARM_MAX_ITER = 400
 _CONTINUATION_MAX_ITER = 60
+_MAX_INSERTIONS = 2  # rounds of inserting arcs the switching function asks for
 _MAX_COLLAPSES = 4  # re-meshes after vanished arcs that do not count against Collocation.phase_refinements
 # A coarse first mesh of a many-revolution transfer wastes Ipopt iterations; Earth-Mars (3.4 rev) is unaffected.
 _INTERVALS_PER_REVOLUTION = 6
@@ -285,6 +286,8 @@ def _run(problem: Transfer, options: Collocation, guess, progress: bool, note: s
     if options.refine_structure and problem.coasting:
         single = best
         best = _refine_structure(problem, options, best, guess, turns, log, notes)
+        if best is not single:
+            best = _complete_structure(problem, options, best, turns, log, notes)
         if best is not single and best.max_error > max(single.max_error, options.mesh_tolerance):
             notes.append(f"multi-phase solution less accurate (mesh error {best.max_error:.1e}) than the "
                          f"single-phase one ({single.max_error:.1e}); kept the single-phase solution")
@@ -324,6 +327,34 @@ def _warm_structure(problem, options, guess, turns, log, notes) -> Attempt | Non
     notes.extend(local)
     notes.append("warm start: arc structure of the initial guess kept (switching function agrees)")
     return att
+
+
+def _complete_structure(problem, options, best: Attempt, turns, log, notes) -> Attempt:
+    """Insert the arcs the switching function asks for (a short coast the first mesh missed) and re-solve.
+
+    The new structure contains the old one (an inserted arc may shrink to
+    nothing), so its optimum is kept only if it is converged, no slower, on the
+    mesh tolerance and has fewer sign contradictions of the switching function.
+    """
+    for _ in range(_MAX_INSERTIONS):
+        arcs = missing_arcs(best, problem)
+        if arcs is None:
+            return best
+        local: list[str] = []
+        att = _refine_structure(problem, options, best, _as_guess(best), turns, log, local, arcs=arcs,
+                                label="phases+", max_retries=0)
+        t_old = sum(ph.duration for ph in best.solution.phases)
+        t_new = sum(ph.duration for ph in att.solution.phases)
+        better = (att is not best and att.solution.success and t_new <= t_old * (1.0 + 1e-12)
+                  and att.max_error <= max(best.max_error, options.mesh_tolerance))
+        if not better:
+            notes.append("the switching function asked for an arc the re-solve could not use; kept the previous "
+                         "structure")
+            return best
+        gain = (t_old - t_new) * SUN_AU.time / 86400.0
+        notes.append(f"inserted the arc(s) the switching function asked for: t_f {gain:.4f} d shorter")
+        best = att
+    return best
 
 
 def _refine_structure(problem, options, best, guess, turns, log, notes, arcs=None, label="phases",

@@ -29,7 +29,7 @@ from .structure import Arc, detect_arcs, switch_times_of
 from .transcription import lagrange_matrix, lgr_points
 from .verify import Verification, hamiltonian, switching_function, verify_controls
 
-__all__ = ["Attempt", "assemble", "arcs_of", "node_data", "pmp_violations"]
+__all__ = ["Attempt", "assemble", "arcs_of", "missing_arcs", "node_data", "pmp_violations"]
 
 
 @dataclass(frozen=True)
@@ -219,3 +219,50 @@ def pmp_violations(att: Attempt, problem: Transfer) -> int:
     throttle = np.hypot(u[:, 0], u[:, 1])
     clear = np.abs(s_fun) > 1e-3 * np.max(np.abs(s_fun))
     return int(np.sum((s_fun[clear] > 0) != (throttle[clear] > 0.5)))
+
+
+def missing_arcs(att: Attempt, problem: Transfer, threshold: float = 2e-4) -> list[Arc] | None:
+    """Arcs with the ones the switching function asks for inserted, or None if it asks for none.
+
+    A thrust arc on which ``S / max|S|`` falls below ``-threshold`` at interior
+    nodes gets a coast arc over those nodes, and a coast arc on which it rises
+    above ``threshold`` a thrust arc (pitch from the costates).  The threshold
+    sits above the noise of the LGR costate estimate (``|H + 1|`` ~ 1e-4).
+    """
+    t, x, u, lam, _ = node_data(att)
+    a_c = problem.characteristic_acceleration / SUN_AU.acceleration
+    s_fun, alpha_star = switching_function(x, lam, a_c, problem.alpha_max)
+    s_rel = s_fun / np.max(np.abs(s_fun))
+    out: list[Arc] = []
+    changed = False
+    for arc in arcs_of(att, problem):
+        inside = np.nonzero((t > arc.start) & (t < arc.end))[0]
+        sign = -1.0 if arc.kind == "thrust" else 1.0
+        bad = inside[sign * s_rel[inside] > threshold]
+        if bad.size == 0:
+            out.append(arc)
+            continue
+        worst = bad[np.argmax(sign * s_rel[bad])]
+        block = [worst]  # the contiguous run of violating nodes around the worst one
+        for step in (-1, 1):
+            j = worst + step
+            while j in set(bad.tolist()):
+                block.append(j)
+                j += step
+        lo_i, hi_i = min(block), max(block)
+        t_a = 0.5 * (t[lo_i - 1] + t[lo_i]) if lo_i > 0 else t[lo_i]
+        t_b = 0.5 * (t[hi_i] + t[hi_i + 1]) if hi_i + 1 < t.size else t[hi_i]
+        t_a, t_b = max(t_a, arc.start), min(t_b, arc.end)
+        if not arc.start < t_a < t_b < arc.end:
+            out.append(arc)
+            continue
+        changed = True
+        if arc.kind == "thrust":
+            keep = dict(pitch_angle=arc.pitch_angle, pitch_min=arc.pitch_min, pitch_max=arc.pitch_max,
+                        throttle_min=arc.throttle_min)
+            out += [Arc("thrust", arc.start, t_a, **keep), Arc("coast", t_a, t_b), Arc("thrust", t_b, arc.end, **keep)]
+        else:
+            pitch = float(np.mean(alpha_star[block]))
+            out += [Arc("coast", arc.start, t_a), Arc("thrust", t_a, t_b, pitch, pitch, pitch, 1.0),
+                    Arc("coast", t_b, arc.end)]
+    return out if changed else None

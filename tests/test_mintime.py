@@ -240,3 +240,16 @@ def test_chattering_throttle_is_reported_not_hidden():
     r = solve_min_time(problem)
     assert "chatters or is singular" in r.message
     assert not r.verification.ok and "verification FAILED" in r.message
+
+
+def test_a_coast_arc_the_first_mesh_missed_is_inserted():
+    # measured: at a_c = 0.095 mm/s^2 the detected 5-arc structure converges to 1859.0474 d with the switching
+    # function slightly negative (-1e-3 of its maximum) inside the last thrust arc; inserting the coast arc it asks
+    # for gives 1859.0450 d, the optimum that continuation from a_c = 0.098 also reaches
+    r = solve_min_time(EARTH_MARS.with_overrides(characteristic_acceleration=0.095 * MM_PER_S2))
+    assert r.success and r.verification.ok
+    assert "inserted the arc" in r.message
+    s = r.switching_function / np.max(np.abs(r.switching_function))
+    for arc in r.arcs:
+        inside = (r.t > arc.start) & (r.t < arc.end)
+        assert np.all(s[inside] > -2e-4) if arc.kind == "thrust" else np.all(s[inside] < 2e-4)
