@@ -333,8 +333,9 @@ def _complete_structure(problem, options, best: Attempt, turns, log, notes) -> A
     """Insert the arcs the switching function asks for (a short coast the first mesh missed) and re-solve.
 
     The new structure contains the old one (an inserted arc may shrink to
-    nothing), so its optimum is kept only if it is converged, no slower, on the
-    mesh tolerance and has fewer sign contradictions of the switching function.
+    nothing), so its optimum is kept only if it is converged, on the mesh
+    tolerance and faster by more than 1e-8 t_f (otherwise the dip was noise of
+    the costate estimate).
     """
     for _ in range(_MAX_INSERTIONS):
         arcs = missing_arcs(best, problem)
@@ -345,11 +346,13 @@ def _complete_structure(problem, options, best: Attempt, turns, log, notes) -> A
                                 label="phases+", max_retries=0)
         t_old = sum(ph.duration for ph in best.solution.phases)
         t_new = sum(ph.duration for ph in att.solution.phases)
-        better = (att is not best and att.solution.success and t_new <= t_old * (1.0 + 1e-12)
+        usable = (att is not best and att.solution.success
                   and att.max_error <= max(best.max_error, options.mesh_tolerance))
-        if not better:
+        if not usable:
             notes.append("the switching function asked for an arc the re-solve could not use; kept the previous "
                          "structure")
+            return best
+        if t_new > t_old * (1.0 - 1e-8):  # the dip was costate noise: the inserted arc bought nothing
             return best
         gain = (t_old - t_new) * SUN_AU.time / 86400.0
         notes.append(f"inserted the arc(s) the switching function asked for: t_f {gain:.4f} d shorter")
