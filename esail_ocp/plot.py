@@ -36,6 +36,21 @@ def _arc_masks(result):
         yield arc, (result.t >= arc.start) & (result.t <= arc.end)
 
 
+def _polar_samples(t, r, theta, per_interval: int = 12):
+    """The nodes with points in between, spaced in (r, theta) rather than on straight chords in the plane.
+
+    Collocation nodes lie several degrees of polar angle apart; joining them by
+    straight lines in x-y draws a polygon, joining them in polar coordinates
+    draws the spiral.  This is a drawing aid only: the values at the nodes are
+    the solver's.
+    """
+    if t.size < 2:
+        return r, theta
+    s = np.linspace(0.0, t.size - 1.0, (t.size - 1) * per_interval + 1)
+    nodes = np.arange(t.size, dtype=float)
+    return np.interp(s, nodes, r), np.interp(s, nodes, theta)
+
+
 def plot_trajectory(result: MinTimeResult, ax: Axes | None = None) -> tuple[Figure, Axes]:
     """Trajectory in the orbital plane, thrust arcs solid red, coast arcs dashed blue.
 
@@ -59,13 +74,14 @@ def plot_trajectory(result: MinTimeResult, ax: Axes | None = None) -> tuple[Figu
     labelled = set()
     for arc, mask in _arc_masks(result):
         thrust = arc.kind == "thrust"
-        ax.plot(x[mask], y[mask], color=_THRUST_COLOR if thrust else _COAST_COLOR, ls="-" if thrust else "--",
-                lw=1.4, label=None if arc.kind in labelled else f"{arc.kind} arc")
+        r_arc, theta_arc = _polar_samples(result.t[mask], r[mask], theta[mask])
+        ax.plot(r_arc * np.cos(theta_arc), r_arc * np.sin(theta_arc), color=_THRUST_COLOR if thrust else _COAST_COLOR,
+                ls="-" if thrust else "--", lw=1.4, label=None if arc.kind in labelled else f"{arc.kind} arc")
         labelled.add(arc.kind)
     if x.size:
         ax.plot([x[0]], [y[0]], "o", color="k", ms=4, label="departure")
         ax.plot([x[-1]], [y[-1]], "s", color="k", ms=4, label="arrival")
-    ax.plot([0.0], [0.0], "*", color="orange", ms=10)
+    ax.plot([0.0], [0.0], "*", color="orange", ms=10, ls="none", label="Sun")
     ax.set_aspect("equal")
     ax.set_xlabel("x [AU]")
     ax.set_ylabel("y [AU]")
