@@ -85,3 +85,14 @@ def test_reproduce_command_writes_figures_and_table(tmp_path):
 
 def test_thrust_time_day_conversion():
     assert an.thrust_time_circle_to_circle(AU, 1.524 * AU, AC) / DAY == pytest.approx(1616.81, abs=0.01)
+
+
+def test_minimum_time_rows_of_the_table():
+    from esail_ocp.reproduce import minimum_time_numbers
+
+    rows = {row.key: row for row in minimum_time_numbers(verbose=False)}
+    assert rows["earth-mars_min_time_flight_time"].ours == pytest.approx(1782, abs=1)  # paper: 1782 days
+    assert rows["earth-mars_min_time_thrust_time"].ours == pytest.approx(1617, abs=1)  # paper: 1617 days thrusting
+    thrust_eq5_venus = an.thrust_time_circle_to_circle(AU, 0.723 * AU, AC) / DAY
+    assert rows["earth-venus_min_time_thrust_time"].ours == pytest.approx(thrust_eq5_venus, rel=1e-3)
+    assert all(row.agrees in (True, None) and row.ours is not None for row in rows.values())
