@@ -34,8 +34,10 @@ Quarta & Mengali, Eqs. (1)-(10) and the minimum-time rendezvous paragraph
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
+from types import SimpleNamespace
 
 import casadi as ca
 import numpy as np
@@ -73,7 +75,12 @@ _WARM = {"mu_init": 1e-6, "bound_push": 1e-9, "bound_frac": 1e-9}
 # coarse mesh buys a spurious (discretisation) gain.  A bound that ends up active is reported.
 _ARC_FREEDOM = (0.25, 0.02)
 _WARM_MAX_ITER = 400
-_CONTINUATION_MAX_ITER = 60
+# A neighbour's structure that persists re-solves in <= 21 iterations on the a_c sweeps (15 % steps); one
+# that does not is abandoned after this many (measured: 26-60 iterations were spent on failed attempts at 60).
+_CONTINUATION_MAX_ITER = 30
+# A warm structure attempt that converges with an arc on its trust-region bound is re-centred there and re-solved
+# (at most this often) instead of being thrown away: the arcs of a neighbour move by more than the trust region.
+_CONTINUATION_RECENTRES = 2
 _MAX_INSERTIONS = 2  # rounds of inserting arcs the switching function asks for
 _MAX_COLLAPSES = 4  # re-meshes after vanished arcs that do not count against Collocation.phase_refinements
 # A coarse first mesh of a many-revolution transfer wastes Ipopt iterations; Earth-Mars (3.4 rev) is unaffected.
@@ -254,6 +261,7 @@ def _run(problem: Transfer, options: Collocation, guess, progress: bool, note: s
 
     if options.refine_structure and problem.coasting and getattr(guess, "success", False) and \
             getattr(guess, "arcs", ()):
+        guess = _time_scaled(guess, problem)
         warm = _warm_structure(problem, options, guess, turns, log, notes)
         if warm is not None:
             return assemble(problem, options, warm, stages, tic, True, "; ".join(notes))
@@ -299,12 +307,38 @@ def _run(problem: Transfer, options: Collocation, guess, progress: bool, note: s
     return assemble(problem, options, best, stages, tic, best.solution.success, "; ".join(notes) or "converged")
 
 
+def _time_scaled(guess, problem: Transfer):
+    """A neighbour's result (another a_c) stretched in time by the ratio of the Eq. (5) thrust times.
+
+    Eq. (5)'s thrust time is inversely proportional to a_c, so this is exact
+    for the total thrust time of a bang-coast optimum at |alpha| = alpha_max
+    and only a first guess for the coast arcs.  ``r_dot`` is scaled with it.
+    """
+    old = getattr(guess, "problem", None)
+    if not isinstance(old, Transfer) or old == problem:
+        return guess
+    try:
+        ratio = eq5_thrust_time(problem) / eq5_thrust_time(old)
+    except ValueError:
+        return guess
+    if not (math.isfinite(ratio) and ratio > 0.0):
+        return guess
+    states = np.array(guess.states, dtype=float)
+    states[:, 2] /= ratio
+    arcs = tuple(dataclasses.replace(a, start=a.start * ratio, end=a.end * ratio) for a in guess.arcs)
+    return SimpleNamespace(t=np.asarray(guess.t, dtype=float) * ratio, states=states, controls=guess.controls,
+                           arcs=arcs, success=True, problem=old)
+
+
 def _warm_structure(problem, options, guess, turns, log, notes) -> Attempt | None:
     """Continuation: re-solve directly with the arc structure of a converged neighbouring result.
 
-    Accepted only if the re-solve converges with no duration on its trust-region
-    bound, meets the mesh tolerance, and the switching function from its own
-    costates agrees in sign with its throttle at every node (the minimum
+    The guess is first stretched by the Eq. (5) thrust-time ratio; a re-solve that
+    converges with a duration on its trust-region bound is re-centred there and
+    re-solved (``_CONTINUATION_RECENTRES`` times), and each solve is cut off after
+    ``_CONTINUATION_MAX_ITER`` iterations.  Accepted only if the re-solve converges
+    with no duration on its trust-region bound, meets the mesh tolerance, and the
+    switching function from its own costates agrees in sign with its throttle at every node (the minimum
     principle: no arc is missing or superfluous).  Otherwise None, and the
     caller runs the full single-phase pipeline from the same guess.
     """
@@ -314,7 +348,8 @@ def _warm_structure(problem, options, guess, turns, log, notes) -> Attempt | Non
     same = getattr(guess, "problem", None) == problem
     # a continuation that keeps its structure converges in tens of iterations; a changed one is left early
     att = _refine_structure(problem, options, None, guess, turns, log, local, arcs=arcs, label="warm phases",
-                            first_warm=same, max_retries=0, max_iter=_CONTINUATION_MAX_ITER)
+                            first_warm=same, max_retries=0,
+                            max_iter=_CONTINUATION_MAX_ITER, max_recenters=_CONTINUATION_RECENTRES)
     if att is None:
         notes.append(f"warm start: the guess's arc structure did not re-solve ({'; '.join(local)}); full solve")
         return None
@@ -361,7 +396,7 @@ def _complete_structure(problem, options, best: Attempt, turns, log, notes) -> A
 
 
 def _refine_structure(problem, options, best, guess, turns, log, notes, arcs=None, label="phases",
-                      first_warm=True, max_retries=2, max_iter=_WARM_MAX_ITER):
+                      first_warm=True, max_retries=2, max_iter=_WARM_MAX_ITER, max_recenters=0):
     """Re-solve with one phase per detected arc and free switch times; refine the phase meshes.
 
     An arc shorter than 2 % of t_f that makes the re-solve fail (or pins a
@@ -374,7 +409,7 @@ def _refine_structure(problem, options, best, guess, turns, log, notes, arcs=Non
                      "multi-phase re-solve cannot represent; structure refinement skipped")
         return best
     meshes = None
-    retries, k, collapses = 0, 0, 0
+    retries, k, collapses, recenters = 0, 0, 0, 0
     while True:
         kinds = tuple(THRUST if a.kind == "thrust" else COAST for a in arcs)
         if meshes is None or len(meshes) != len(arcs):
@@ -382,7 +417,15 @@ def _refine_structure(problem, options, best, guess, turns, log, notes, arcs=Non
         att = _solve_phases(problem, options, kinds, meshes, guess, [a.start for a in arcs],
                             [a.duration for a in arcs], turns, warm=first_warm or k > 0 or retries > 0,
                             max_iter=max_iter)
-        log(f"{label} {k + collapses}" + (f" (retry {retries})" if retries else ""), att)
+        log(f"{label} {k + collapses}" + (f" (retry {retries})" if retries else "")
+            + (f" (re-centred {recenters})" if recenters else ""), att)
+        if att.solution.success and att.at_bound and recenters < max_recenters:
+            # converged, but an arc wants to move beyond the trust region: re-centre it there and re-mesh
+            recenters += 1
+            notes.append(f"arc durations {list(att.at_bound)} on their trust-region bounds; re-centred and re-solved")
+            guess = _as_guess(att)
+            arcs, meshes = list(arcs_of(att, problem)), None
+            continue
         if not att.solution.success or att.at_bound:
             why = att.solution.status if not att.solution.success else f"arc durations {list(att.at_bound)} on bounds"
             t_f = arcs[-1].end

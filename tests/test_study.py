@@ -498,8 +498,9 @@ def test_continuation_gives_the_cold_optimum(warm_and_cold):
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(strict=False, reason="solve_min_time solves its first mesh with cold Ipopt settings from any "
-                   "guess, so a neighbour's optimum saves no iterations yet (measured: warm >= cold)")
+@pytest.mark.xfail(strict=False, reason="on this chain (Earth-Mars 0.2-0.12 mm/s^2, 15 % steps) the neighbour's arc "
+                   "structure does not re-solve at any step, so the warm attempt (30 it) precedes a full solve: "
+                   "measured 342 warm vs 251 cold iterations over the three warm cases")
 def test_continuation_takes_fewer_iterations(warm_and_cold):
     warm, cold = warm_and_cold
     warm_iterations = sum(r["iterations"] for r in warm.records[1:])
