@@ -16,7 +16,7 @@ import numpy as np
 
 from . import analytic
 from .constants import AU, DAY, MM_PER_S2, MU_SUN, YEAR
-from .propagate import Trajectory, circular_state, propagate_constant_pitch
+from .propagate import Trajectory, flyby_time, propagate_constant_pitch
 
 PAPER_CHARACTERISTIC_ACCELERATION = 0.1 * MM_PER_S2
 """a_c of Figs. 1-3 and of the flyby and transfer examples [m/s^2]."""
@@ -125,16 +125,6 @@ def radial_error_grid(
     return RadialErrorGrid(acs, alphas, rho)
 
 
-def flyby_time(target_radius: float, pitch_angle: float,
-               characteristic_acceleration: float = PAPER_CHARACTERISTIC_ACCELERATION) -> float:
-    """Numerical constant-pitch flight time from a circular 1 AU orbit to ``target_radius`` [s]."""
-    t_guess = 2.0 * analytic.flight_time_to_radius(target_radius, characteristic_acceleration, pitch_angle)
-    t = np.linspace(0.0, max(t_guess, 0.5 * YEAR), 2000)
-    traj = propagate_constant_pitch(characteristic_acceleration, pitch_angle, t, circular_state(AU),
-                                    stop_radius=target_radius)
-    return float(traj.event_time)
-
-
 @dataclass(frozen=True)
 class PaperNumber:
     """One number the paper states, beside this package's value."""
@@ -166,9 +156,9 @@ def paper_numbers() -> list[PaperNumber]:
     """
     ac, alpha = PAPER_CHARACTERISTIC_ACCELERATION, PAPER_PITCH_ANGLE
     t_star = float(analytic.critical_time(ac, alpha)) / YEAR
-    mars_num = flyby_time(MARS_RADIUS, alpha) / DAY
+    mars_num = flyby_time(MARS_RADIUS, ac, alpha) / DAY
     mars_ana = float(analytic.flight_time_to_radius(MARS_RADIUS, ac, alpha)) / DAY
-    venus_num = flyby_time(VENUS_RADIUS, -alpha) / DAY
+    venus_num = flyby_time(VENUS_RADIUS, ac, -alpha) / DAY
     venus_ana = float(analytic.flight_time_to_radius(VENUS_RADIUS, ac, -alpha)) / DAY
     thrust = float(analytic.thrust_time_circle_to_circle(AU, MARS_RADIUS, ac, alpha)) / DAY
     return [

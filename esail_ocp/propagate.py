@@ -322,3 +322,36 @@ def _cut_at_radius(traj, characteristic_acceleration, u, stop_radius, x0, rtol, 
     t = np.append(traj.t[:k], t_e)
     states = np.vstack([traj.states[:k], to_si_state(x_e)])
     return Trajectory(t=t, states=states, event_time=float(t_e))
+
+
+def flyby_time(
+    target_radius: float,
+    characteristic_acceleration: float,
+    pitch_angle: float,
+    initial_radius: float = SUN_AU.length,
+    rtol: float = DEFAULT_TOLERANCE,
+    atol: float = DEFAULT_TOLERANCE,
+) -> float:
+    """Numerical constant-pitch flight time from a circular orbit to ``target_radius`` [s].
+
+    The first time the propagated radius reaches the target (the paper's flyby
+    times).  The integration horizon is three times the analytic estimate of
+    Eqs. (5)-(6), or 100 years where the analytic model has no answer; the
+    event time does not depend on it.
+
+    Raises
+    ------
+    ValueError
+        If the radius is not reached within the horizon, naming ``stop_radius``.
+    """
+    from .analytic import flight_time_to_radius
+
+    try:
+        horizon = 3.0 * float(flight_time_to_radius(target_radius, characteristic_acceleration, pitch_angle,
+                                                    initial_radius, alpha_max=abs(pitch_angle)))
+    except ValueError:
+        horizon = 100.0 * 365.25 * 86_400.0
+    t = np.linspace(0.0, max(horizon, 0.05 * SUN_AU.time), 200)
+    traj = propagate_constant_pitch(characteristic_acceleration, pitch_angle, t, circular_state(initial_radius),
+                                    stop_radius=target_radius, rtol=rtol, atol=atol)
+    return float(traj.event_time)

@@ -322,8 +322,6 @@ def _direction(problem: Any) -> float:
 
 @lru_cache(maxsize=4096)
 def _constant_pitch(a_c: float, pitch: float, r0: float, rf: float, alpha_max: float) -> tuple[float, float, str]:
-    import numpy as np
-
     notes = []
     analytic = math.nan
     try:
@@ -334,13 +332,9 @@ def _constant_pitch(a_c: float, pitch: float, r0: float, rf: float, alpha_max: f
         notes.append(f"analytic: {type(exc).__name__}: {exc}")
     numerical = math.nan
     try:
-        from .propagate import circular_state, propagate_constant_pitch
+        from .propagate import flyby_time
 
-        horizon = 3.0 * analytic if math.isfinite(analytic) and analytic > 0 else 100.0 * 365.25 * DAY
-        trajectory = propagate_constant_pitch(
-            a_c, pitch, np.linspace(0.0, horizon, 200), initial_state=circular_state(r0), stop_radius=rf
-        )
-        numerical = float(trajectory.event_time)
+        numerical = flyby_time(rf, a_c, pitch, initial_radius=r0)
     except Exception as exc:
         notes.append(f"propagation: {type(exc).__name__}: {exc}")
     return analytic, numerical, "; ".join(notes)

@@ -28,6 +28,7 @@ import numpy as np
 
 from esail_ocp.constants import MM_PER_S2
 from esail_ocp.study import Study
+from problems._registry import lookup
 from problems.transfers import EARTH_MARS, EARTH_MARS_PHASED, EARTH_VENUS
 
 __all__ = ["AC_SWEEP", "ALPHA_MAX_SWEEP", "PHASED_MARS", "STUDIES", "get_study"]
@@ -84,8 +85,4 @@ def get_study(name: str) -> Study:
     ValueError
         If no study has that name; the message lists the known names.
     """
-    key = str(name).strip().lower().replace("_", "-")
-    try:
-        return STUDIES[key]
-    except KeyError:
-        raise ValueError(f"unknown study {name!r}; known studies: {', '.join(sorted(STUDIES))}") from None
+    return lookup(STUDIES, name, "study")

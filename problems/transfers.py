@@ -13,6 +13,7 @@ import math
 
 from esail_ocp.constants import AU, MM_PER_S2
 from esail_ocp.problem import Transfer
+from problems._registry import lookup
 
 __all__ = ["EARTH_MARS", "EARTH_VENUS", "EARTH_MARS_PHASED", "PROBLEMS", "get_problem"]
 
@@ -50,8 +51,4 @@ def get_problem(name: str) -> Transfer:
     ValueError
         If no problem has that name; the message lists the known names.
     """
-    key = str(name).strip().lower().replace("_", "-")
-    try:
-        return PROBLEMS[key]
-    except KeyError:
-        raise ValueError(f"unknown problem {name!r}; known problems: {', '.join(sorted(PROBLEMS))}") from None
+    return lookup(PROBLEMS, name, "problem")
