@@ -11,10 +11,10 @@ import time
 
 import numpy as np
 
-from esail_ocp import analytic
 from esail_ocp.constants import MM_PER_S2, YEAR
-from esail_ocp.paper import PAPER_SPAN, radial_error_grid
-from esail_ocp.propagate import _normalised_integrator, propagate_constant_pitch
+from esail_ocp.dynamics import analytic
+from esail_ocp.dynamics.propagate import _normalised_integrator, propagate_constant_pitch
+from esail_ocp.paper.cases import PAPER_SPAN, radial_error_grid
 
 
 def best_of(fn, repeat=3):

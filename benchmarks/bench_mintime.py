@@ -25,9 +25,9 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from esail_ocp.constants import DAY, MM_PER_S2  # noqa: E402
-from esail_ocp.mintime import solve_min_time  # noqa: E402
-from esail_ocp.problem import Collocation  # noqa: E402
-from problems import EARTH_MARS, EARTH_VENUS  # noqa: E402
+from esail_ocp.mintime.problem import Collocation  # noqa: E402
+from esail_ocp.mintime.solver import solve_min_time  # noqa: E402
+from esail_ocp.problems import EARTH_MARS, EARTH_VENUS  # noqa: E402
 
 
 def _timed(problem, options=None, repeat=1):

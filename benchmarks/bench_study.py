@@ -27,7 +27,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from esail_ocp.constants import MM_PER_S2  # noqa: E402
-from esail_ocp.study import Study, run_study  # noqa: E402
+from esail_ocp.studies.run import Study, run_study  # noqa: E402
 
 
 def bench(study: Study, workers: int, label: str) -> dict:

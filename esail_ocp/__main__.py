@@ -1,5 +1,5 @@
 """``python -m esail_ocp``: the same command as ``esail-ocp``."""
 
-from .cli import main
+from esail_ocp.cli import main
 
 raise SystemExit(main())

@@ -32,6 +32,12 @@ YEAR: float = 365.25 * DAY
 MM_PER_S2: float = 1.0e-3
 """One mm/s^2 in m/s^2 (the paper quotes characteristic accelerations in mm/s^2)."""
 
+MARS_RADIUS: float = 1.524 * AU
+"""Mars orbit radius of the paper's flyby and rendezvous examples [m]."""
+
+VENUS_RADIUS: float = 0.723 * AU
+"""Venus orbit radius of the paper's flyby example [m]."""
+
 ALPHA_MAX_DEFAULT: float = math.radians(30.0)
 """Largest sail pitch angle of the current E-sail design [rad] (paper, after Eq. 1)."""
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .constants import ALPHA_MAX_DEFAULT, MM_PER_S2
+from esail_ocp.constants import ALPHA_MAX_DEFAULT, MM_PER_S2
 
 
 def check_positive(name: str, value, unit: str):

@@ -1,4 +1,4 @@
-"""The shipped parameter studies, as :class:`esail_ocp.study.Study` instances.
+"""The shipped parameter studies, as :class:`esail_ocp.studies.run.Study` instances.
 
 Run one with ``esail-ocp study NAME`` or ``run_study(get_study(NAME))``; the
 outputs go to ``results/studies/NAME/``.
@@ -27,9 +27,10 @@ import math
 import numpy as np
 
 from esail_ocp.constants import MM_PER_S2
-from esail_ocp.study import Study
-from problems._registry import lookup
-from problems.transfers import EARTH_MARS, EARTH_MARS_PHASED, EARTH_VENUS
+from esail_ocp.registry import lookup
+from esail_ocp.studies.definition import Study
+
+from .transfers import EARTH_MARS, EARTH_MARS_PHASED, EARTH_VENUS
 
 __all__ = ["AC_SWEEP", "ALPHA_MAX_SWEEP", "PHASED_MARS", "STUDIES", "get_study"]
 

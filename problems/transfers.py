@@ -12,8 +12,8 @@ from __future__ import annotations
 import math
 
 from esail_ocp.constants import AU, MM_PER_S2
-from esail_ocp.problem import Transfer
-from problems._registry import lookup
+from esail_ocp.mintime.problem import Transfer
+from esail_ocp.registry import lookup
 
 __all__ = ["EARTH_MARS", "EARTH_VENUS", "EARTH_MARS_PHASED", "PROBLEMS", "get_problem"]
 

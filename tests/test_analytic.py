@@ -3,8 +3,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from esail_ocp import analytic as an
 from esail_ocp.constants import AU, DAY, MM_PER_S2, MU_SUN, YEAR
+from esail_ocp.dynamics import analytic as an
 
 AC = 0.1 * MM_PER_S2
 ALPHA = np.radians(30)

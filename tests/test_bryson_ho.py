@@ -10,8 +10,8 @@ import numpy as np
 import pytest
 from scipy.integrate import solve_ivp
 
-from esail_ocp.nlp import MultiPhaseCollocation, Phase, PhaseGuess
-from esail_ocp.transcription import Mesh, lagrange_matrix, lgr_points
+from esail_ocp.collocation.nlp import MultiPhaseCollocation, Phase, PhaseGuess
+from esail_ocp.collocation.transcription import Mesh, lagrange_matrix, lgr_points
 
 THRUST, MASS_FLOW, T_FINAL = 0.1405, 0.0749, 3.32
 R_FINAL_PUBLISHED = 1.5252777  # Bryson & Ho (1975), max-radius orbit transfer

@@ -1,7 +1,7 @@
 """Cross-method check: the LGR minimum-time optimum against an independent transcription.
 
 A plain direct multiple shooting (RK4, uniform grid, CasADi Opti), written here
-from the model alone and sharing nothing with esail_ocp.mintime but the ODE,
+from the model alone and sharing nothing with esail_ocp.mintime.solver but the ODE,
 must find the same minimum time to within its own (first-order, switch-smearing)
 discretisation error.
 """
@@ -11,9 +11,9 @@ import numpy as np
 import pytest
 
 from esail_ocp.constants import DAY, SUN_AU
-from esail_ocp.mintime import solve_min_time
-from esail_ocp.model import esail_ode
-from problems.transfers import get_problem
+from esail_ocp.dynamics.model import esail_ode
+from esail_ocp.mintime.solver import solve_min_time
+from esail_ocp.problems.transfers import get_problem
 
 
 def multiple_shooting_min_time(target_au: float, ac_canonical: float, alpha_max: float, n: int, t_guess: float):

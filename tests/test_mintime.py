@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from esail_ocp.constants import AU, DAY, MM_PER_S2
-from esail_ocp.mintime import InitialGuess, analytic_guess, linear_guess, solve_min_time
-from esail_ocp.problem import Collocation
-from esail_ocp.result import MinTimeResult
-from problems import EARTH_MARS, EARTH_MARS_PHASED, EARTH_VENUS
+from esail_ocp.mintime.problem import Collocation
+from esail_ocp.mintime.result import MinTimeResult
+from esail_ocp.mintime.solver import InitialGuess, analytic_guess, linear_guess, solve_min_time
+from esail_ocp.problems import EARTH_MARS, EARTH_MARS_PHASED, EARTH_VENUS
 
 PAPER_EARTH_MARS_DAYS = 1782.0  # Quarta & Mengali, minimum-time Earth-Mars, a_c = 0.1 mm/s^2
 PAPER_EARTH_MARS_THRUST_DAYS = 1617.0  # Quarta & Mengali, thrusting time of the same transfer

@@ -2,7 +2,7 @@ import numpy as np
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from esail_ocp.model import controls_to_pitch, esail_ode, pitch_controls
+from esail_ocp.dynamics.model import controls_to_pitch, esail_ode, pitch_controls
 
 
 def reference_rhs(x, u, a_c):

@@ -3,15 +3,15 @@
 import numpy as np
 import pytest
 
-from esail_ocp import analytic as an
+from esail_ocp.cli.reproduce import add_arguments, main
 from esail_ocp.constants import AU, DAY, MM_PER_S2
-from esail_ocp.paper import (
+from esail_ocp.dynamics import analytic as an
+from esail_ocp.paper.cases import (
     max_radial_error,
     paper_numbers,
     radial_error_grid,
     spiral_comparison,
 )
-from esail_ocp.reproduce import add_arguments, main
 
 AC = 0.1 * MM_PER_S2
 
@@ -88,7 +88,7 @@ def test_thrust_time_day_conversion():
 
 
 def test_minimum_time_rows_of_the_table():
-    from esail_ocp.reproduce import minimum_time_numbers
+    from esail_ocp.paper.reproduce import minimum_time_numbers
 
     rows = {row.key: row for row in minimum_time_numbers(verbose=False)}
     assert rows["earth-mars_min_time_flight_time"].ours == pytest.approx(1782, abs=1)  # paper: 1782 days

@@ -7,8 +7,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from esail_ocp.constants import ALPHA_MAX_DEFAULT, AU, MM_PER_S2
-from esail_ocp.problem import Collocation, Transfer
-from problems import EARTH_MARS, EARTH_VENUS, PROBLEMS, get_problem
+from esail_ocp.mintime.problem import Collocation, Transfer
+from esail_ocp.problems import EARTH_MARS, EARTH_VENUS, PROBLEMS, get_problem
 
 
 def test_named_problems_match_the_paper():

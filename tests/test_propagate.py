@@ -3,8 +3,8 @@ import pytest
 from scipy.integrate import solve_ivp
 
 from esail_ocp.constants import AU, DAY, MM_PER_S2, MU_SUN, YEAR
-from esail_ocp.model import pitch_controls
-from esail_ocp.propagate import (
+from esail_ocp.dynamics.model import pitch_controls
+from esail_ocp.dynamics.propagate import (
     circular_state,
     propagate_constant_pitch,
     propagate_piecewise,

@@ -5,8 +5,8 @@ import json
 
 import pytest
 
-from esail_ocp import solve_cli
-from esail_ocp.result import MinTimeResult
+from esail_ocp.cli import solve as solve_cli
+from esail_ocp.mintime.result import MinTimeResult
 
 
 def _run(argv):

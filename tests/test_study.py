@@ -1,4 +1,4 @@
-"""Tests of the study machinery (esail_ocp.study, store, study_plot, study_cli, problems.studies).
+"""Tests of the study machinery (esail_ocp.studies.run, store, study_plot, study_cli, problems.studies).
 
 Most tests drive the machinery with :func:`fake_solve`, a fast, deterministic,
 picklable stand-in for the Ipopt solver, so that they test the sweep,
@@ -24,9 +24,9 @@ from pathlib import Path
 import pytest
 
 from esail_ocp.constants import AU, DAY, MM_PER_S2
-from esail_ocp.store import RECORD_COLUMNS, ResultStore, read_summary
-from esail_ocp.study import ProgressBar, Study, constant_pitch_comparison, run_study
-from problems.transfers import EARTH_MARS, EARTH_VENUS
+from esail_ocp.problems.transfers import EARTH_MARS, EARTH_VENUS
+from esail_ocp.studies.run import ProgressBar, Study, constant_pitch_comparison, run_study
+from esail_ocp.studies.store import RECORD_COLUMNS, ResultStore, read_summary
 
 TESTS_DIR = Path(__file__).resolve().parent
 REPO = TESTS_DIR.parent
@@ -318,7 +318,7 @@ _KILL_SCRIPT = """
 import sys
 sys.path[:0] = [{tests!r}, {repo!r}]
 from test_study import fake_solve, _small_study
-from esail_ocp.study import run_study
+from esail_ocp.studies.run import run_study
 run_study(_small_study(), {out!r}, solve_case=fake_solve, workers=2, progress=True, plots=False)
 """
 
@@ -361,7 +361,7 @@ def dying_solve(problem, warm_start):
 
 
 def test_a_dead_worker_stops_the_study_and_keeps_what_is_done(tmp_path, monkeypatch):
-    from esail_ocp.study import StudyExecutionError
+    from esail_ocp.studies.run import StudyExecutionError
 
     monkeypatch.setenv("ESAIL_FAKE_DIE", "1")
     study = Study("die", "earth-mars", characteristic_acceleration=_ac(0.25, 0.15, 0.12, 0.1), chain_length=4)
@@ -376,7 +376,7 @@ def test_a_dead_worker_stops_the_study_and_keeps_what_is_done(tmp_path, monkeypa
 _LOCK_SCRIPT = """
 import sys, time
 sys.path.insert(0, {repo!r})
-from esail_ocp.store import ResultStore
+from esail_ocp.studies.store import ResultStore
 ResultStore({out!r}).lock()
 print("locked", flush=True)
 time.sleep(60)
@@ -410,7 +410,7 @@ def test_progress_bar_shows_count_and_eta():
 
 
 def test_shipped_studies_are_valid():
-    from problems.studies import STUDIES, get_study
+    from esail_ocp.problems.studies import STUDIES, get_study
 
     assert {"ac-sweep", "alpha-max", "phased-mars"} <= set(STUDIES)
     ac = get_study("ac-sweep")
@@ -429,7 +429,7 @@ def test_plots_return_fig_and_ax_and_are_written(tmp_path):
     import matplotlib
 
     matplotlib.use("Agg")
-    from esail_ocp import study_plot
+    from esail_ocp.studies import plot as study_plot
 
     records = run_study(_small_study(alpha_max=(math.radians(25), math.radians(30))), tmp_path,
                         solve_case=fake_solve, executor="serial", progress=False, plots=True)
@@ -445,7 +445,7 @@ def test_plots_return_fig_and_ax_and_are_written(tmp_path):
 
 
 def _cli(argv):
-    from esail_ocp import study_cli
+    from esail_ocp.cli import study as study_cli
 
     parser = argparse.ArgumentParser()
     study_cli.add_arguments(parser)
@@ -477,7 +477,6 @@ def test_cli_rejects_bad_input_naming_the_field(capsys):
 @pytest.fixture(scope="module")
 def warm_and_cold(tmp_path_factory):
     """One chain of four Earth-Mars cases solved with continuation, and the same four cases cold."""
-    pytest.importorskip("esail_ocp.mintime")
     tmp = tmp_path_factory.mktemp("continuation")
     study = Study("cont", "earth-mars", characteristic_acceleration=_ac(0.2, 0.17, 0.15, 0.12), chain_length=4)
     warm = run_study(study, tmp / "warm", executor="serial", progress=False, plots=False)
@@ -515,7 +514,6 @@ def test_continuation_converges_where_the_cold_start_does_not(tmp_path):
     Measured (commit 1830944): cold 169/336/234 iterations at 120/150/180 deg, an Ipopt failure at
     120 deg and t_f 3124/2904 d at 150/180 deg; warm 93/114/69 iterations, t_f 2055/2108/2159 d.
     """
-    pytest.importorskip("esail_ocp.mintime")
     study = Study("phase", "earth-mars-phased", target_phase=tuple(math.radians(d) for d in (90, 120, 150, 180)),
                   descending=False, chain_length=4)
     warm = run_study(study, tmp_path / "warm", executor="serial", progress=False, plots=False)

@@ -15,7 +15,7 @@ distributed = pytest.importorskip("distributed", reason="Dask distributed not in
 sys.path.insert(0, str(Path(__file__).resolve().parent))  # the fake solver lives in test_study
 import test_study  # noqa: E402
 
-from esail_ocp.study import run_study  # noqa: E402
+from esail_ocp.studies.run import run_study  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -49,7 +49,7 @@ def test_dask_scheduler_address_and_resume(tmp_path, cluster):
 
 
 def test_dask_failures_are_recorded(tmp_path, cluster):
-    from esail_ocp.study import Study
+    from esail_ocp.studies.run import Study
 
     study = Study("f", "earth-mars", characteristic_acceleration=test_study._ac(0.5, 0.4, 0.3, 0.2), chain_length=2)
     with distributed.Client(cluster) as client:
@@ -61,7 +61,7 @@ def test_dask_failures_are_recorded(tmp_path, cluster):
 def test_cli_scheduler_option(tmp_path, cluster, capsys):
     import argparse
 
-    from esail_ocp import study_cli
+    from esail_ocp.cli import study as study_cli
 
     parser = argparse.ArgumentParser()
     study_cli.add_arguments(parser)

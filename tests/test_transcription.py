@@ -5,7 +5,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from esail_ocp.transcription import (
+from esail_ocp.collocation.transcription import (
     Mesh,
     interval_errors,
     lagrange_matrix,

@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 
 from esail_ocp.constants import AU, DAY, SUN_AU
-from esail_ocp.mintime import solve_min_time
-from esail_ocp.structure import Arc, detect_arcs
-from esail_ocp.verify import piecewise_controls, switching_function, verify_controls
-from problems import EARTH_MARS, EARTH_VENUS
+from esail_ocp.mintime.solver import solve_min_time
+from esail_ocp.mintime.structure import Arc, detect_arcs
+from esail_ocp.mintime.verify import piecewise_controls, switching_function, verify_controls
+from esail_ocp.problems import EARTH_MARS, EARTH_VENUS
 
 ALPHA = math.radians(30.0)
 

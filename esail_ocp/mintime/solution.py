@@ -1,8 +1,8 @@
-"""From an Ipopt solve of the E-sail phases to a :class:`~esail_ocp.result.MinTimeResult`.
+"""From an Ipopt solve of the E-sail phases to a :class:`~esail_ocp.mintime.result.MinTimeResult`.
 
 Unpacks the phase solutions by name, reads the thrust/coast arcs, builds the
 control interpolant, the costates, the switching function and the
-Hamiltonian, and runs the verification (:mod:`esail_ocp.verify`).
+Hamiltonian, and runs the verification (:mod:`esail_ocp.mintime.verify`).
 
 References
 ----------
@@ -18,16 +18,16 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .constants import SUN_AU
-from .guess import eq5_thrust_time
-from .model import N_CONTROLS, controls_to_pitch, esail_ode
-from .nlp import Solution
-from .phases import COAST, FREE, FREE_PITCH, STATE_SCALE, model_controls
-from .problem import Collocation, Transfer
-from .result import MinTimeResult
-from .structure import Arc, detect_arcs, switch_times_of
-from .transcription import lagrange_matrix, lgr_points
-from .verify import Verification, hamiltonian, switching_function, verify_controls
+from esail_ocp.collocation.nlp import Solution
+from esail_ocp.collocation.transcription import lagrange_matrix, lgr_points
+from esail_ocp.constants import SUN_AU
+from esail_ocp.dynamics.model import N_CONTROLS, controls_to_pitch, esail_ode
+from esail_ocp.mintime.guess import eq5_thrust_time
+from esail_ocp.mintime.phases import COAST, FREE, FREE_PITCH, STATE_SCALE, model_controls
+from esail_ocp.mintime.problem import Collocation, Transfer
+from esail_ocp.mintime.result import MinTimeResult
+from esail_ocp.mintime.structure import Arc, detect_arcs, switch_times_of
+from esail_ocp.mintime.verify import Verification, hamiltonian, switching_function, verify_controls
 
 __all__ = ["Attempt", "assemble", "arcs_of", "missing_arcs", "node_data", "pmp_violations"]
 
@@ -36,7 +36,7 @@ __all__ = ["Attempt", "assemble", "arcs_of", "missing_arcs", "node_data", "pmp_v
 class Attempt:
     """One Ipopt solve and what it produced (canonical units).
 
-    ``kinds`` names the phase kinds (:mod:`esail_ocp.phases`), ``errors`` the
+    ``kinds`` names the phase kinds (:mod:`esail_ocp.mintime.phases`), ``errors`` the
     per-interval error estimates of each phase, ``at_bound`` the phases whose
     duration ended on its trust-region bound.
     """

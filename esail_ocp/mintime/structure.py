@@ -5,7 +5,7 @@ arcs (throttle one) and coast arcs (throttle zero); on the thrust arcs of a
 low-performance sail the pitch angle sits at +alpha_max (raising) or
 -alpha_max (lowering).  The single-phase collocation solution places the
 switches only to within a mesh interval; this module reads the arc sequence
-off that solution so that :mod:`esail_ocp.mintime` can re-solve with one
+off that solution so that :mod:`esail_ocp.mintime.solver` can re-solve with one
 phase per arc and the switch times as free variables.
 
 References
@@ -21,7 +21,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .transcription import Mesh
+from esail_ocp.collocation.transcription import Mesh
 
 __all__ = ["Arc", "detect_arcs", "arc_meshes", "switch_times_of", "drop_arc", "THRUST", "COAST"]
 

@@ -5,11 +5,11 @@ characteristic acceleration, the target radius, the pitch limit alpha_max and,
 for a phased rendezvous, the target's initial phase angle.  :func:`run_study`
 solves every case, each warm-started from the nearest solved neighbour along
 the sweep, on any executor, and writes each finished case at once to a
-resumable store (:mod:`esail_ocp.store`).
+resumable store (:mod:`esail_ocp.studies.store`).
 
 The case solver is injectable: any picklable top-level callable
 ``solve_case(problem, warm_start) -> result`` whose result has the attributes
-of :class:`esail_ocp.mintime.MinTimeResult` (``success``, ``flight_time``,
+of :class:`esail_ocp.mintime.result.MinTimeResult` (``success``, ``flight_time``,
 ``thrust_time``, ...).  :class:`MinTimeSolver` wraps the Ipopt solver.
 
 Parallelism is over continuation *chains*: the cases of one line of the grid
@@ -36,9 +36,9 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from .executors import ProgressBar, SerialExecutor, resolve_executor
-from .store import ResultStore, case_record, constant_pitch_comparison
-from .study_definition import AXES, Case, Study
+from esail_ocp.studies.definition import AXES, Case, Study
+from esail_ocp.studies.executors import ProgressBar, SerialExecutor, resolve_executor
+from esail_ocp.studies.store import ResultStore, case_record, constant_pitch_comparison
 
 __all__ = [
     "AXES", "Case", "MinTimeSolver", "ProgressBar", "SerialExecutor", "Study", "StudyExecutionError",
@@ -67,13 +67,13 @@ class MinTimeSolver:
     Parameters
     ----------
     options : Collocation, optional
-        Numerical options passed to :func:`esail_ocp.mintime.solve_min_time`.
+        Numerical options passed to :func:`esail_ocp.mintime.solver.solve_min_time`.
     """
 
     options: Any = None
 
     def __call__(self, problem: Any, warm_start: Any = None) -> Any:
-        from .mintime import solve_min_time
+        from esail_ocp.mintime.solver import solve_min_time
 
         return solve_min_time(problem, self.options, initial_guess=warm_start)
 
@@ -311,7 +311,7 @@ def _run_locked(study: Study, store: ResultStore, solver: SolveCase, solver_id: 
             bar.close()
     figures: tuple[Path, ...] = ()
     if plots and records:
-        from .study_plot import write_study_figures
+        from esail_ocp.studies.plot import write_study_figures
 
         figures = tuple(write_study_figures(ordered(), store.directory))
     return StudyResult(study=study, directory=store.directory, records=tuple(ordered()), solved_now=solved_now,

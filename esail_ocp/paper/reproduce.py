@@ -1,4 +1,4 @@
-"""``esail-ocp reproduce``: the paper's figures and numbers, written into ``results/``.
+"""The paper's figures and numbers, written into ``results/`` (``esail-ocp reproduce``).
 
 Writes ``fig1_osculating_elements.png`` ... ``fig4_radial_error.png``, the Fig. 4
 grid as CSV, and ``paper_numbers.{md,csv,json}``: every number the note states
@@ -8,7 +8,6 @@ the stated tolerance.
 
 from __future__ import annotations
 
-import argparse
 import csv
 import json
 import sys
@@ -18,8 +17,8 @@ from pathlib import Path
 
 import numpy as np
 
-from .constants import DAY, MM_PER_S2
-from .paper import PaperNumber, paper_numbers, radial_error_grid, spiral_comparison
+from esail_ocp.constants import DAY, MM_PER_S2
+from esail_ocp.paper.cases import PaperNumber, paper_numbers, radial_error_grid, spiral_comparison
 
 DEFAULT_OUT = Path("results") / "reproduction"
 
@@ -33,9 +32,8 @@ def minimum_time_numbers(verbose: bool = True) -> list[PaperNumber]:
 
     A failed or unverified solve gives a row with no value and the solver's message.
     """
-    from problems.transfers import get_problem
-
-    from .mintime import solve_min_time
+    from esail_ocp.mintime.solver import solve_min_time
+    from esail_ocp.problems.transfers import get_problem
 
     rows = []
     for name, paper_tf, paper_thrust in (("earth-mars", 1782.0, 1617.0), ("earth-venus", None, None)):
@@ -95,23 +93,23 @@ def reproduce(out: Path = DEFAULT_OUT, with_minimum_time: bool = True, verbose: 
     """Compute and write every figure and number of the paper; return the table rows."""
     import matplotlib.pyplot as plt
 
-    from . import paper_figures
+    from esail_ocp.paper import figures
 
     out.mkdir(parents=True, exist_ok=True)
     start = time.perf_counter()
     if verbose:
         _log("[1/4] Figs. 1-3: ten-year raising, numerical (CVODES Adams, 1e-12) and analytic ...")
     case = spiral_comparison()
-    for name, draw in (("fig1_osculating_elements", paper_figures.figure_1),
-                       ("fig2_velocity_components", paper_figures.figure_2),
-                       ("fig3_trajectory", paper_figures.figure_3)):
+    for name, draw in (("fig1_osculating_elements", figures.figure_1),
+                       ("fig2_velocity_components", figures.figure_2),
+                       ("fig3_trajectory", figures.figure_3)):
         fig, _ = draw(case)
         fig.savefig(out / f"{name}.png", dpi=130)
         plt.close(fig)
     if verbose:
         _log("[2/4] Fig. 4: max radial error over 10 a_c x 8 pitch angles ...")
     grid = radial_error_grid()
-    fig, _ = paper_figures.figure_4(grid)
+    fig, _ = figures.figure_4(grid)
     fig.savefig(out / "fig4_radial_error.png", dpi=130)
     plt.close(fig)
     with open(out / "fig4_radial_error.csv", "w", newline="") as fh:
@@ -131,21 +129,3 @@ def reproduce(out: Path = DEFAULT_OUT, with_minimum_time: bool = True, verbose: 
     if verbose:
         _log(f"done in {time.perf_counter() - start:.1f} s; wrote {out}/")
     return rows
-
-
-def add_arguments(parser: argparse.ArgumentParser) -> None:
-    """Options of ``esail-ocp reproduce``."""
-    parser.add_argument("--out", type=Path, default=DEFAULT_OUT, help=f"output folder (default {DEFAULT_OUT})")
-    parser.add_argument("--no-minimum-time", action="store_true",
-                        help="skip the minimum-time rows (no Ipopt solves)")
-
-
-def main(args: argparse.Namespace) -> int:
-    """Run the reproduction; print the table; exit 1 if a paper number is not matched."""
-    rows = reproduce(args.out, with_minimum_time=not args.no_minimum_time)
-    print((args.out / "paper_numbers.md").read_text())
-    missing = [r.key for r in rows if r.paper is not None and r.agrees is not True]
-    if missing:
-        print(f"NOT reproduced: {', '.join(missing)}", file=sys.stderr)
-        return 1
-    return 0

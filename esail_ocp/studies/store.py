@@ -12,7 +12,7 @@ place with :func:`os.replace`, which is atomic on POSIX and Windows: a study
 killed at any instant (``kill -9``) leaves either the old or the new file,
 never a torn one.  The CSV is regenerated from the records, so it can never
 hold a duplicated or partial row; records are keyed by a hash of the case's
-physics and numerics (see :func:`esail_ocp.study.Study.cases`), so a restart,
+physics and numerics (see :func:`esail_ocp.studies.run.Study.cases`), so a restart,
 or a run over a changed grid, reuses exactly the cases that were solved.
 
 The ``.warm.pkl`` files are a local cache of the full solution, used only to
@@ -35,7 +35,7 @@ from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
-from .constants import AU, DAY, MM_PER_S2
+from esail_ocp.constants import AU, DAY, MM_PER_S2
 
 __all__ = [
     "RECORD_COLUMNS", "ResultStore", "atomic_write_bytes", "atomic_write_text", "case_record",
@@ -325,14 +325,14 @@ def _constant_pitch(a_c: float, pitch: float, r0: float, rf: float, alpha_max: f
     notes = []
     analytic = math.nan
     try:
-        from .analytic import flight_time_to_radius
+        from esail_ocp.dynamics.analytic import flight_time_to_radius
 
         analytic = float(flight_time_to_radius(rf, a_c, pitch, initial_radius=r0, alpha_max=alpha_max))
     except Exception as exc:  # beyond Eq. (13)'s t*, or analytic.py missing
         notes.append(f"analytic: {type(exc).__name__}: {exc}")
     numerical = math.nan
     try:
-        from .propagate import flyby_time
+        from esail_ocp.dynamics.propagate import flyby_time
 
         numerical = flyby_time(rf, a_c, pitch, initial_radius=r0)
     except Exception as exc:

@@ -21,7 +21,7 @@ import math
 from dataclasses import asdict, dataclass, replace
 from typing import Any
 
-from .constants import ALPHA_MAX_DEFAULT, AU, MM_PER_S2
+from esail_ocp.constants import ALPHA_MAX_DEFAULT, AU, MM_PER_S2
 
 __all__ = ["Transfer", "Collocation", "CONTROL_FORMS"]
 

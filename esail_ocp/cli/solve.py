@@ -1,6 +1,6 @@
 """``esail-ocp solve NAME``: solve a named minimum-time rendezvous, print and save it.
 
-Writes ``<out>/<name>.json`` (the :class:`~esail_ocp.result.MinTimeResult`),
+Writes ``<out>/<name>.json`` (the :class:`~esail_ocp.mintime.result.MinTimeResult`),
 ``<name>_record.json`` (the flat record) and three figures (trajectory,
 states and controls, switching function).  Exit code 0 only for a converged
 and verified optimum; 1 when Ipopt failed or the verification failed; 2 for
@@ -15,7 +15,7 @@ import math
 import sys
 from pathlib import Path
 
-from .constants import AU, MM_PER_S2
+from esail_ocp.constants import AU, MM_PER_S2
 
 __all__ = ["add_arguments", "main"]
 
@@ -42,9 +42,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def _build(args: argparse.Namespace):
-    from problems import get_problem
-
-    from .problem import Collocation
+    from esail_ocp.mintime.problem import Collocation
+    from esail_ocp.registry import get_problem
 
     problem = get_problem(args.name)
     changes = {}
@@ -71,8 +70,8 @@ def _build(args: argparse.Namespace):
 
 def main(args: argparse.Namespace) -> int:
     """Run ``esail-ocp solve``; returns the exit code."""
-    from .mintime import solve_min_time
-    from .result import MinTimeResult
+    from esail_ocp.mintime.result import MinTimeResult
+    from esail_ocp.mintime.solver import solve_min_time
 
     try:
         problem, options = _build(args)
@@ -88,7 +87,7 @@ def main(args: argparse.Namespace) -> int:
     (out / f"{stem}_record.json").write_text(json.dumps(result.to_record(), indent=1, default=float))
     written = [path]
     if not args.no_plots and result.t.size:
-        from .plot import plot_states_controls, plot_switching_function, plot_trajectory
+        from esail_ocp.mintime.plot import plot_states_controls, plot_switching_function, plot_trajectory
 
         for suffix, fn in (("trajectory", plot_trajectory), ("states", plot_states_controls),
                            ("switching", plot_switching_function)):

@@ -1,6 +1,6 @@
 """The E-sail phases of the minimum-time NLP: control parametrisations, dynamics, constraints.
 
-Four phase kinds share the model of :mod:`esail_ocp.model`:
+Four phase kinds share the model of :mod:`esail_ocp.dynamics.model`:
 
 * ``free``: decision control ``v = u = (u_r, u_theta)`` in the convex sector
   ``u_r >= 0``, ``|u| <= 1``, ``|u_theta| <= u_r tan(alpha_max)`` (Eq. 1 with a
@@ -25,11 +25,11 @@ from collections.abc import Callable
 import casadi as ca
 import numpy as np
 
-from .constants import SUN_AU
-from .model import N_CONTROLS, N_STATES, controls_to_pitch, esail_ode
-from .nlp import Phase, PhaseGuess
-from .problem import Transfer
-from .transcription import Mesh
+from esail_ocp.collocation.nlp import Phase, PhaseGuess
+from esail_ocp.collocation.transcription import Mesh
+from esail_ocp.constants import SUN_AU
+from esail_ocp.dynamics.model import N_CONTROLS, N_STATES, controls_to_pitch, esail_ode
+from esail_ocp.mintime.problem import Transfer
 
 __all__ = ["FREE", "FREE_PITCH", "THRUST", "COAST", "model_controls", "phase_ode", "make_phase",
            "final_constraint", "to_phase_guess", "vectorised_rhs", "STATE_SCALE"]

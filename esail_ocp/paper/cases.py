@@ -1,6 +1,6 @@
 """The paper's cases computed: Figs. 1-4 data and every number the note states.
 
-This module computes; :mod:`esail_ocp.paper_figures` draws; :mod:`esail_ocp.reproduce`
+This module computes; :mod:`esail_ocp.paper.figures` draws; :mod:`esail_ocp.paper.reproduce`
 writes the files.  All inputs and outputs are SI.
 
 References
@@ -14,9 +14,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import analytic
-from .constants import AU, DAY, MM_PER_S2, MU_SUN, YEAR
-from .propagate import Trajectory, flyby_time, propagate_constant_pitch
+from esail_ocp.constants import AU, DAY, MARS_RADIUS, MM_PER_S2, MU_SUN, VENUS_RADIUS, YEAR
+from esail_ocp.dynamics import analytic
+from esail_ocp.dynamics.propagate import Trajectory, flyby_time, propagate_constant_pitch
+from esail_ocp.mintime.problem import Transfer
 
 PAPER_CHARACTERISTIC_ACCELERATION = 0.1 * MM_PER_S2
 """a_c of Figs. 1-3 and of the flyby and transfer examples [m/s^2]."""
@@ -24,10 +25,20 @@ PAPER_PITCH_ANGLE = np.radians(30.0)
 """alpha = alpha_max of Figs. 1-3 [rad]."""
 PAPER_SPAN = 10.0 * YEAR
 """The ten-year interval of Figs. 1-4 [s]."""
-MARS_RADIUS = 1.524 * AU
-"""Mars orbit radius used in the paper [m]."""
-VENUS_RADIUS = 0.723 * AU
-"""Venus orbit radius used in the paper [m]."""
+EARTH_MARS = Transfer(
+    name="earth-mars",
+    initial_radius=AU,
+    target_radius=MARS_RADIUS,
+    characteristic_acceleration=PAPER_CHARACTERISTIC_ACCELERATION,
+)
+"""The paper's minimum-time Earth-Mars rendezvous: 1782 days, 1617 days thrusting."""
+EARTH_VENUS = Transfer(
+    name="earth-venus",
+    initial_radius=AU,
+    target_radius=VENUS_RADIUS,
+    characteristic_acceleration=PAPER_CHARACTERISTIC_ACCELERATION,
+)
+"""Earth-Venus rendezvous with the paper's a_c (orbit lowering, alpha = -alpha_max; no value in the paper)."""
 FIG4_PITCH_DEG = (30.0, 20.0, 10.0, 1.0)
 """|alpha| values of Fig. 4 [deg]."""
 
@@ -152,7 +163,7 @@ class PaperNumber:
 def paper_numbers() -> list[PaperNumber]:
     """Every number of the note computed by the analytic model and the propagator.
 
-    The minimum-time rows are added by :func:`esail_ocp.reproduce.minimum_time_numbers`.
+    The minimum-time rows are added by :func:`esail_ocp.paper.reproduce.minimum_time_numbers`.
     """
     ac, alpha = PAPER_CHARACTERISTIC_ACCELERATION, PAPER_PITCH_ANGLE
     t_star = float(analytic.critical_time(ac, alpha)) / YEAR

@@ -1,7 +1,7 @@
 """Where the cases of a study run, and the progress line that tells how far it got.
 
 :func:`resolve_executor` turns the ``executor`` argument of
-:func:`esail_ocp.study.run_study` (None, "serial", "process", any
+:func:`esail_ocp.studies.run.run_study` (None, "serial", "process", any
 ``concurrent.futures.Executor``, a Dask ``distributed.Client`` or a scheduler
 address) into an executor; Dask is imported only when asked for.
 """

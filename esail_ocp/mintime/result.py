@@ -15,10 +15,10 @@ from typing import Any
 
 import numpy as np
 
-from .constants import AU, DAY, MM_PER_S2
-from .problem import Collocation, Transfer
-from .structure import Arc
-from .verify import Verification
+from esail_ocp.constants import AU, DAY, MM_PER_S2
+from esail_ocp.mintime.problem import Collocation, Transfer
+from esail_ocp.mintime.structure import Arc
+from esail_ocp.mintime.verify import Verification
 
 __all__ = ["Stage", "MinTimeResult"]
 

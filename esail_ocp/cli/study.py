@@ -27,7 +27,7 @@ from typing import Any
 
 import numpy as np
 
-from .constants import AU, MM_PER_S2
+from esail_ocp.constants import AU, MM_PER_S2
 
 __all__ = ["add_arguments", "main", "parse_values"]
 
@@ -116,7 +116,7 @@ def _load_solver(spec: str):
 
 
 def _study_from_args(args: argparse.Namespace):
-    from problems.studies import get_study
+    from esail_ocp.registry import get_study
 
     study = get_study(args.name)
     changes: dict[str, Any] = {}
@@ -133,7 +133,7 @@ def _study_from_args(args: argparse.Namespace):
     if args.compare_cold:
         changes["compare_cold"] = True
     if args.collocation:
-        from .problem import Collocation
+        from esail_ocp.mintime.problem import Collocation
 
         base = study.options if study.options is not None else Collocation()
         changes["options"] = base.with_overrides(**_collocation_overrides(args.collocation))
@@ -145,12 +145,12 @@ def _study_from_args(args: argparse.Namespace):
 
 def main(args: argparse.Namespace) -> int:
     """Run ``esail-ocp study`` with parsed ``args``; returns the exit status."""
-    from .study import StudyExecutionError, run_study
+    from esail_ocp.studies.run import StudyExecutionError, run_study
 
     if args.list or not args.name:
-        from problems.studies import STUDIES
+        from esail_ocp.registry import named_studies
 
-        for name, study in STUDIES.items():
+        for name, study in named_studies().items():
             print(f"{name:14s} {len(study.cases()):4d} cases  {study.description}")
         return 0 if args.list else 2
     try:
@@ -181,7 +181,7 @@ def main(args: argparse.Namespace) -> int:
     return 0 if result.count("ok") == len(result.records) == len(study.cases()) else 1
 
 
-if __name__ == "__main__":  # python -m esail_ocp.study_cli NAME ...
+if __name__ == "__main__":  # python -m esail_ocp.cli.study NAME ...
     _parser = argparse.ArgumentParser(prog="esail-ocp study", description=__doc__.split("\n")[0])
     add_arguments(_parser)
     sys.exit(main(_parser.parse_args()))

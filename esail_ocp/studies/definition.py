@@ -1,7 +1,7 @@
 """Study definitions: a base transfer plus the axes to sweep, cut into continuation chains.
 
 A :class:`Study` validates itself when it is built, before any solve, and names
-the offending field.  :mod:`esail_ocp.study` runs it.
+the offending field.  :mod:`esail_ocp.studies.run` runs it.
 """
 
 from __future__ import annotations
@@ -17,7 +17,7 @@ from typing import Any
 __all__ = ["AXES", "Case", "Study"]
 
 AXES: tuple[str, ...] = ("characteristic_acceleration", "target_radius", "alpha_max", "target_phase")
-"""Sweepable fields of :class:`esail_ocp.problem.Transfer`, in grid order."""
+"""Sweepable fields of :class:`esail_ocp.mintime.problem.Transfer`, in grid order."""
 
 
 # --------------------------------------------------------------------------- definition
@@ -50,7 +50,7 @@ def _axis_values(name: str, values: Any) -> tuple[float, ...] | None:
 
 def _resolve_problem(problem: Any) -> Any:
     if isinstance(problem, str):
-        from problems.transfers import get_problem
+        from esail_ocp.registry import get_problem
 
         try:
             return get_problem(problem)
@@ -93,7 +93,7 @@ class Study:
     name : str
         Label of the study; also its default output folder name.
     problem : str, Transfer, or sequence of them
-        Base transfer(s), by name (see :mod:`problems.transfers`) or as
+        Base transfer(s), by name (see :func:`esail_ocp.registry.named_problems`) or as
         objects.  Several base problems are an outermost axis (for instance
         Earth-Mars and Earth-Venus over the same a_c grid).
     characteristic_acceleration : sequence of float, optional
@@ -308,7 +308,7 @@ def _case_key(problem: Any, options: Any) -> str:
     records solved under old defaults are not taken for new ones.
     """
     if options is None:
-        from .problem import Collocation
+        from esail_ocp.mintime.problem import Collocation
 
         options = Collocation()
     payload = json.dumps({"problem": _asdict(problem), "options": _asdict(options)}, sort_keys=True, default=repr)

@@ -1,6 +1,6 @@
 """Figures of a minimum-time result; they compute nothing and never call ``plt.show()``.
 
-Every function takes a :class:`~esail_ocp.result.MinTimeResult` and returns
+Every function takes a :class:`~esail_ocp.mintime.result.MinTimeResult` and returns
 ``(fig, ax)``; figures are :class:`matplotlib.figure.Figure` objects built
 without pyplot, so they work on any backend (Agg included) and are not kept
 alive by a global figure manager.
@@ -19,10 +19,10 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from .constants import AU, DAY
+from esail_ocp.constants import AU, DAY
 
 if TYPE_CHECKING:
-    from .result import MinTimeResult
+    from esail_ocp.mintime.result import MinTimeResult
 
 __all__ = ["plot_trajectory", "plot_states_controls", "plot_switching_function"]
 

@@ -4,7 +4,7 @@ Nothing here knows about E-sails: a problem is a list of :class:`Phase`
 objects, each with its own CasADi ODE ``(x, v, p) -> x_dot``, decision
 controls ``v`` (possibly none, e.g. a coast arc), mesh and duration bounds,
 joined by state continuity, plus a Mayer objective and final constraints on
-``(x_f, t_f)``.  :mod:`esail_ocp.mintime` uses it for the E-sail, and the
+``(x_f, t_f)``.  :mod:`esail_ocp.mintime.solver` uses it for the E-sail, and the
 Bryson-Ho maximum-radius transfer test uses it unchanged.
 
 The NLP is built from SX expressions once per mesh and solved by Ipopt.
@@ -26,7 +26,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from .transcription import Mesh
+from esail_ocp.collocation.transcription import Mesh
 
 __all__ = ["Phase", "PhaseGuess", "PhaseSolution", "Solution", "MultiPhaseCollocation"]
 

@@ -1,6 +1,6 @@
 """Verification of a minimum-time solution, costates and the switching function.
 
-Every optimum returned by :func:`esail_ocp.mintime.solve_min_time` is
+Every optimum returned by :func:`esail_ocp.mintime.solver.solve_min_time` is
 re-integrated with the high-accuracy propagator (CVODES Adams, 1e-12, the
 analogue of the paper's Adams-Bashforth-Moulton runs) under its own control,
 and the miss on the target orbit is reported.  The costates are the LGR
@@ -22,9 +22,9 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-from .constants import SUN_AU
-from .model import N_STATES, esail_ode
-from .propagate import circular_state, propagate_piecewise, to_canonical_state, to_si_state
+from esail_ocp.constants import SUN_AU
+from esail_ocp.dynamics.model import N_STATES, esail_ode
+from esail_ocp.dynamics.propagate import circular_state, propagate_piecewise, to_canonical_state, to_si_state
 
 __all__ = ["Verification", "verify_controls", "switching_function", "hamiltonian", "piecewise_controls"]
 
@@ -143,7 +143,7 @@ def verify_controls(
     Notes
     -----
     Coast arcs and constant-pitch full-throttle thrust arcs are integrated as
-    one constant-control piece each by :func:`esail_ocp.propagate.propagate_piecewise`
+    one constant-control piece each by :func:`esail_ocp.dynamics.propagate.propagate_piecewise`
     (CVODES Adams, 1e-12).  An arc whose control varies is integrated, with
     ``control_at`` and ``control_breaks``, interval by interval under the
     degree-11 Chebyshev interpolant of ``control_at`` (CVODES Adams, 1e-12), so

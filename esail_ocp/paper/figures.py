@@ -12,8 +12,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .constants import AU, MM_PER_S2, MU_SUN, YEAR  # noqa: E402
-from .paper import RadialErrorGrid, SpiralComparison, numerical_eccentricity, numerical_energy  # noqa: E402
+from esail_ocp.constants import AU, MM_PER_S2, MU_SUN, YEAR  # noqa: E402
+from esail_ocp.paper.cases import RadialErrorGrid, SpiralComparison, numerical_eccentricity, numerical_energy  # noqa: E402
 
 NUMERICAL = {"color": "C0", "linestyle": "-", "label": "numerical"}
 ANALYTIC = {"color": "C3", "linestyle": "--", "label": "analytical"}

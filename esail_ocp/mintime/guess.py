@@ -13,9 +13,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import analytic
-from .constants import SUN_AU
-from .problem import Transfer
+from esail_ocp.constants import SUN_AU
+from esail_ocp.dynamics import analytic
+from esail_ocp.mintime.problem import Transfer
 
 __all__ = ["InitialGuess", "analytic_guess", "linear_guess", "eq5_thrust_time"]
 
@@ -33,7 +33,7 @@ class InitialGuess:
     """A guessed trajectory (SI): times ``t`` [s], ``states (n, 4)``, ``controls (n, 2)`` = (u_r, u_theta).
 
     Any object with these three attributes works as a guess, in particular a
-    :class:`~esail_ocp.result.MinTimeResult` (warm start).
+    :class:`~esail_ocp.mintime.result.MinTimeResult` (warm start).
     """
 
     t: np.ndarray

@@ -1,6 +1,6 @@
 """Legendre-Gauss-Radau (LGR) collocation: nodes, weights, matrices and meshes.
 
-Pure numpy; the NLP that uses these lives in :mod:`esail_ocp.nlp`.
+Pure numpy; the NLP that uses these lives in :mod:`esail_ocp.collocation.nlp`.
 
 Why LGR: on each mesh interval the state is a polynomial of degree N through
 the N LGR points (which include the interval start) plus
@@ -8,10 +8,10 @@ the interval end; the dynamics are collocated at the N LGR points.  The
 scheme is A-stable, of order 2N-1 for smooth solutions, shares the interval
 end with the next interval's start (no separate continuity constraints),
 and its KKT multipliers map onto the costates through the quadrature
-weights (Garg et al. 2010), which :mod:`esail_ocp.verify` uses for the
+weights (Garg et al. 2010), which :mod:`esail_ocp.mintime.verify` uses for the
 switching function.  Controls live on the N collocation points only, so a
 bang-coast switch costs one interval of accuracy, which the mesh refinement
-and the multi-phase re-solve of :mod:`esail_ocp.structure` remove.
+and the multi-phase re-solve of :mod:`esail_ocp.mintime.structure` remove.
 
 References
 ----------

@@ -24,8 +24,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .constants import ALPHA_MAX_DEFAULT, AU, MU_SUN, YEAR
-from .validation import check_characteristic_acceleration, check_pitch_angle, check_positive
+from esail_ocp.constants import ALPHA_MAX_DEFAULT, AU, MU_SUN, YEAR
+from esail_ocp.validation import check_characteristic_acceleration, check_pitch_angle, check_positive
 
 R_EARTH = AU
 """Reference distance r_earth = 1 AU of Eq. (1) [m]."""

@@ -3,7 +3,7 @@
 The paper integrates the equations of motion with a variable-order
 Adams-Bashforth-Moulton method at absolute and relative tolerances of 1e-12.
 Here CasADi's CVODES in Adams mode (functional iteration, variable order up to
-12) plays that part, on the one model of :mod:`esail_ocp.model`.  The public
+12) plays that part, on the one model of :mod:`esail_ocp.dynamics.model`.  The public
 functions take and return SI quantities; the integration runs in canonical
 units (AU, mu_sun = 1), where the tolerances are applied.
 
@@ -20,9 +20,9 @@ from functools import lru_cache
 import casadi as ca
 import numpy as np
 
-from .constants import SUN_AU
-from .model import N_CONTROLS, N_STATES, esail_ode, pitch_controls
-from .validation import check_characteristic_acceleration, check_positive
+from esail_ocp.constants import SUN_AU
+from esail_ocp.dynamics.model import N_CONTROLS, N_STATES, esail_ode, pitch_controls
+from esail_ocp.validation import check_characteristic_acceleration, check_positive
 
 DEFAULT_TOLERANCE = 1e-12
 """Absolute and relative tolerance of the paper's integrations."""
@@ -165,7 +165,7 @@ def propagate_piecewise(
         time of ``initial_state``.
     controls : array_like, shape (m, 2)
         Model control ``u = throttle (cos alpha, sin alpha)`` on each piece
-        (see :mod:`esail_ocp.model`).
+        (see :mod:`esail_ocp.dynamics.model`).
     initial_state : array_like, shape (4,)
         SI state ``(r, theta, r_dot, h)`` at ``switch_times[0]``.
     t_eval : array_like, optional
@@ -344,7 +344,7 @@ def flyby_time(
     ValueError
         If the radius is not reached within the horizon, naming ``stop_radius``.
     """
-    from .analytic import flight_time_to_radius
+    from esail_ocp.dynamics.analytic import flight_time_to_radius
 
     try:
         horizon = 3.0 * float(flight_time_to_radius(target_radius, characteristic_acceleration, pitch_angle,

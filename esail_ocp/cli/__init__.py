@@ -11,9 +11,9 @@ import importlib
 import sys
 
 _COMMANDS = {
-    "reproduce": ("esail_ocp.reproduce", "reproduce the paper's figures and numbers into results/"),
-    "solve": ("esail_ocp.solve_cli", "solve a minimum-time rendezvous problem by name (e.g. earth-mars)"),
-    "study": ("esail_ocp.study_cli", "run a parameter study by name, resumable and parallel"),
+    "reproduce": ("esail_ocp.cli.reproduce", "reproduce the paper's figures and numbers into results/"),
+    "solve": ("esail_ocp.cli.solve", "solve a minimum-time rendezvous problem by name (e.g. earth-mars)"),
+    "study": ("esail_ocp.cli.study", "run a parameter study by name, resumable and parallel"),
 }
 
 

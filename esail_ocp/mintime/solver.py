@@ -24,7 +24,7 @@ The solve runs in three steps, each warm-started from the previous one:
 This bang-coast re-solve is a restriction of step 1 (throttle 0 or 1); the
 pitch stays free, so a thrust arc whose pitch leaves +-alpha_max shows it.
 
-Every returned optimum is re-integrated at 1e-12 (:mod:`esail_ocp.verify`).
+Every returned optimum is re-integrated at 1e-12 (:mod:`esail_ocp.mintime.verify`).
 
 References
 ----------
@@ -42,11 +42,12 @@ from types import SimpleNamespace
 import casadi as ca
 import numpy as np
 
-from .constants import SUN_AU
-from .guess import InitialGuess, analytic_guess, eq5_thrust_time, linear_guess
-from .model import N_STATES
-from .nlp import MultiPhaseCollocation, Solution
-from .phases import (
+from esail_ocp.collocation.nlp import MultiPhaseCollocation, Solution
+from esail_ocp.collocation.transcription import Mesh, interval_errors
+from esail_ocp.constants import SUN_AU
+from esail_ocp.dynamics.model import N_STATES
+from esail_ocp.mintime.guess import InitialGuess, analytic_guess, eq5_thrust_time, linear_guess
+from esail_ocp.mintime.phases import (
     COAST,
     FREE,
     FREE_PITCH,
@@ -58,11 +59,10 @@ from .phases import (
     to_phase_guess,
     vectorised_rhs,
 )
-from .problem import Collocation, Transfer
-from .result import MinTimeResult, Stage
-from .solution import Attempt, arcs_of, assemble, missing_arcs, pmp_violations
-from .structure import arc_meshes, drop_arc
-from .transcription import Mesh, interval_errors
+from esail_ocp.mintime.problem import Collocation, Transfer
+from esail_ocp.mintime.result import MinTimeResult, Stage
+from esail_ocp.mintime.solution import Attempt, arcs_of, assemble, missing_arcs, pmp_violations
+from esail_ocp.mintime.structure import arc_meshes, drop_arc
 
 __all__ = ["InitialGuess", "analytic_guess", "linear_guess", "solve_min_time", "FREE", "THRUST", "COAST"]
 
@@ -131,11 +131,12 @@ def _at_bound(sol: Solution, bounds) -> tuple[int, ...]:
 
 def _check_inputs(problem, options, initial_guess) -> Collocation:
     if not isinstance(problem, Transfer):
-        raise ValueError(f"problem must be an esail_ocp.problem.Transfer, got {type(problem).__name__}")
+        raise ValueError(f"problem must be an esail_ocp.mintime.problem.Transfer, got {type(problem).__name__}")
     if options is None:
         options = Collocation()
     if not isinstance(options, Collocation):
-        raise ValueError(f"options must be an esail_ocp.problem.Collocation or None, got {type(options).__name__}")
+        raise ValueError(f"options must be an esail_ocp.mintime.problem.Collocation or None, "
+                         f"got {type(options).__name__}")
     if initial_guess is not None:
         for name in ("t", "states", "controls"):
             if not hasattr(initial_guess, name):

@@ -1,0 +1,1 @@
+"""The reproduction of Quarta & Mengali: the paper's cases, its Figs. 1-4 and every number it states."""
