@@ -18,7 +18,14 @@ from pathlib import Path
 import numpy as np
 
 from esail_ocp.constants import DAY, MM_PER_S2
-from esail_ocp.paper.cases import PaperNumber, paper_numbers, radial_error_grid, spiral_comparison
+from esail_ocp.paper.cases import (
+    EARTH_MARS,
+    EARTH_VENUS,
+    PaperNumber,
+    paper_numbers,
+    radial_error_grid,
+    spiral_comparison,
+)
 
 DEFAULT_OUT = Path("results") / "reproduction"
 
@@ -33,12 +40,12 @@ def minimum_time_numbers(verbose: bool = True) -> list[PaperNumber]:
     A failed or unverified solve gives a row with no value and the solver's message.
     """
     from esail_ocp.mintime.solver import solve_min_time
-    from esail_ocp.problems.transfers import get_problem
 
     rows = []
-    for name, paper_tf, paper_thrust in (("earth-mars", 1782.0, 1617.0), ("earth-venus", None, None)):
+    for problem, paper_tf, paper_thrust in ((EARTH_MARS, 1782.0, 1617.0), (EARTH_VENUS, None, None)):
+        name = problem.name
         start = time.perf_counter()
-        result = solve_min_time(get_problem(name))
+        result = solve_min_time(problem)
         if verbose:
             _log(f"  {name}: {result.message} in {time.perf_counter() - start:.1f} s")
         good = result.success and result.verification.ok
