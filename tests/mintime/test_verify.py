@@ -9,14 +9,14 @@ from esail_ocp.constants import AU, DAY, SUN_AU
 from esail_ocp.mintime.solver import solve_min_time
 from esail_ocp.mintime.structure import Arc, detect_arcs
 from esail_ocp.mintime.verify import piecewise_controls, switching_function, verify_controls
-from esail_ocp.problems import EARTH_MARS, EARTH_VENUS
+from esail_ocp.problems import EARTH_MARS
 
 ALPHA = math.radians(30.0)
 
 
-@pytest.fixture(scope="module", params=["earth-mars", "earth-venus"])
+@pytest.fixture(params=["earth_mars", "earth_venus"])
 def result(request):
-    return solve_min_time({"earth-mars": EARTH_MARS, "earth-venus": EARTH_VENUS}[request.param])
+    return request.getfixturevalue(request.param)  # the session's reference solves (conftest.py)
 
 
 def test_reintegrated_optimum_meets_the_target(result):

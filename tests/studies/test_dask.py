@@ -5,17 +5,12 @@ Skipped when the optional extra is not installed (``pip install .[dask]``).
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import pytest
 
 distributed = pytest.importorskip("distributed", reason="Dask distributed not installed: pip install '.[dask]'")
 
-sys.path.insert(0, str(Path(__file__).resolve().parent))  # the fake solver lives in test_study
-import test_study  # noqa: E402
-
 from esail_ocp.studies.run import run_study  # noqa: E402
+from tests import _fakes  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -25,11 +20,11 @@ def cluster():
 
 
 def test_dask_client_gives_the_serial_table(tmp_path, cluster):
-    study = test_study._small_study()
-    serial = run_study(study, tmp_path / "serial", solve_case=test_study.fake_solve, executor="serial",
+    study = _fakes.small_study()
+    serial = run_study(study, tmp_path / "serial", solve_case=_fakes.fake_solve, executor="serial",
                        progress=False, plots=False)
     with distributed.Client(cluster) as client:
-        dask = run_study(study, tmp_path / "dask", solve_case=test_study.fake_solve, executor=client, progress=False,
+        dask = run_study(study, tmp_path / "dask", solve_case=_fakes.fake_solve, executor=client, progress=False,
                          plots=False)
         assert client.status == "running"  # a client handed in is left open
     assert dask.solved_now == 12 and dask.count("ok") == 12
@@ -38,12 +33,12 @@ def test_dask_client_gives_the_serial_table(tmp_path, cluster):
 
 
 def test_dask_scheduler_address_and_resume(tmp_path, cluster):
-    study = test_study._small_study()
+    study = _fakes.small_study()
     first = run_study(study.with_overrides(characteristic_acceleration=study.characteristic_acceleration[:3]),
-                      tmp_path, solve_case=test_study.fake_solve, executor=cluster.scheduler_address,
+                      tmp_path, solve_case=_fakes.fake_solve, executor=cluster.scheduler_address,
                       progress=False, plots=False)
     assert first.solved_now == 6
-    rest = run_study(study, tmp_path, solve_case=test_study.fake_solve, executor=cluster.scheduler_address,
+    rest = run_study(study, tmp_path, solve_case=_fakes.fake_solve, executor=cluster.scheduler_address,
                      progress=False, plots=False)
     assert rest.solved_now == 6 and rest.complete and rest.count("ok") == 12
 
@@ -51,9 +46,9 @@ def test_dask_scheduler_address_and_resume(tmp_path, cluster):
 def test_dask_failures_are_recorded(tmp_path, cluster):
     from esail_ocp.studies.run import Study
 
-    study = Study("f", "earth-mars", characteristic_acceleration=test_study._ac(0.5, 0.4, 0.3, 0.2), chain_length=2)
+    study = Study("f", "earth-mars", characteristic_acceleration=_fakes.ac_values(0.5, 0.4, 0.3, 0.2), chain_length=2)
     with distributed.Client(cluster) as client:
-        result = run_study(study, tmp_path, solve_case=test_study.fake_solve, executor=client, progress=False,
+        result = run_study(study, tmp_path, solve_case=_fakes.fake_solve, executor=client, progress=False,
                            plots=False)
     assert [r["status"] for r in result.records] == ["ok", "error", "failed", "ok"]
 
@@ -67,6 +62,6 @@ def test_cli_scheduler_option(tmp_path, cluster, capsys):
     study_cli.add_arguments(parser)
     args = parser.parse_args(["ac-sweep", "--ac", "0.1", "0.2", "--out", str(tmp_path), "--no-progress",
                               "--scheduler", cluster.scheduler_address,
-                              "--solver", f"{test_study.fake_solve.__module__}:fake_solve"])
+                              "--solver", f"{_fakes.fake_solve.__module__}:fake_solve"])
     assert study_cli.main(args) == 0
     assert "4/4 cases, 4 ok" in capsys.readouterr().out

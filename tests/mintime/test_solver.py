@@ -17,16 +17,6 @@ EQ5_EARTH_MARS_DAYS = 1616.81  # Eq. (5) with h = sqrt(mu r), r = 1.524 AU, 30 d
 EQ5_EARTH_VENUS_DAYS = 1032.16  # Eq. (5) with h = sqrt(mu r), r = 0.723 AU, 30 deg
 
 
-@pytest.fixture(scope="module")
-def earth_mars() -> MinTimeResult:
-    return solve_min_time(EARTH_MARS)
-
-
-@pytest.fixture(scope="module")
-def earth_venus() -> MinTimeResult:
-    return solve_min_time(EARTH_VENUS)
-
-
 def _bang_coast_at(result: MinTimeResult, pitch: float) -> None:
     thrust = [a for a in result.arcs if a.kind == "thrust"]
     assert thrust and result.coast_arcs >= 1

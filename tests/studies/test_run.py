@@ -18,103 +18,31 @@ import signal
 import subprocess
 import sys
 import time
-from dataclasses import dataclass, replace
 from pathlib import Path
 
 import pytest
 
-from esail_ocp.constants import AU, DAY, MM_PER_S2
+from esail_ocp.constants import AU, MM_PER_S2
 from esail_ocp.problems.transfers import EARTH_MARS, EARTH_VENUS
 from esail_ocp.studies.run import ProgressBar, Study, constant_pitch_comparison, run_study
 from esail_ocp.studies.store import RECORD_COLUMNS, ResultStore, read_summary
+from tests._fakes import (
+    ac_values,
+    dying_solve,
+    fake_solve,
+    small_study,
+    sticky_solve,
+    summary_text,
+)
 
 TESTS_DIR = Path(__file__).resolve().parent
 REPO = TESTS_DIR.parent
-
-# --------------------------------------------------------------------------- the fake solver
-
-
-@dataclass(frozen=True)
-class FakeVerification:
-    miss_radius: float
-    miss_radial_velocity: float
-    miss_angular_momentum: float
-    ok: bool
-    message: str
-
-
-@dataclass(frozen=True)
-class FakeResult:
-    """The attributes of MinTimeResult that a study reads."""
-
-    success: bool
-    status: str
-    message: str
-    problem: object
-    flight_time: float
-    thrust_time: float
-    thrust_time_eq5: float
-    switch_times: tuple
-    coast_arcs: int
-    revolutions: float
-    verification: FakeVerification
-    iterations: int
-    wall_time: float
-
-
-FAIL_AC = 0.3 * MM_PER_S2  # fake_solve reports an Ipopt failure here
-RAISE_AC = 0.4 * MM_PER_S2  # and raises here
-
-
-def fake_solve(problem, warm_start):
-    """Deterministic stand-in for solve_min_time: t_f ~ a_c^-0.9, fewer iterations when warm.
-
-    The answer depends on the problem only; the iteration count records whether
-    a warm start was given, so that a table also checks the continuation.
-    """
-    delay = float(os.environ.get("ESAIL_FAKE_DELAY", "0"))
-    if delay:
-        time.sleep(delay)
-    a_c = problem.characteristic_acceleration
-    if math.isclose(a_c, RAISE_AC):
-        raise RuntimeError("fake solver crashed")
-    if warm_start is not None:
-        assert isinstance(warm_start, FakeResult) and warm_start.success
-    scale = (0.1 * MM_PER_S2 / a_c) ** 0.9 * abs(math.log(problem.target_radius / problem.initial_radius))
-    t_f = 1782.0 * DAY * scale / math.log(1.524) * (math.radians(30) / problem.alpha_max) ** 0.3
-    if problem.target_phase is not None:
-        t_f *= 1.0 + 0.1 * math.sin(problem.target_phase)
-    thrust = 0.9 * t_f * (1.0 + a_c / MM_PER_S2 * 0.1)
-    ok = not math.isclose(a_c, FAIL_AC)
-    return FakeResult(
-        success=ok, status="Solve_Succeeded" if ok else "Maximum_Iterations_Exceeded",
-        message="" if ok else "Ipopt: maximum number of iterations exceeded", problem=problem,
-        flight_time=t_f, thrust_time=thrust, thrust_time_eq5=0.9 * t_f, switch_times=(0.45 * t_f, 0.55 * t_f),
-        coast_arcs=1, revolutions=t_f / (365.25 * DAY), verification=FakeVerification(1e-3, 1e-9, 1e3, ok, ""),
-        iterations=8 if warm_start is not None else 30, wall_time=1e-3 * (1 + (warm_start is None)),
-    )
-
-
-def _ac(*mm_s2):
-    return tuple(v * MM_PER_S2 for v in mm_s2)
-
-
-def _small_study(**kw) -> Study:
-    defaults = dict(name="fake", problem=(EARTH_MARS, EARTH_VENUS),
-                    characteristic_acceleration=_ac(0.05, 0.08, 0.1, 0.15, 0.2, 0.25), chain_length=3)
-    defaults.update(kw)
-    return Study(**defaults)
-
-
-def _csv(directory: Path) -> str:
-    return (Path(directory) / "summary.csv").read_text()
-
 
 # --------------------------------------------------------------------------- definitions
 
 
 def test_grid_cases_and_chains():
-    study = _small_study()
+    study = small_study()
     cases = study.cases()
     assert len(cases) == 12 and [c.index for c in cases] == list(range(12))
     assert cases[0].problem.name == "earth-mars" and cases[6].problem.name == "earth-venus"
@@ -129,7 +57,7 @@ def test_grid_cases_and_chains():
 
 
 def test_grid_of_two_axes_continues_along_the_longest():
-    study = Study("g", "earth-mars", characteristic_acceleration=_ac(0.1, 0.2, 0.3),
+    study = Study("g", "earth-mars", characteristic_acceleration=ac_values(0.1, 0.2, 0.3),
                   alpha_max=tuple(math.radians(d) for d in (20, 30)))
     assert study.sweep_axis == "characteristic_acceleration"
     assert len(study.cases()) == 6 and len(study.chains()) == 2
@@ -138,15 +66,15 @@ def test_grid_of_two_axes_continues_along_the_longest():
 
 
 def test_zip_product():
-    study = Study("z", "earth-mars", characteristic_acceleration=_ac(0.1, 0.2),
+    study = Study("z", "earth-mars", characteristic_acceleration=ac_values(0.1, 0.2),
                   alpha_max=(math.radians(20), math.radians(25)), product="zip")
     assert [(c.problem.characteristic_acceleration, c.problem.alpha_max) for c in study.cases()] == [
         (0.1 * MM_PER_S2, math.radians(20)), (0.2 * MM_PER_S2, math.radians(25))]
 
 
 def test_case_ids_depend_on_the_case_not_on_the_grid():
-    a = _small_study()
-    b = _small_study(characteristic_acceleration=_ac(0.1, 0.2))
+    a = small_study()
+    b = small_study(characteristic_acceleration=ac_values(0.1, 0.2))
     ids_a = {(c.problem.name, c.problem.characteristic_acceleration): c.case_id for c in a.cases()}
     for c in b.cases():
         assert ids_a[(c.problem.name, c.problem.characteristic_acceleration)] == c.case_id
@@ -156,15 +84,15 @@ def test_case_ids_depend_on_the_case_not_on_the_grid():
     "kw, field",
     [
         (dict(characteristic_acceleration=()), "characteristic_acceleration"),
-        (dict(characteristic_acceleration=_ac(0.1, -0.2)), "characteristic_acceleration[1]"),
-        (dict(characteristic_acceleration=_ac(0.1, 0.0)), "characteristic_acceleration[1]"),
+        (dict(characteristic_acceleration=ac_values(0.1, -0.2)), "characteristic_acceleration[1]"),
+        (dict(characteristic_acceleration=ac_values(0.1, 0.0)), "characteristic_acceleration[1]"),
         (dict(problem="earth-jupiter"), "problem"),
         (dict(problem=()), "problem"),
         (dict(target_radius=()), "target_radius"),
         (dict(target_radius=(-1.0,)), "target_radius[0]"),
         (dict(alpha_max=(math.radians(95),)), "alpha_max[0]"),
         (dict(target_phase=(float("nan"),)), "target_phase[0]"),
-        (dict(characteristic_acceleration=_ac(0.1, 0.1)), "characteristic_acceleration"),
+        (dict(characteristic_acceleration=ac_values(0.1, 0.1)), "characteristic_acceleration"),
         (dict(alpha_max=(0.3,), product="zip"), "zip"),
         (dict(product="cube"), "product"),
         (dict(chain_length=0), "chain_length"),
@@ -174,20 +102,20 @@ def test_case_ids_depend_on_the_case_not_on_the_grid():
 )
 def test_bad_definitions_fail_before_any_solve_naming_the_field(kw, field):
     with pytest.raises(ValueError) as info:
-        _small_study(**kw)  # the constructor validates: no run_study, no solve can happen
+        small_study(**kw)  # the constructor validates: no run_study, no solve can happen
     assert field in str(info.value)
 
 
 def test_unknown_problem_message_lists_known_names():
     with pytest.raises(ValueError, match="problem: unknown problem 'earth-jupiter'.*earth-mars"):
-        Study("x", "earth-jupiter", characteristic_acceleration=_ac(0.1))
+        Study("x", "earth-jupiter", characteristic_acceleration=ac_values(0.1))
 
 
 # --------------------------------------------------------------------------- execution
 
 
 def test_same_table_whatever_the_executor(tmp_path):
-    study = _small_study()
+    study = small_study()
     serial = run_study(study, tmp_path / "serial", solve_case=fake_solve, executor="serial", progress=False,
                        plots=False)
     pool = run_study(study, tmp_path / "pool", solve_case=fake_solve, workers=2, progress=False, plots=False)
@@ -195,7 +123,7 @@ def test_same_table_whatever_the_executor(tmp_path):
         threaded = run_study(study, tmp_path / "threads", solve_case=fake_solve, executor=threads, progress=False,
                              plots=False)
     assert serial.count("ok") == 12 and serial.solved_now == 12
-    assert _csv(tmp_path / "serial") == _csv(tmp_path / "pool") == _csv(tmp_path / "threads")
+    assert summary_text(tmp_path / "serial") == summary_text(tmp_path / "pool") == summary_text(tmp_path / "threads")
     assert serial.records == pool.records == threaded.records
     # continuation: the first case of each chain is cold, the others warm from their neighbour
     for r in serial.records:
@@ -204,7 +132,7 @@ def test_same_table_whatever_the_executor(tmp_path):
 
 
 def test_records_have_the_promised_fields(tmp_path):
-    result = run_study(_small_study(), tmp_path, solve_case=fake_solve, executor="serial", progress=False,
+    result = run_study(small_study(), tmp_path, solve_case=fake_solve, executor="serial", progress=False,
                        plots=False)
     r = result.records[2]
     assert set(RECORD_COLUMNS) <= set(r)
@@ -232,7 +160,7 @@ def test_constant_pitch_comparison_matches_the_paper():
 
 
 def test_failed_cases_are_recorded_and_the_study_goes_on(tmp_path):
-    study = Study("f", "earth-mars", characteristic_acceleration=_ac(0.5, 0.4, 0.3, 0.2, 0.1), chain_length=5)
+    study = Study("f", "earth-mars", characteristic_acceleration=ac_values(0.5, 0.4, 0.3, 0.2, 0.1), chain_length=5)
     result = run_study(study, tmp_path, solve_case=fake_solve, executor="serial", progress=False, plots=False)
     by_ac = {round(r["a_c_mm_s2"], 6): r for r in result.records}
     assert len(result.records) == 5
@@ -250,14 +178,9 @@ def test_failed_cases_are_recorded_and_the_study_goes_on(tmp_path):
     assert retried.solved_now == 2
 
 
-def sticky_solve(problem, warm_start):
-    """fake_solve whose warm starts land on a worse local optimum (100 days longer)."""
-    result = fake_solve(problem, warm_start)
-    return replace(result, flight_time=result.flight_time + 100 * DAY) if warm_start is not None else result
-
 
 def test_compare_cold_keeps_the_better_of_warm_and_cold(tmp_path):
-    study = _small_study(compare_cold=True)
+    study = small_study(compare_cold=True)
     both = run_study(study, tmp_path / "both", solve_case=sticky_solve, executor="serial", progress=False,
                      plots=False)
     cold = run_study(study.with_overrides(chain_length=1, compare_cold=False), tmp_path / "cold",
@@ -275,12 +198,12 @@ def test_compare_cold_keeps_the_better_of_warm_and_cold(tmp_path):
 
 
 def test_restart_skips_done_cases_and_reuses_them_on_a_new_grid(tmp_path):
-    study = _small_study()
+    study = small_study()
     first = run_study(study, tmp_path, solve_case=fake_solve, executor="serial", progress=False, plots=False)
     assert first.solved_now == 12
     assert run_study(study, tmp_path, solve_case=fake_solve, executor="serial", progress=False,
                      plots=False).solved_now == 0
-    wider = study.with_overrides(characteristic_acceleration=_ac(0.05, 0.08, 0.1, 0.15, 0.2, 0.25, 0.3))
+    wider = study.with_overrides(characteristic_acceleration=ac_values(0.05, 0.08, 0.1, 0.15, 0.2, 0.25, 0.3))
     assert run_study(wider, tmp_path, solve_case=fake_solve, executor="serial", progress=False,
                      plots=False).solved_now == 2
     assert len(read_summary(tmp_path)) == 14
@@ -290,7 +213,7 @@ def test_restart_skips_done_cases_and_reuses_them_on_a_new_grid(tmp_path):
 
 
 def test_torn_or_foreign_files_do_not_count_as_done(tmp_path):
-    study = _small_study()
+    study = small_study()
     run_study(study, tmp_path, solve_case=fake_solve, executor="serial", progress=False, plots=False)
     victim = study.cases()[4].case_id
     (tmp_path / "cases" / f"{victim}.json").write_text('{"case_id": "' + victim + '", "t_f')  # torn by hand
@@ -302,7 +225,7 @@ def test_torn_or_foreign_files_do_not_count_as_done(tmp_path):
 
 def test_warm_start_survives_a_restart(tmp_path):
     """Cases left after a restart warm-start from the stored neighbour, as they would have."""
-    study = _small_study()
+    study = small_study()
     reference = run_study(study, tmp_path / "ref", solve_case=fake_solve, executor="serial", progress=False,
                           plots=False)
     store = ResultStore(tmp_path / "part")
@@ -311,20 +234,20 @@ def test_warm_start_survives_a_restart(tmp_path):
             store.write_record(r, fake_solve(study.cases()[r["index"]].problem, None))
     resumed = run_study(study, tmp_path / "part", solve_case=fake_solve, workers=2, progress=False, plots=False)
     assert resumed.solved_now == 8
-    assert _csv(tmp_path / "ref") == _csv(tmp_path / "part")
+    assert summary_text(tmp_path / "ref") == summary_text(tmp_path / "part")
 
 
 _KILL_SCRIPT = """
 import sys
-sys.path[:0] = [{tests!r}, {repo!r}]
-from test_study import fake_solve, _small_study
+sys.path[:0] = [{repo!r}]
+from tests._fakes import fake_solve, small_study
 from esail_ocp.studies.run import run_study
-run_study(_small_study(), {out!r}, solve_case=fake_solve, workers=2, progress=True, plots=False)
+run_study(small_study(), {out!r}, solve_case=fake_solve, workers=2, progress=True, plots=False)
 """
 
 
 def test_kill_minus_9_then_restart_gives_the_uninterrupted_table(tmp_path):
-    study = _small_study()
+    study = small_study()
     reference = tmp_path / "reference"
     run_study(study, reference, solve_case=fake_solve, executor="serial", progress=False, plots=False)
     out = tmp_path / "killed"
@@ -347,24 +270,17 @@ def test_kill_minus_9_then_restart_gives_the_uninterrupted_table(tmp_path):
     assert len({r["case_id"] for r in partial}) == len(partial)  # no duplicated rows
     resumed = run_study(study, out, solve_case=fake_solve, workers=2, progress=False, plots=False)
     assert resumed.solved_now == 12 - done
-    assert _csv(out) == _csv(reference)
+    assert summary_text(out) == summary_text(reference)
 
 
-DIE_AC = 0.12 * MM_PER_S2
 
-
-def dying_solve(problem, warm_start):
-    """fake_solve, but with ESAIL_FAKE_DIE set the worker process dies on one case (use a process pool)."""
-    if os.environ.get("ESAIL_FAKE_DIE") and math.isclose(problem.characteristic_acceleration, DIE_AC):
-        os._exit(3)
-    return fake_solve(problem, warm_start)
 
 
 def test_a_dead_worker_stops_the_study_and_keeps_what_is_done(tmp_path, monkeypatch):
     from esail_ocp.studies.run import StudyExecutionError
 
     monkeypatch.setenv("ESAIL_FAKE_DIE", "1")
-    study = Study("die", "earth-mars", characteristic_acceleration=_ac(0.25, 0.15, 0.12, 0.1), chain_length=4)
+    study = Study("die", "earth-mars", characteristic_acceleration=ac_values(0.25, 0.15, 0.12, 0.1), chain_length=4)
     with pytest.raises(StudyExecutionError, match="executor failed"):
         run_study(study, tmp_path, solve_case=dying_solve, executor="process", progress=False, plots=False)
     assert [r["a_c_mm_s2"] for r in read_summary(tmp_path)] == [0.25, 0.15]
@@ -389,11 +305,11 @@ def test_two_runs_cannot_write_one_folder(tmp_path):
     try:
         assert holder.stdout.readline().strip() == "locked"
         with pytest.raises(RuntimeError, match="another run is writing"):
-            run_study(_small_study(), tmp_path, solve_case=fake_solve, executor="serial", progress=False)
+            run_study(small_study(), tmp_path, solve_case=fake_solve, executor="serial", progress=False)
     finally:
         holder.kill()
         holder.wait()
-    assert run_study(_small_study(), tmp_path, solve_case=fake_solve, executor="serial", progress=False,
+    assert run_study(small_study(), tmp_path, solve_case=fake_solve, executor="serial", progress=False,
                      plots=False).solved_now == 12  # the lock died with its holder
 
 
@@ -431,7 +347,7 @@ def test_plots_return_fig_and_ax_and_are_written(tmp_path):
     matplotlib.use("Agg")
     from esail_ocp.studies import plot as study_plot
 
-    records = run_study(_small_study(alpha_max=(math.radians(25), math.radians(30))), tmp_path,
+    records = run_study(small_study(alpha_max=(math.radians(25), math.radians(30))), tmp_path,
                         solve_case=fake_solve, executor="serial", progress=False, plots=True)
     names = {p.name for p in records.figures}
     assert {"flight_time_vs_ac.png", "thrust_ratio_vs_ac.png", "coast_fraction_vs_ac.png",
@@ -478,7 +394,7 @@ def test_cli_rejects_bad_input_naming_the_field(capsys):
 def warm_and_cold(tmp_path_factory):
     """One chain of four Earth-Mars cases solved with continuation, and the same four cases cold."""
     tmp = tmp_path_factory.mktemp("continuation")
-    study = Study("cont", "earth-mars", characteristic_acceleration=_ac(0.2, 0.17, 0.15, 0.12), chain_length=4)
+    study = Study("cont", "earth-mars", characteristic_acceleration=ac_values(0.2, 0.17, 0.15, 0.12), chain_length=4)
     warm = run_study(study, tmp / "warm", executor="serial", progress=False, plots=False)
     cold = run_study(study.with_overrides(chain_length=1), tmp / "cold", executor="serial", progress=False,
                      plots=False)

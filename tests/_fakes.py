@@ -1,0 +1,113 @@
+"""Fakes shared by the tests: a fast, deterministic stand-in for the minimum-time solver.
+
+:func:`fake_solve` answers like ``solve_min_time`` (the attributes a study reads)
+from a closed formula, so that the study machinery (continuation, resume,
+executors, kills) is tested in milliseconds.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import time
+from dataclasses import dataclass, replace
+from pathlib import Path
+
+from esail_ocp.constants import DAY, MM_PER_S2
+from esail_ocp.problems.transfers import EARTH_MARS, EARTH_VENUS
+from esail_ocp.studies.definition import Study
+
+# --------------------------------------------------------------------------- the fake solver
+
+
+@dataclass(frozen=True)
+class FakeVerification:
+    miss_radius: float
+    miss_radial_velocity: float
+    miss_angular_momentum: float
+    ok: bool
+    message: str
+
+
+@dataclass(frozen=True)
+class FakeResult:
+    """The attributes of MinTimeResult that a study reads."""
+
+    success: bool
+    status: str
+    message: str
+    problem: object
+    flight_time: float
+    thrust_time: float
+    thrust_time_eq5: float
+    switch_times: tuple
+    coast_arcs: int
+    revolutions: float
+    verification: FakeVerification
+    iterations: int
+    wall_time: float
+
+
+FAIL_AC = 0.3 * MM_PER_S2  # fake_solve reports an Ipopt failure here
+RAISE_AC = 0.4 * MM_PER_S2  # and raises here
+
+
+def fake_solve(problem, warm_start):
+    """Deterministic stand-in for solve_min_time: t_f ~ a_c^-0.9, fewer iterations when warm.
+
+    The answer depends on the problem only; the iteration count records whether
+    a warm start was given, so that a table also checks the continuation.
+    """
+    delay = float(os.environ.get("ESAIL_FAKE_DELAY", "0"))
+    if delay:
+        time.sleep(delay)
+    a_c = problem.characteristic_acceleration
+    if math.isclose(a_c, RAISE_AC):
+        raise RuntimeError("fake solver crashed")
+    if warm_start is not None:
+        assert isinstance(warm_start, FakeResult) and warm_start.success
+    scale = (0.1 * MM_PER_S2 / a_c) ** 0.9 * abs(math.log(problem.target_radius / problem.initial_radius))
+    t_f = 1782.0 * DAY * scale / math.log(1.524) * (math.radians(30) / problem.alpha_max) ** 0.3
+    if problem.target_phase is not None:
+        t_f *= 1.0 + 0.1 * math.sin(problem.target_phase)
+    thrust = 0.9 * t_f * (1.0 + a_c / MM_PER_S2 * 0.1)
+    ok = not math.isclose(a_c, FAIL_AC)
+    return FakeResult(
+        success=ok, status="Solve_Succeeded" if ok else "Maximum_Iterations_Exceeded",
+        message="" if ok else "Ipopt: maximum number of iterations exceeded", problem=problem,
+        flight_time=t_f, thrust_time=thrust, thrust_time_eq5=0.9 * t_f, switch_times=(0.45 * t_f, 0.55 * t_f),
+        coast_arcs=1, revolutions=t_f / (365.25 * DAY), verification=FakeVerification(1e-3, 1e-9, 1e3, ok, ""),
+        iterations=8 if warm_start is not None else 30, wall_time=1e-3 * (1 + (warm_start is None)),
+    )
+
+
+def ac_values(*mm_s2):
+    return tuple(v * MM_PER_S2 for v in mm_s2)
+
+
+def small_study(**kw) -> Study:
+    defaults = dict(name="fake", problem=(EARTH_MARS, EARTH_VENUS),
+                    characteristic_acceleration=ac_values(0.05, 0.08, 0.1, 0.15, 0.2, 0.25), chain_length=3)
+    defaults.update(kw)
+    return Study(**defaults)
+
+
+def summary_text(directory: Path) -> str:
+    return (Path(directory) / "summary.csv").read_text()
+
+
+
+def sticky_solve(problem, warm_start):
+    """fake_solve whose warm starts land on a worse local optimum (100 days longer)."""
+    result = fake_solve(problem, warm_start)
+    return replace(result, flight_time=result.flight_time + 100 * DAY) if warm_start is not None else result
+
+
+def dying_solve(problem, warm_start):
+    """fake_solve, but with ESAIL_FAKE_DIE set the worker process dies on one case (use a process pool)."""
+    if os.environ.get("ESAIL_FAKE_DIE") and math.isclose(problem.characteristic_acceleration, DIE_AC):
+        os._exit(3)
+    return fake_solve(problem, warm_start)
+
+
+DIE_AC = 0.12 * MM_PER_S2
