@@ -1,0 +1,264 @@
+"""Adaptive refinement of a study along one axis: where the structure of the optimum changes.
+
+A sweep samples a_c (or another axis) at fixed points; a change of structure
+between two samples (the thrust time leaving Eq. (5), one more coast arc, one
+more revolution, a kink in t_f) is only known to lie somewhere between them.
+A :class:`Refinement` names the indicators to resolve; :func:`plan_round`
+looks at the solved cases of every line of the grid (all axes fixed but the
+refined one), finds each pair of neighbours whose indicators disagree, and
+returns the midpoints to solve next.  Rounds repeat until every disagreeing
+pair is narrower than ``Refinement.width``; the edge of a band is then
+bracketed by two solved cases, one on each side.
+
+The plan depends on the records only (never on the executor or the order in
+which cases finished), so a refined study gives the same cases and numbers on
+any executor, and a restarted one picks up where it stopped.
+
+References
+----------
+Quarta & Mengali, Eq. (5): the thrust time of a bang-coast optimum at
+|alpha| = alpha_max.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+__all__ = ["AXIS_COLUMNS", "INDICATORS", "Band", "BandEdge", "Refinement", "disagreeing_pairs", "eq5_bands",
+           "indicator_values", "lines", "midpoint", "plan_round"]
+
+AXIS_COLUMNS: dict[str, tuple[str, float]] = {
+    "characteristic_acceleration": ("a_c_mm_s2", 1e-3),
+    "target_radius": ("target_radius_au", 149_597_870_700.0),
+    "alpha_max": ("alpha_max_deg", math.pi / 180.0),
+    "target_phase": ("target_phase_deg", math.pi / 180.0),
+}
+"""Study axis -> (record column, SI value of one unit of that column)."""
+
+INDICATORS: tuple[str, ...] = ("eq5", "coast_arcs", "revolutions", "slope")
+"""Indicators a refinement may resolve:
+
+- ``eq5``: whether the thrust time equals Eq. (5) (``|thrust_ratio_eq5 - 1| <= ratio_tolerance``);
+- ``coast_arcs``: the number of coast arcs;
+- ``revolutions``: the number of whole revolutions (``floor(revolutions)``);
+- ``slope``: a jump of dt_f/d(axis): the secant slope of the pair differs from
+  both neighbouring secant slopes by more than ``slope_tolerance`` (relative).
+"""
+
+
+@dataclass(frozen=True)
+class Refinement:
+    """What to resolve along an axis of a study, and how finely.
+
+    Parameters
+    ----------
+    axis : str
+        The study axis to refine (``"characteristic_acceleration"``, ...).
+    width : float
+        Stop when a disagreeing pair is at most this far apart, in SI units of
+        the axis (m/s^2 for a_c: 1e-6 m/s^2 = 0.001 mm/s^2).
+    indicators : tuple of str
+        Any of :data:`INDICATORS`.
+    ratio_tolerance : float
+        ``eq5`` holds when ``|thrust_ratio_eq5 - 1| <= ratio_tolerance``.  The
+        default 1e-4 is four orders above the solver's noise on the ratio (a
+        bang-coast optimum at |alpha| = alpha_max gives 1 within 2e-8 on the
+        default mesh) and two below the bands it is meant to find (percent).
+    slope_tolerance : float
+        Relative jump of the secant slope of t_f that counts as a kink.
+    max_rounds : int
+        Bisection rounds at most (each halves every disagreeing pair).
+    """
+
+    axis: str = "characteristic_acceleration"
+    width: float = 1e-6
+    indicators: tuple[str, ...] = ("eq5", "coast_arcs")
+    ratio_tolerance: float = 1e-4
+    slope_tolerance: float = 0.5
+    max_rounds: int = 12
+
+    def __post_init__(self) -> None:
+        if self.axis not in AXIS_COLUMNS:
+            raise ValueError(f"refine.axis must be one of {tuple(AXIS_COLUMNS)}, got {self.axis!r}")
+        if isinstance(self.indicators, str):
+            object.__setattr__(self, "indicators", (self.indicators,))
+        object.__setattr__(self, "indicators", tuple(self.indicators))
+        unknown = [i for i in self.indicators if i not in INDICATORS]
+        if unknown or not self.indicators:
+            raise ValueError(f"refine.indicators must be a non-empty subset of {INDICATORS}, got {self.indicators!r}")
+        for name in ("width", "ratio_tolerance", "slope_tolerance"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not (math.isfinite(value)
+                                                                                     and value > 0.0):
+                raise ValueError(f"refine.{name} must be a finite number > 0, got {value!r}")
+        if isinstance(self.max_rounds, bool) or not isinstance(self.max_rounds, int) or not 1 <= self.max_rounds <= 60:
+            raise ValueError(f"refine.max_rounds must be an integer in [1, 60], got {self.max_rounds!r}")
+
+    @property
+    def column(self) -> str:
+        """The record column of the refined axis."""
+        return AXIS_COLUMNS[self.axis][0]
+
+    def to_si(self, value: float) -> float:
+        """An axis value from the record column's unit to SI."""
+        return value * AXIS_COLUMNS[self.axis][1]
+
+
+def _finite(value: Any) -> bool:
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+def indicator_values(record: Mapping[str, Any], refinement: Refinement) -> tuple | None:
+    """The pointwise indicators of a solved case (``slope`` is a pair property), or None if unusable."""
+    if record.get("status") != "ok":
+        return None
+    out: list[Any] = []
+    for name in refinement.indicators:
+        if name == "eq5":
+            ratio = record.get("thrust_ratio_eq5")
+            if not _finite(ratio):
+                return None
+            out.append(abs(ratio - 1.0) <= refinement.ratio_tolerance)
+        elif name == "coast_arcs":
+            out.append(record.get("coast_arcs"))
+        elif name == "revolutions":
+            rev = record.get("revolutions")
+            if not _finite(rev):
+                return None
+            out.append(math.floor(rev))
+    return tuple(out)
+
+
+def _line_key(record: Mapping[str, Any], column: str) -> tuple:
+    others = [c for c, _ in AXIS_COLUMNS.values() if c != column]
+    return (record.get("problem"), record.get("initial_radius_au")) + tuple(record.get(c) for c in others)
+
+
+def lines(records: Iterable[Mapping[str, Any]], refinement: Refinement) -> dict[tuple, list[Mapping[str, Any]]]:
+    """The records grouped into lines of the refined axis (all else fixed), each sorted along it."""
+    out: dict[tuple, list[Mapping[str, Any]]] = {}
+    for r in records:
+        if _finite(r.get(refinement.column)):
+            out.setdefault(_line_key(r, refinement.column), []).append(r)
+    for line in out.values():
+        line.sort(key=lambda r: r[refinement.column])
+    return out
+
+
+def _slope_jumps(line: Sequence[Mapping[str, Any]], refinement: Refinement) -> set[int]:
+    """Indices ``i`` of the pairs ``(line[i], line[i + 1])`` on either side of a jump of dt_f/d(axis).
+
+    A kink of t_f lies in one of the two secant intervals whose slopes differ
+    by more than ``slope_tolerance`` (relative to the larger), or on their
+    common node: both are flagged, and the one without it stops being flagged
+    once bisected.
+    """
+    column = refinement.column
+    ok = [i for i, r in enumerate(line) if r.get("status") == "ok" and _finite(r.get("t_f_days"))]
+    pairs = [(i, j) for i, j in zip(ok[:-1], ok[1:]) if j == i + 1]
+    slopes = {i: (line[j]["t_f_days"] - line[i]["t_f_days"]) / (line[j][column] - line[i][column]) for i, j in pairs}
+    flagged = set()
+    for i, j in zip(sorted(slopes)[:-1], sorted(slopes)[1:]):
+        if j == i + 1 and abs(slopes[i] - slopes[j]) > refinement.slope_tolerance * max(abs(slopes[i]),
+                                                                                        abs(slopes[j])):
+            flagged |= {i, j}
+    return flagged
+
+
+def disagreeing_pairs(records: Iterable[Mapping[str, Any]],
+                      refinement: Refinement) -> list[tuple[Mapping[str, Any], Mapping[str, Any]]]:
+    """Neighbouring solved cases along the axis whose indicators disagree, wider than ``width``.
+
+    A pair with a failed or unverified case is not refined (there is no
+    verified structure to compare); such gaps are left for the caller to report.
+    """
+    pairs = []
+    for line in lines(records, refinement).values():
+        kinks = _slope_jumps(line, refinement) if "slope" in refinement.indicators else set()
+        for i, (a, b) in enumerate(zip(line[:-1], line[1:])):
+            ia, ib = indicator_values(a, refinement), indicator_values(b, refinement)
+            if ia is None or ib is None:
+                continue
+            if ia == ib and i not in kinks:
+                continue
+            if refinement.to_si(b[refinement.column] - a[refinement.column]) > refinement.width * (1.0 + 1e-9):
+                pairs.append((a, b))
+    return pairs
+
+
+def midpoint(a: Mapping[str, Any], b: Mapping[str, Any], refinement: Refinement) -> float:
+    """The SI axis value halfway between two records (9 significant digits, so labels stay readable)."""
+    mid = 0.5 * (refinement.to_si(a[refinement.column]) + refinement.to_si(b[refinement.column]))
+    return float(f"{mid:.9g}")
+
+
+def plan_round(records: Iterable[Mapping[str, Any]], refinement: Refinement) -> list[tuple[Mapping[str, Any], float]]:
+    """The next cases to solve: ``(warm-start neighbour record, SI axis value)``, one per disagreeing pair.
+
+    The neighbour is the left case of the pair (the lower axis value), so that
+    the plan, and therefore every number, is the same on any executor.
+    """
+    return [(a, midpoint(a, b, refinement)) for a, b in disagreeing_pairs(records, refinement)]
+
+
+@dataclass(frozen=True)
+class BandEdge:
+    """An edge of a band, bracketed by two solved cases (axis values in the record column's unit)."""
+
+    outside: float
+    inside: float
+
+    @property
+    def location(self) -> float:
+        """The midpoint of the bracket."""
+        return 0.5 * (self.outside + self.inside)
+
+    @property
+    def half_width(self) -> float:
+        """Half the bracket: the edge lies within ``location +- half_width``."""
+        return 0.5 * abs(self.inside - self.outside)
+
+
+@dataclass(frozen=True)
+class Band:
+    """A contiguous interval of the axis where Eq. (5) fails (the thrust ratio leaves 1).
+
+    ``lower`` / ``upper`` are None where the band reaches the end of the sampled range.
+    """
+
+    line: tuple
+    lower: BandEdge | None
+    upper: BandEdge | None
+    cases: int
+    largest_ratio: float
+    at: float
+
+
+def eq5_bands(records: Iterable[Mapping[str, Any]], refinement: Refinement) -> list[Band]:
+    """Every interval of the refined axis where ``|thrust_ratio_eq5 - 1| > ratio_tolerance``, per line.
+
+    Only verified (``ok``) cases count; an edge is bracketed by the last case
+    where Eq. (5) holds and the first where it fails (or the reverse).
+    """
+    bands = []
+    for key, line in lines(records, refinement).items():
+        ok = [r for r in line if r.get("status") == "ok" and _finite(r.get("thrust_ratio_eq5"))]
+        column = refinement.column
+        k = 0
+        while k < len(ok):
+            if abs(ok[k]["thrust_ratio_eq5"] - 1.0) <= refinement.ratio_tolerance:
+                k += 1
+                continue
+            start = k
+            while k < len(ok) and abs(ok[k]["thrust_ratio_eq5"] - 1.0) > refinement.ratio_tolerance:
+                k += 1
+            inside = ok[start:k]
+            worst = max(inside, key=lambda r: r["thrust_ratio_eq5"])
+            lower = BandEdge(ok[start - 1][column], ok[start][column]) if start > 0 else None
+            upper = BandEdge(ok[k][column], ok[k - 1][column]) if k < len(ok) else None
+            bands.append(Band(key, lower, upper, len(inside), float(worst["thrust_ratio_eq5"]),
+                              float(worst[column])))
+    return bands
