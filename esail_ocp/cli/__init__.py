@@ -34,6 +34,26 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of ``esail-ocp``; returns the process exit code."""
-    args = build_parser().parse_args(sys.argv[1:] if argv is None else argv)
-    return int(args._handler(args) or 0)
+    """Entry point of ``esail-ocp``; returns the process exit code.
+
+    0 success, 1 a failed or unverified solve, 2 a bad command line or input file,
+    3 an executor failure, 130 interrupted (SIGINT), 143 terminated (SIGTERM); every
+    non-zero status comes with one line on stderr that names the option or file.
+    """
+    from esail_ocp.interrupts import exit_code, signal_name, sigterm_raises
+
+    argv = sys.argv[1:] if argv is None else list(argv)
+    command = argv[0] if argv and argv[0] in _COMMANDS else None
+    prog = "esail-ocp" + (f" {command}" if command else "")
+    with sigterm_raises():
+        try:
+            args = build_parser().parse_args(argv)
+            return int(args._handler(args) or 0)
+        except KeyboardInterrupt as exc:
+            print(f"{prog}: interrupted ({signal_name(exc)}); nothing was written for the unfinished work",
+                  file=sys.stderr)
+            return exit_code(exc)
+        except MemoryError:
+            print(f"{prog}: error: out of memory; reduce the problem or the mesh (see --intervals)",
+                  file=sys.stderr)
+            return 2

@@ -25,10 +25,20 @@ from dataclasses import dataclass
 import numpy as np
 
 from esail_ocp.constants import ALPHA_MAX_DEFAULT, AU, MU_SUN, YEAR
-from esail_ocp.validation import check_characteristic_acceleration, check_pitch_angle, check_positive
+from esail_ocp.validation import (
+    check_characteristic_acceleration,
+    check_finite,
+    check_pitch_angle,
+    check_positive,
+    check_real_scalar,
+)
 
 R_EARTH = AU
 """Reference distance r_earth = 1 AU of Eq. (1) [m]."""
+
+CHI_ROUNDOFF = 1e-12
+"""chi at or below this is h = h* to round-off (1 - h/h* ~ 5e-13), where r_dot = ... / sqrt(chi) is unbounded:
+:func:`radial_velocity` raises there rather than return a number dominated by round-off (2e11 m/s)."""
 
 
 def _radial_coefficient(characteristic_acceleration, pitch_angle):
@@ -68,7 +78,7 @@ def angular_momentum(t, characteristic_acceleration, pitch_angle, h0, *, alpha_m
     """
     _check(characteristic_acceleration, pitch_angle, alpha_max)
     check_positive("h0", h0, "m^2/s")
-    t = np.asarray(t, dtype=float)
+    t = check_finite("t", t, "s")
     if np.any(t < 0.0):
         raise ValueError(f"t must be >= 0 s (time since the sail was switched on); got {t.min():g} s")
     return h0 + characteristic_acceleration * R_EARTH * np.sin(pitch_angle) * t
@@ -140,9 +150,9 @@ def auxiliary_function(chi_value):
     ----------
     Quarta & Mengali, Eq. (11).
     """
-    x = np.asarray(chi_value, dtype=float)
+    x = check_finite("chi_value", chi_value)
     if np.any((x < 0.0) | (x >= 1.0)):
-        raise ValueError("chi must lie in [0, 1) for Eq. (11)")
+        raise ValueError(f"chi_value must lie in [0, 1) for Eq. (11); got {x[(x < 0.0) | (x >= 1.0)].ravel()[0]:.6g}")
     s = np.sqrt(x)
     # ln[(1 - chi)(1 - sqrt chi)/(1 + sqrt chi)] = ln[(1 - sqrt chi)^2], since 1 - chi = (1 - s)(1 + s);
     # 1 - sqrt(chi) = (1 - chi) / (1 + sqrt(chi)) keeps it accurate as chi -> 1.
@@ -181,6 +191,7 @@ def polar_angle(h, characteristic_acceleration, pitch_angle, h0, *, alpha_max=AL
     Quarta & Mengali, Eqs. (9)-(11).
     """
     _check(characteristic_acceleration, pitch_angle, alpha_max, allow_zero=False)
+    check_positive("h0", h0, "m^2/s")
     x = chi(h, characteristic_acceleration, pitch_angle, alpha_max=alpha_max)
     x0 = chi(h0, characteristic_acceleration, pitch_angle, alpha_max=alpha_max)
     s, s0 = np.sqrt(x), np.sqrt(x0)
@@ -207,8 +218,13 @@ def radial_velocity(h, characteristic_acceleration, pitch_angle, *, alpha_max=AL
     """
     x = chi(h, characteristic_acceleration, pitch_angle, alpha_max=alpha_max)
     h = np.asarray(h, dtype=float)
-    if np.any(x == 0.0):
-        raise ValueError("h must be below the critical angular momentum: r_dot is unbounded at chi = 0 (t = t*)")
+    if np.any(x <= CHI_ROUNDOFF):
+        h_crit = critical_angular_momentum(characteristic_acceleration, pitch_angle, alpha_max=alpha_max)
+        raise ValueError(
+            f"h must lie in (0, h*) with h* = {np.min(h_crit):.9g} m^2/s, strictly below the critical angular "
+            f"momentum: r_dot is unbounded at chi = 0 (t = t*, Eq. 13); got h = {np.max(h):.9g} m^2/s, "
+            f"chi = {np.min(x):.3g} <= CHI_ROUNDOFF = {CHI_ROUNDOFF:g}"
+        )
     return 2.0 * h * characteristic_acceleration * R_EARTH * np.sin(pitch_angle) / (MU_SUN * np.sqrt(x))
 
 
@@ -281,6 +297,12 @@ def critical_time(characteristic_acceleration, pitch_angle, h0=None, *, alpha_ma
         )
     h0 = np.sqrt(MU_SUN * AU) if h0 is None else check_positive("h0", h0, "m^2/s")
     h_crit = critical_angular_momentum(characteristic_acceleration, pitch_angle, alpha_max=alpha_max)
+    beyond = np.asarray(h0) >= h_crit
+    if np.any(beyond):
+        raise ValueError(
+            f"h0 must lie in (0, h*) with h* = {np.min(h_crit):.9g} m^2/s, the critical angular momentum of "
+            f"Eq. (13): the spiral is already past t*; got h0 = {np.max(h0):.9g} m^2/s"
+        )
     return (h_crit - h0) / (characteristic_acceleration * R_EARTH * np.sin(pitch_angle))
 
 
@@ -411,8 +433,12 @@ def analytic_trajectory(
     Raises ValueError naming ``t`` if any time exceeds the critical time t* of Eq. (13).
     """
     _check(characteristic_acceleration, pitch_angle, alpha_max, allow_zero=False)
-    h0 = np.sqrt(MU_SUN * check_positive("initial_radius", initial_radius, "m"))
-    t = np.asarray(t, dtype=float)
+    characteristic_acceleration = check_real_scalar("characteristic_acceleration", characteristic_acceleration,
+                                                    "m/s^2", 0.0, low_open=True)
+    pitch_angle = check_real_scalar("pitch_angle", pitch_angle, "rad")
+    initial_radius = check_real_scalar("initial_radius", initial_radius, "m", 0.0, low_open=True)
+    h0 = np.sqrt(MU_SUN * initial_radius)
+    t = check_finite("t", t, "s")
     if pitch_angle > 0:
         t_star = critical_time(characteristic_acceleration, pitch_angle, h0, alpha_max=alpha_max)
         if np.any(t >= t_star):

@@ -29,6 +29,8 @@ from functools import cache
 import casadi as ca
 import numpy as np
 
+from esail_ocp.validation import check_finite
+
 STATE_NAMES: tuple[str, ...] = ("r", "theta", "r_dot", "h")
 CONTROL_NAMES: tuple[str, ...] = ("u_r", "u_theta")
 N_STATES = len(STATE_NAMES)
@@ -76,8 +78,15 @@ def pitch_controls(pitch_angle, throttle=1.0) -> np.ndarray:
     numpy.ndarray
         ``(..., 2)`` array ``throttle * (cos alpha, sin alpha)``.
     """
-    alpha = np.asarray(pitch_angle, dtype=float)
-    eta = np.asarray(throttle, dtype=float)
+    alpha = check_finite("pitch_angle", pitch_angle, "rad")
+    eta = check_finite("throttle", throttle)
+    if np.any((eta < 0.0) | (eta > 1.0)):
+        raise ValueError(f"throttle must lie in [0, 1]; got {eta[(eta < 0.0) | (eta > 1.0)].ravel()[0]:.6g}")
+    try:
+        np.broadcast_shapes(alpha.shape, eta.shape)
+    except ValueError:
+        raise ValueError(f"pitch_angle (shape {alpha.shape}) and throttle (shape {eta.shape}) must broadcast "
+                         "to one shape") from None
     return np.stack(np.broadcast_arrays(eta * np.cos(alpha), eta * np.sin(alpha)), axis=-1)
 
 
@@ -86,7 +95,9 @@ def controls_to_pitch(u) -> tuple[np.ndarray, np.ndarray]:
 
     Where the throttle is zero the pitch angle is undefined and returned as NaN.
     """
-    u = np.asarray(u, dtype=float)
+    u = check_finite("u", u)
+    if u.ndim == 0 or u.shape[-1] != N_CONTROLS:
+        raise ValueError(f"u must have shape (..., 2): (u_r, u_theta) along the last axis; got shape {u.shape}")
     throttle = np.hypot(u[..., 0], u[..., 1])
     with np.errstate(invalid="ignore", divide="ignore"):
         alpha = np.where(throttle > 0.0, np.arctan2(u[..., 1], u[..., 0]), np.nan)

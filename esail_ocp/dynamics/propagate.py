@@ -22,7 +22,15 @@ import numpy as np
 
 from esail_ocp.constants import SUN_AU
 from esail_ocp.dynamics.model import N_CONTROLS, N_STATES, esail_ode, pitch_controls
-from esail_ocp.validation import check_characteristic_acceleration, check_positive
+from esail_ocp.validation import (
+    check_characteristic_acceleration,
+    check_finite,
+    check_propagation_span,
+    check_real_scalar,
+    check_state,
+    check_times,
+    check_tolerance,
+)
 
 DEFAULT_TOLERANCE = 1e-12
 """Absolute and relative tolerance of the paper's integrations."""
@@ -101,18 +109,26 @@ def circular_state(radius: float) -> np.ndarray:
     numpy.ndarray
         ``(r, theta, r_dot, h) = (radius, 0, 0, sqrt(mu_sun radius))``.
     """
-    check_positive("radius", radius, "m")
+    radius = check_real_scalar("radius", radius, "m", 0.0, low_open=True)
     return np.array([radius, 0.0, 0.0, np.sqrt(SUN_AU.mu * radius)])
 
 
 def to_canonical_state(state_si) -> np.ndarray:
     """Convert SI states ``(..., 4)`` to canonical units."""
-    return np.asarray(state_si, dtype=float) / _STATE_SCALE
+    return _states(state_si, "state_si") / _STATE_SCALE
+
+
+def _states(value, name: str) -> np.ndarray:
+    arr = check_finite(name, value)
+    if arr.ndim == 0 or arr.shape[-1] != N_STATES:
+        raise ValueError(f"{name} must have shape (..., 4): (r, theta, r_dot, h) along the last axis; "
+                         f"got shape {arr.shape}")
+    return arr
 
 
 def to_si_state(state_canonical) -> np.ndarray:
     """Convert canonical states ``(..., 4)`` to SI units."""
-    return np.asarray(state_canonical, dtype=float) * _STATE_SCALE
+    return _states(state_canonical, "state_canonical") * _STATE_SCALE
 
 
 @lru_cache(maxsize=256)
@@ -184,22 +200,31 @@ def propagate_piecewise(
     The integrator is restarted at every switch time, so that a discontinuous
     control never sits inside a step.
     """
-    a_c = check_characteristic_acceleration(characteristic_acceleration) / SUN_AU.acceleration
-    tk = np.asarray(switch_times, dtype=float)
-    u = np.atleast_2d(np.asarray(controls, dtype=float))
-    if tk.ndim != 1 or tk.size < 2 or np.any(np.diff(tk) <= 0.0):
-        raise ValueError("switch_times must be a strictly increasing 1-D array of at least two times [s]")
+    a_c = check_real_scalar("characteristic_acceleration", characteristic_acceleration, "m/s^2", 0.0,
+                            low_open=True) / SUN_AU.acceleration
+    tk = check_times("switch_times", switch_times, min_size=2)
+    x0 = check_state("initial_state", initial_state)
+    u = check_finite("controls", controls)
+    if u.ndim == 1 and tk.size == 2:
+        u = u[None, :]
     if u.shape != (tk.size - 1, N_CONTROLS):
         raise ValueError(f"controls must have shape ({tk.size - 1}, {N_CONTROLS}), one u per piece; got {u.shape}")
-    if np.any(np.hypot(u[:, 0], u[:, 1]) > 1.0 + 1e-9):
-        raise ValueError("controls: |u| is the throttle and must lie in [0, 1]")
-    t_out = tk.copy() if t_eval is None else np.asarray(t_eval, dtype=float).ravel()
+    throttle = np.hypot(u[:, 0], u[:, 1])
+    if np.any(throttle > 1.0 + 1e-9):
+        k = int(np.argmax(throttle > 1.0 + 1e-9))
+        raise ValueError(f"controls: |u| is the throttle and must lie in [0, 1]; got |controls[{k}]| = {throttle[k]:.6g}")
+    rtol, atol = check_tolerance("rtol", rtol), check_tolerance("atol", atol)
+    check_propagation_span(tk[-1] - tk[0], x0[0], "switch_times")
+    if t_eval is None:
+        t_out = tk.copy()
+    else:
+        t_out = check_times("t_eval", np.ravel(check_finite("t_eval", t_eval, "s")), increasing=False, min_size=0)
     if t_out.size and (t_out.min() < tk[0] or t_out.max() > tk[-1] * (1 + 1e-15) + 1e-9):
         raise ValueError(f"t_eval must lie within [{tk[0]}, {tk[-1]}] s, the span of switch_times")
     order = np.argsort(t_out, kind="stable")
     t_sorted = t_out[order]
     t_unit = SUN_AU.time
-    x = to_canonical_state(initial_state)
+    x = to_canonical_state(x0)
     result = np.empty((t_out.size, N_STATES))
     filled = 0
     for k in range(tk.size - 1):
@@ -219,6 +244,13 @@ def propagate_piecewise(
         x = xs[-1]
     result[order[filled:]] = x
     return Trajectory(t=t_out, states=to_si_state(result))
+
+
+def _pitch_angle(value) -> float:
+    alpha = check_real_scalar("pitch_angle", value, "rad")
+    if not abs(alpha) < np.pi / 2:
+        raise ValueError(f"pitch_angle must lie in (-90, 90) deg, got {np.degrees(alpha):.6g} deg")
+    return alpha
 
 
 def propagate_constant_pitch(
@@ -264,12 +296,13 @@ def propagate_constant_pitch(
     ----------
     Quarta & Mengali, Eqs. (2)-(4); flyby times in "Numerical Simulations".
     """
-    if not abs(pitch_angle) < np.pi / 2:
-        raise ValueError(f"pitch_angle must lie in (-90, 90) deg, got {np.degrees(pitch_angle):.6g} deg")
-    x0 = circular_state(SUN_AU.length) if initial_state is None else np.asarray(initial_state, dtype=float)
-    t = np.asarray(t_eval, dtype=float).ravel()
-    if t.size < 1 or t[0] < 0.0 or np.any(np.diff(t) <= 0.0):
-        raise ValueError("t_eval must be a non-empty, strictly increasing array of times >= 0 s")
+    check_characteristic_acceleration(characteristic_acceleration)
+    pitch_angle = _pitch_angle(pitch_angle)
+    x0 = circular_state(SUN_AU.length) if initial_state is None else check_state("initial_state", initial_state)
+    t = check_times("t_eval", np.ravel(check_finite("t_eval", t_eval, "s")), nonnegative=True)
+    if stop_radius is not None:
+        stop_radius = check_real_scalar("stop_radius", stop_radius, "m", 0.0, low_open=True)
+    check_propagation_span(t[-1], x0[0], "t_eval")
     u = pitch_controls(pitch_angle)
     times = np.concatenate(([0.0], t)) if t[0] > 0.0 else t
     if times.size == 1:
@@ -283,7 +316,6 @@ def propagate_constant_pitch(
 
 
 def _cut_at_radius(traj, characteristic_acceleration, u, stop_radius, x0, rtol, atol) -> Trajectory:
-    check_positive("stop_radius", stop_radius, "m")
     sign = np.sign(stop_radius - x0[0])
     crossed = np.nonzero(sign * (traj.r - stop_radius) >= 0.0)[0]
     if crossed.size == 0:
@@ -346,6 +378,10 @@ def flyby_time(
     """
     from esail_ocp.dynamics.analytic import flight_time_to_radius
 
+    target_radius = check_real_scalar("target_radius", target_radius, "m", 0.0, low_open=True)
+    initial_radius = check_real_scalar("initial_radius", initial_radius, "m", 0.0, low_open=True)
+    check_real_scalar("characteristic_acceleration", characteristic_acceleration, "m/s^2", 0.0, low_open=True)
+    _pitch_angle(pitch_angle)
     try:
         horizon = 3.0 * float(flight_time_to_radius(target_radius, characteristic_acceleration, pitch_angle,
                                                     initial_radius, alpha_max=abs(pitch_angle)))

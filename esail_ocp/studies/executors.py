@@ -63,12 +63,29 @@ def resolve_executor(executor: Any, workers: int | None, n_chains: int):
         n = min(workers or usable_cores(), n_chains)
         if n <= 1 and executor is None:
             return SerialExecutor(), lambda: None
-        pool = cf.ProcessPoolExecutor(max_workers=max(n, 1))
-        return pool, lambda: pool.shutdown(wait=True, cancel_futures=True)
+        from esail_ocp.interrupts import init_pool_worker
+
+        pool = cf.ProcessPoolExecutor(max_workers=max(n, 1), initializer=init_pool_worker, initargs=(os.getpid(),))
+        return pool, lambda: _close_pool(pool)
     raise ValueError(
         "executor must be None, 'serial', 'process', a concurrent.futures.Executor, "
         f"a distributed.Client or a scheduler address 'tcp://HOST:PORT'; got {executor!r}"
     )
+
+
+def _close_pool(pool: cf.ProcessPoolExecutor) -> None:
+    """Shut the pool down; on an interrupt (SIGINT, SIGTERM) terminate the workers instead of waiting.
+
+    The workers ignore SIGINT (:func:`esail_ocp.interrupts.init_pool_worker`), so the main
+    process stops them here; what they were solving is lost, nothing finished is (the main
+    process stored it).
+    """
+    if isinstance(sys.exc_info()[1], KeyboardInterrupt):
+        for process in list((getattr(pool, "_processes", None) or {}).values()):
+            process.terminate()
+        pool.shutdown(wait=False, cancel_futures=True)
+        return
+    pool.shutdown(wait=True, cancel_futures=True)
 
 
 class ProgressBar:

@@ -1,0 +1,80 @@
+"""SIGINT and SIGTERM: how a solve, a study and the command line stop when asked to.
+
+- SIGINT raises :class:`KeyboardInterrupt` as usual; inside Ipopt, where CasADi would
+  turn it into a failed solve, :mod:`esail_ocp.collocation.nlp` re-raises it.
+- SIGTERM, while :func:`sigterm_raises` is active (the ``esail-ocp`` command), raises
+  :class:`Terminated`, a subclass of KeyboardInterrupt, so that every clean-up path of an
+  interrupt (the study's store lock, the pool's workers) runs for it too, and the
+  command exits 143 instead of 130.
+- Local pool workers (:func:`init_pool_worker`) ignore SIGINT, so that a Ctrl-C, which
+  the terminal sends to the whole process group, is handled once, by the main process,
+  which then terminates them; and they die with their parent (Linux ``PR_SET_PDEATHSIG``),
+  so that a ``kill -9`` of the main process leaves no orphan solving on.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import os
+import signal
+import sys
+import threading
+from collections.abc import Iterator
+from contextlib import contextmanager
+
+__all__ = ["EXIT_INTERRUPTED", "EXIT_TERMINATED", "Terminated", "exit_code", "init_pool_worker", "sigterm_raises"]
+
+EXIT_INTERRUPTED = 130
+"""Exit status after SIGINT (128 + 2, the shell's convention)."""
+
+EXIT_TERMINATED = 143
+"""Exit status after SIGTERM (128 + 15)."""
+
+_PR_SET_PDEATHSIG = 1
+
+
+class Terminated(KeyboardInterrupt):
+    """Raised by the SIGTERM handler of :func:`sigterm_raises`."""
+
+
+def _raise_terminated(signum, frame) -> None:
+    raise Terminated("terminated by SIGTERM")
+
+
+@contextmanager
+def sigterm_raises() -> Iterator[None]:
+    """While active (main thread only), SIGTERM raises :class:`Terminated` instead of killing at once."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = signal.signal(signal.SIGTERM, _raise_terminated)
+    try:
+        yield
+    finally:
+        signal.signal(signal.SIGTERM, previous)
+
+
+def exit_code(exc: KeyboardInterrupt) -> int:
+    """143 for a :class:`Terminated`, 130 for any other KeyboardInterrupt."""
+    return EXIT_TERMINATED if isinstance(exc, Terminated) else EXIT_INTERRUPTED
+
+
+def signal_name(exc: KeyboardInterrupt) -> str:
+    """``'SIGTERM'`` or ``'SIGINT'``, for the one-line message."""
+    return "SIGTERM" if isinstance(exc, Terminated) else "SIGINT"
+
+
+def init_pool_worker(parent_pid: int | None = None) -> None:
+    """Initializer of local pool workers: ignore SIGINT, default SIGTERM, die with the parent.
+
+    ``parent_pid`` closes the race of a parent that died before the death signal was set.
+    """
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+    if sys.platform.startswith("linux"):
+        try:
+            ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, int(signal.SIGTERM), 0, 0, 0)
+        except (OSError, AttributeError):  # no prctl: the pool's own broken-pipe handling remains
+            pass
+    if parent_pid is not None and os.getppid() != parent_pid:
+        os._exit(1)
