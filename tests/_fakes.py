@@ -7,13 +7,15 @@ executors, kills) is tested in milliseconds.
 
 from __future__ import annotations
 
+import json
 import math
 import os
 import time
-from dataclasses import dataclass, replace
+from dataclasses import asdict, dataclass, replace
 from pathlib import Path
 
 from esail_ocp.constants import DAY, MM_PER_S2
+from esail_ocp.mintime.problem import Transfer
 from esail_ocp.problems.transfers import EARTH_MARS, EARTH_VENUS
 from esail_ocp.studies.definition import Study
 
@@ -46,6 +48,21 @@ class FakeResult:
     verification: FakeVerification
     iterations: int
     wall_time: float
+
+    def save(self, path) -> Path:
+        """Write the result as JSON (exact round trip through :meth:`load`), like MinTimeResult.save."""
+        path = Path(path)
+        path.write_text(json.dumps({"format": "tests.FakeResult/1", **asdict(self)}))
+        return path
+
+    @classmethod
+    def load(cls, path) -> FakeResult:
+        """Read a result written by :meth:`save`."""
+        data = json.loads(Path(path).read_text())
+        if data.pop("format", None) != "tests.FakeResult/1":
+            raise ValueError(f"{path}: not a FakeResult")
+        return cls(**{**data, "problem": Transfer(**data["problem"]), "switch_times": tuple(data["switch_times"]),
+                      "verification": FakeVerification(**data["verification"])})
 
 
 FAIL_AC = 0.3 * MM_PER_S2  # fake_solve reports an Ipopt failure here
@@ -81,6 +98,9 @@ def fake_solve(problem, warm_start):
     )
 
 
+fake_solve.result_type = FakeResult  # what run_study caches for warm starts, through FakeResult.save/load
+
+
 def ac_values(*mm_s2):
     return tuple(v * MM_PER_S2 for v in mm_s2)
 
@@ -96,11 +116,13 @@ def summary_text(directory: Path) -> str:
     return (Path(directory) / "summary.csv").read_text()
 
 
-
 def sticky_solve(problem, warm_start):
     """fake_solve whose warm starts land on a worse local optimum (100 days longer)."""
     result = fake_solve(problem, warm_start)
     return replace(result, flight_time=result.flight_time + 100 * DAY) if warm_start is not None else result
+
+
+sticky_solve.result_type = FakeResult
 
 
 def dying_solve(problem, warm_start):
@@ -110,4 +132,5 @@ def dying_solve(problem, warm_start):
     return fake_solve(problem, warm_start)
 
 
+dying_solve.result_type = FakeResult
 DIE_AC = 0.12 * MM_PER_S2

@@ -186,40 +186,10 @@ class MinTimeResult:
         return "\n".join(lines)
 
     def to_record(self) -> dict[str, Any]:
-        """Flat scalars for one CSV row (days, AU, mm/s^2, deg where stated by the key)."""
-        p = self.problem
-        pitches = [a.pitch_angle for a in self.arcs if a.pitch_angle is not None]
-        v = self.verification
-        return {
-            "name": p.name,
-            "initial_radius_au": p.initial_radius / AU,
-            "target_radius_au": p.target_radius / AU,
-            "characteristic_acceleration_mm_s2": p.characteristic_acceleration / MM_PER_S2,
-            "alpha_max_deg": math.degrees(p.alpha_max),
-            "coasting": p.coasting,
-            "target_phase_deg": math.degrees(p.target_phase) if p.phased else float("nan"),
-            "success": self.success,
-            "status": self.status,
-            "flight_time_days": self.flight_time / DAY,
-            "thrust_time_days": self.thrust_time / DAY,
-            "thrust_time_eq5_days": self.thrust_time_eq5 / DAY,
-            "thrust_ratio": self.thrust_ratio,
-            "throttle_time_days": self.throttle_time / DAY,
-            "thrust_arcs": self.thrust_arcs,
-            "coast_arcs": self.coast_arcs,
-            "revolutions": self.revolutions,
-            "pitch_min_deg": math.degrees(min(a.pitch_min for a in self.arcs if a.pitch_min is not None))
-            if pitches else float("nan"),
-            "pitch_max_deg": math.degrees(max(a.pitch_max for a in self.arcs if a.pitch_max is not None))
-            if pitches else float("nan"),
-            "miss_radius_m": v.miss_radius,
-            "miss_radial_velocity_m_s": v.miss_radial_velocity,
-            "miss_angular_momentum_m2_s": v.miss_angular_momentum,
-            "verified": v.ok,
-            "iterations": self.iterations,
-            "wall_time_s": self.wall_time,
-            "max_mesh_error": self.max_mesh_error,
-        }
+        """The flat record of this result (:func:`esail_ocp.mintime.record.result_record`; keys carry the units)."""
+        from esail_ocp.mintime.record import result_record
+
+        return result_record(self)
 
     # ----------------------------------------------------------------- save/load
     def to_dict(self) -> dict[str, Any]:

@@ -10,7 +10,12 @@ resumable store (:mod:`esail_ocp.studies.store`).
 The case solver is injectable: any picklable top-level callable
 ``solve_case(problem, warm_start) -> result`` whose result has the attributes
 of :class:`esail_ocp.mintime.result.MinTimeResult` (``success``, ``flight_time``,
-``thrust_time``, ...).  :class:`MinTimeSolver` wraps the Ipopt solver.
+``thrust_time``, ...).  :class:`MinTimeSolver` wraps the Ipopt solver.  Two
+optional attributes of the solver are read: ``result_type`` (a class with
+``save(path)`` and a ``load(path)`` classmethod, MinTimeResult by default),
+whose JSON round trip keeps the warm-start caches of a restart, and
+``source_modules`` (the modules hashed into ``solver_source_hash``, the
+module defining the solver by default; see :mod:`esail_ocp.studies.provenance`).
 
 Parallelism is over continuation *chains*: the cases of one line of the grid
 (all axes fixed but the continuation axis) are cut into chains of at most
@@ -31,14 +36,18 @@ from __future__ import annotations
 import concurrent.futures as cf
 import os
 import time
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
+from esail_ocp.mintime.record import constant_pitch_comparison
 from esail_ocp.studies.definition import AXES, Case, Study
 from esail_ocp.studies.executors import ProgressBar, SerialExecutor, resolve_executor
-from esail_ocp.studies.store import ResultStore, case_record, constant_pitch_comparison
+from esail_ocp.studies.provenance import solver_source_hash
+from esail_ocp.studies.records import case_record
+from esail_ocp.studies.store import JSONWarmStart, ResultStore
 
 __all__ = [
     "AXES", "Case", "MinTimeSolver", "ProgressBar", "SerialExecutor", "Study", "StudyExecutionError",
@@ -71,6 +80,8 @@ class MinTimeSolver:
     """
 
     options: Any = None
+    source_modules: ClassVar[tuple[str, ...]] = ("esail_ocp.mintime", "esail_ocp.collocation", "esail_ocp.dynamics")
+    """The code of the solver: what its ``solver_source_hash`` covers."""
 
     def __call__(self, problem: Any, warm_start: Any = None) -> Any:
         from esail_ocp.mintime.solver import solve_min_time
@@ -92,8 +103,16 @@ def _solver_id(solver: Any) -> str:
 # --------------------------------------------------------------------------- worker task
 
 
+@dataclass(frozen=True)
+class _Provenance:
+    """Which solver a record comes from: ``solver`` and ``solver_source_hash``."""
+
+    solver_id: str
+    source_hash: str
+
+
 def _solve_once(solve_case: SolveCase, study_name: str, case: Case, guess: Any, source: str,
-                solver_id: str) -> tuple[dict[str, Any], Any]:
+                solver: _Provenance) -> tuple[dict[str, Any], Any]:
     start = time.perf_counter()
     try:
         result, error = solve_case(case.problem, guess), None
@@ -101,25 +120,25 @@ def _solve_once(solve_case: SolveCase, study_name: str, case: Case, guess: Any, 
         result, error = None, f"{type(exc).__name__}: {exc}"
     wall = time.perf_counter() - start
     try:
-        record = case_record(study_name, case, result, error, wall, source, solver_id)
+        record = case_record(study_name, case, result, error, wall, source, solver.solver_id, solver.source_hash)
     except Exception as exc:  # a malformed result is a failure of the case, not of the study
         record = case_record(study_name, case, None, f"bad result: {type(exc).__name__}: {exc}", wall, source,
-                             solver_id)
+                             solver.solver_id, solver.source_hash)
     record["start"] = "cold" if guess is None else "warm"
     return record, (result if record["status"] == "ok" else None)
 
 
 def _run_case(solve_case: SolveCase, study_name: str, case: Case, warm_start: Any, warm_start_from: str,
-              solver_id: str, compare_cold: bool = False) -> tuple[dict[str, Any], Any]:
+              solver: _Provenance, compare_cold: bool = False) -> tuple[dict[str, Any], Any]:
     """Worker task: solve one case; never raises for a failure of the case itself.
 
     With ``compare_cold`` a warm-started case is solved cold as well and the
     lower t_f is kept; ``iterations`` and ``wall_time_s`` then count both solves.
     """
-    record, solution = _solve_once(solve_case, study_name, case, warm_start, warm_start_from, solver_id)
+    record, solution = _solve_once(solve_case, study_name, case, warm_start, warm_start_from, solver)
     if not compare_cold or warm_start is None:
         return record, solution
-    cold, cold_solution = _solve_once(solve_case, study_name, case, None, warm_start_from, solver_id)
+    cold, cold_solution = _solve_once(solve_case, study_name, case, None, warm_start_from, solver)
     # a margin, so that round-off never flips the choice between equal optima
     cold_wins = cold["status"] == "ok" and (
         record["status"] != "ok" or cold["t_f_days"] < record["t_f_days"] * (1.0 - 1e-9))
@@ -142,6 +161,10 @@ class StudyResult:
     records: tuple[dict[str, Any], ...]
     solved_now: int
     figures: tuple[Path, ...] = ()
+    stale: int = 0
+    """Stored records found on resume from another solver source (or from before the hash was recorded)."""
+    resume_stale: bool = True
+    """Whether those were kept (True) or solved again (False)."""
 
     @property
     def summary_path(self) -> Path:
@@ -168,6 +191,9 @@ class StudyResult:
         lines = [f"study {self.study.name}: {len(self.records)}/{len(self.study.cases())} cases, {ok} ok"
                  + (", " + ", ".join(f"{n} {s}" for s, n in bad.items()) if bad else "")
                  + f" ({self.solved_now} solved in this run)", f"table: {self.summary_path}"]
+        if self.stale:
+            lines.append(f"{self.stale} stored cases were solved by another solver source: "
+                         + ("kept (resume_stale=False solves them again)" if self.resume_stale else "solved again"))
         lines += [f"figure: {p}" for p in self.figures]
         return "\n".join(lines)
 
@@ -181,6 +207,7 @@ def run_study(
     workers: int | None = None,
     resume: bool = True,
     retry_failed: bool = False,
+    resume_stale: bool = True,
     progress: bool | Any = True,
     plots: bool = True,
 ) -> StudyResult:
@@ -207,6 +234,17 @@ def run_study(
         Skip the cases already recorded in ``out_dir`` by the same solver.
     retry_failed : bool
         With ``resume``, solve again the recorded cases that did not succeed.
+    resume_stale : bool
+        With ``resume``, keep the recorded cases whose ``solver_source_hash``
+        differs from the current solver's (or is missing: folders written
+        before it was recorded).  They are never reused silently: they are
+        counted in :attr:`StudyResult.stale`, named in its summary and a
+        warning is issued; their rows keep the old hash and package version.
+        Keeping them is the default because the hash covers every character
+        of the solver's source, comments included, so most changes leave the
+        numbers as they were, while solving a study again costs hours and
+        would also discard the committed tables; pass ``False`` to solve the
+        stale cases again after a change that matters.
     progress : bool or file
         Draw a progress bar on stderr (or on the given stream).
     plots : bool
@@ -225,94 +263,125 @@ def run_study(
         If another run is writing to the same folder.
     """
     solver = MinTimeSolver(study.options) if solve_case is None else solve_case
-    solver_id = _solver_id(solver)
-    store = ResultStore(Path(out_dir) if out_dir is not None else Path("results") / "studies" / study.name)
+    provenance = _Provenance(_solver_id(solver), solver_source_hash(solver))
+    directory = Path(out_dir) if out_dir is not None else Path("results") / "studies" / study.name
+    store = ResultStore(directory, JSONWarmStart(getattr(solver, "result_type", None)))
     with store:
-        return _run_locked(study, store, solver, solver_id, executor, workers, resume, retry_failed, progress, plots)
+        run = _StudyRun(study, store, solver, provenance, progress)
+        stale = run.reuse(store.load_records() if resume else {}, retry_failed, resume_stale)
+        solved_now = run.solve_pending(executor, workers)
+        records = tuple(run.ordered())
+        figures: tuple[Path, ...] = ()
+        if plots and records:
+            from esail_ocp.studies.plot import write_study_figures
+
+            figures = tuple(write_study_figures(list(records), store.directory))
+    return StudyResult(study=study, directory=store.directory, records=records, solved_now=solved_now,
+                       figures=figures, stale=stale, resume_stale=resume_stale)
 
 
-def _run_locked(study: Study, store: ResultStore, solver: SolveCase, solver_id: str, executor: Any,
-                workers: int | None, resume: bool, retry_failed: bool, progress: bool | Any,
-                plots: bool) -> StudyResult:
-    cases = study.cases()
-    chains = study.chains()
-    store.write_definition({**study.to_dict(), "solver": solver_id})
-    known = store.load_records() if resume else {}
-    records: dict[str, dict[str, Any]] = {}
-    for c in cases:
-        r = known.get(c.case_id)
-        if r is not None and r.get("solver") == solver_id and (r.get("status") == "ok" or not retry_failed):
-            records[c.case_id] = {**r, "index": c.index, "study": study.name, "chain": c.chain,
-                                  "chain_position": c.chain_position}
+class _StudyRun:
+    """The cases of one run on a locked store: what is reused, what is solved, in which order."""
 
-    def ordered() -> list[dict[str, Any]]:
-        return [records[c.case_id] for c in cases if c.case_id in records]
+    def __init__(self, study: Study, store: ResultStore, solver: SolveCase, provenance: _Provenance,
+                 progress: bool | Any) -> None:
+        self.study, self.store, self.solver, self.provenance, self.progress = study, store, solver, provenance, progress
+        self.cases = study.cases()
+        self.chains = study.chains()
+        self.records: dict[str, dict[str, Any]] = {}
+        self.position = [0] * len(self.chains)
+        self.warm: list[tuple[str, Any]] = [("", None)] * len(self.chains)
+        self.in_flight: dict[cf.Future, int] = {}
+        self.bar: ProgressBar | None = None
+        store.write_definition({**study.to_dict(), "solver": provenance.solver_id})
 
-    store.write_summary(ordered())
-    bar = None
-    if progress:
-        bar = ProgressBar(len(cases), len(records), label=study.name, stream=None if progress is True else progress)
-        bar.draw()
-    position = [0] * len(chains)
-    warm: list[tuple[str, Any]] = [("", None)] * len(chains)
-    in_flight: dict[cf.Future, int] = {}
-    open_chains = sum(1 for chain in chains if any(c.case_id not in records for c in chain))
-    pool, close = resolve_executor(executor, workers, open_chains)
-    solved_now = 0
-    last_summary = time.monotonic()
+    def ordered(self) -> list[dict[str, Any]]:
+        """The records known so far, in case order."""
+        return [self.records[c.case_id] for c in self.cases if c.case_id in self.records]
 
-    def submit_next(k: int) -> None:
-        chain = chains[k]
-        while position[k] < len(chain) and chain[position[k]].case_id in records:
-            done = records[chain[position[k]].case_id]
-            if done.get("status") == "ok":  # nearest solved neighbour of the next pending case
-                solution = store.load_solution(done["case_id"])
+    def reuse(self, known: dict[str, dict[str, Any]], retry_failed: bool, resume_stale: bool) -> int:
+        """Take the stored records that need no new solve; returns the number of stale ones found."""
+        stale = 0
+        for c in self.cases:
+            r = known.get(c.case_id)
+            if r is None or r.get("solver") != self.provenance.solver_id:
+                continue
+            if r.get("status") != "ok" and retry_failed:
+                continue
+            if r.get("solver_source_hash") != self.provenance.source_hash:
+                stale += 1
+                if not resume_stale:
+                    continue
+            self.records[c.case_id] = {**r, "index": c.index, "study": self.study.name, "chain": c.chain,
+                                       "chain_position": c.chain_position}
+        if stale and resume_stale:
+            warnings.warn(f"study {self.study.name!r}: {stale} stored cases in {self.store.directory} were solved by "
+                          "another solver source (solver_source_hash differs or is missing) and are kept; "
+                          "run_study(..., resume_stale=False) solves them again", stacklevel=3)
+        self.store.write_summary(self.ordered())
+        return stale
+
+    def solve_pending(self, executor: Any, workers: int | None) -> int:
+        """Solve every case without a record, chains in parallel; returns how many were solved."""
+        if self.progress:
+            stream = None if self.progress is True else self.progress
+            self.bar = ProgressBar(len(self.cases), len(self.records), label=self.study.name, stream=stream)
+            self.bar.draw()
+        open_chains = sum(1 for chain in self.chains if any(c.case_id not in self.records for c in chain))
+        pool, close = resolve_executor(executor, workers, open_chains)
+        solved_now = 0
+        last_summary = time.monotonic()
+        try:
+            for k in range(len(self.chains)):
+                self._submit_next(pool, k)
+            while self.in_flight:
+                finished, _ = cf.wait(list(self.in_flight), return_when=cf.FIRST_COMPLETED)
+                for future in finished:
+                    self._collect(future)
+                    solved_now += 1
+                    # the table is derived from the records; for big studies rewriting it is throttled
+                    if len(self.cases) <= _SUMMARY_EVERY_CASE or time.monotonic() - last_summary > _SUMMARY_INTERVAL:
+                        self.store.write_summary(self.ordered())
+                        last_summary = time.monotonic()
+                    self._submit_next(pool, self.in_flight.pop(future))
+        finally:
+            for future in self.in_flight:
+                future.cancel()
+            close()
+            self.store.write_summary(self.ordered())
+            if self.bar is not None:
+                self.bar.close()
+        return solved_now
+
+    def _submit_next(self, pool: cf.Executor, k: int) -> None:
+        """Submit the next case of chain ``k`` without a record, warm-started from its nearest solved neighbour."""
+        chain = self.chains[k]
+        while self.position[k] < len(chain) and chain[self.position[k]].case_id in self.records:
+            done = self.records[chain[self.position[k]].case_id]
+            if done.get("status") == "ok":
+                solution = self.store.load_solution(done["case_id"])
                 if solution is not None:
-                    warm[k] = (done["case_id"], solution)
-            position[k] += 1
-        if position[k] < len(chain):
-            case = chain[position[k]]
-            source, guess = warm[k]
-            future = pool.submit(_run_case, solver, study.name, case, guess, source, solver_id, study.compare_cold)
-            in_flight[future] = k
+                    self.warm[k] = (done["case_id"], solution)
+            self.position[k] += 1
+        if self.position[k] < len(chain):
+            source, guess = self.warm[k]
+            future = pool.submit(_run_case, self.solver, self.study.name, chain[self.position[k]], guess, source,
+                                 self.provenance, self.study.compare_cold)
+            self.in_flight[future] = k
 
-    try:
-        for k in range(len(chains)):
-            submit_next(k)
-        while in_flight:
-            finished, _ = cf.wait(list(in_flight), return_when=cf.FIRST_COMPLETED)
-            for future in finished:
-                k = in_flight.pop(future)
-                try:
-                    record, solution = future.result()
-                except Exception as exc:
-                    raise StudyExecutionError(
-                        f"study {study.name!r}: the executor failed: {type(exc).__name__}: {exc}"
-                    ) from exc
-                store.write_record(record, solution)
-                records[record["case_id"]] = record
-                solved_now += 1
-                # the table is derived from the records; for big studies rewriting it is throttled
-                if len(cases) <= _SUMMARY_EVERY_CASE or time.monotonic() - last_summary > _SUMMARY_INTERVAL:
-                    store.write_summary(ordered())
-                    last_summary = time.monotonic()
-                if solution is not None:
-                    warm[k] = (record["case_id"], solution)
-                position[k] += 1
-                if bar is not None:
-                    bar.update(record["status"] == "ok")
-                submit_next(k)
-    finally:
-        for future in in_flight:
-            future.cancel()
-        close()
-        store.write_summary(ordered())
-        if bar is not None:
-            bar.close()
-    figures: tuple[Path, ...] = ()
-    if plots and records:
-        from esail_ocp.studies.plot import write_study_figures
-
-        figures = tuple(write_study_figures(ordered(), store.directory))
-    return StudyResult(study=study, directory=store.directory, records=tuple(ordered()), solved_now=solved_now,
-                       figures=figures)
+    def _collect(self, future: cf.Future) -> None:
+        """Store the record of a finished case and move its chain on (the future stays in flight)."""
+        k = self.in_flight[future]
+        try:
+            record, solution = future.result()
+        except Exception as exc:
+            raise StudyExecutionError(
+                f"study {self.study.name!r}: the executor failed: {type(exc).__name__}: {exc}"
+            ) from exc
+        self.store.write_record(record, solution)
+        self.records[record["case_id"]] = record
+        if solution is not None:
+            self.warm[k] = (record["case_id"], solution)
+        self.position[k] += 1
+        if self.bar is not None:
+            self.bar.update(record["status"] == "ok")

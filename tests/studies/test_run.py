@@ -25,8 +25,10 @@ import pytest
 from esail_ocp.constants import AU, MM_PER_S2
 from esail_ocp.problems.transfers import EARTH_MARS, EARTH_VENUS
 from esail_ocp.studies.run import ProgressBar, Study, constant_pitch_comparison, run_study
-from esail_ocp.studies.store import RECORD_COLUMNS, ResultStore, read_summary
+from esail_ocp.studies.records import RECORD_COLUMNS, read_summary
+from esail_ocp.studies.store import JSONWarmStart, ResultStore
 from tests._fakes import (
+    FakeResult,
     ac_values,
     dying_solve,
     fake_solve,
@@ -228,13 +230,18 @@ def test_warm_start_survives_a_restart(tmp_path):
     study = small_study()
     reference = run_study(study, tmp_path / "ref", solve_case=fake_solve, executor="serial", progress=False,
                           plots=False)
-    store = ResultStore(tmp_path / "part")
+    store = ResultStore(tmp_path / "part", JSONWarmStart(FakeResult))
     for r in reference.records:
         if r["chain_position"] == 0:  # as if killed after the first case of every chain
             store.write_record(r, fake_solve(study.cases()[r["index"]].problem, None))
     resumed = run_study(study, tmp_path / "part", solve_case=fake_solve, workers=2, progress=False, plots=False)
     assert resumed.solved_now == 8
     assert summary_text(tmp_path / "ref") == summary_text(tmp_path / "part")
+
+
+def _stored_records(directory: Path) -> int:
+    """Number of case records in a study folder (not counting the warm-start caches)."""
+    return sum(1 for p in (directory / "cases").glob("*.json") if not p.name.endswith(".warm.json"))
 
 
 _KILL_SCRIPT = """
@@ -257,7 +264,7 @@ def test_kill_minus_9_then_restart_gives_the_uninterrupted_table(tmp_path):
     try:
         deadline = time.monotonic() + 60
         while time.monotonic() < deadline:
-            if len(list((out / "cases").glob("*.json"))) >= 5 or proc.poll() is not None:
+            if _stored_records(out) >= 5 or proc.poll() is not None:
                 break
             time.sleep(0.02)
         assert proc.poll() is None, proc.stderr.read().decode()
@@ -265,7 +272,7 @@ def test_kill_minus_9_then_restart_gives_the_uninterrupted_table(tmp_path):
         os.killpg(proc.pid, signal.SIGKILL)  # the study and its pool workers, mid-flight
         proc.wait()
     partial = read_summary(out)  # may lag the records by the case finished at the kill
-    done = len(list((out / "cases").glob("*.json")))
+    done = _stored_records(out)
     assert 5 <= done < 12 and done - 1 <= len(partial) <= done
     assert len({r["case_id"] for r in partial}) == len(partial)  # no duplicated rows
     resumed = run_study(study, out, solve_case=fake_solve, workers=2, progress=False, plots=False)

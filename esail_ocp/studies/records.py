@@ -1,0 +1,181 @@
+"""The record of one study case and the summary table: columns, the flat record, the CSV format.
+
+A case record is the result's record (:data:`esail_ocp.mintime.record.RESULT_COLUMNS`,
+the same as ``esail-ocp solve`` writes) plus the study's own columns
+(:data:`CASE_COLUMNS`: which case, which continuation, which solver); the
+summary table has one row per case in :data:`RECORD_COLUMNS` order.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import os
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+from typing import Any
+
+from esail_ocp.mintime.record import RESULT_COLUMNS, problem_record, result_record
+
+__all__ = ["CASE_COLUMNS", "RECORD_COLUMNS", "TIMING_COLUMNS", "case_record", "read_summary", "summary_csv"]
+
+CASE_COLUMNS: dict[str, str] = {
+    "study": "name of the study",
+    "index": "position of the case in the study's case order",
+    "case_id": "hash of the case's physics and numerics (the key of its record)",
+    "chain": "continuation chain the case belongs to",
+    "chain_position": "position in its chain (0: solved cold)",
+    "warm_start_from": "case id of the solved neighbour offered as guess ('' for a cold start)",
+    "start": "which solve the record keeps: 'warm' or 'cold' (see Study.compare_cold)",
+    "t_f_other_days": "with Study.compare_cold, t_f of the solve not kept [days] (then iterations and "
+                      "wall_time_s count both solves)",
+    "solver": "the case solver, module.name",
+    "package_version": "esail_ocp.__version__ of the run that solved the case",
+    "solver_source_hash": "sha256 of the case solver's source (esail_ocp.studies.provenance); a stored "
+                          "record with another hash is stale",
+}
+"""The study's columns of a case record, with a one-line description each."""
+
+RECORD_COLUMNS: tuple[str, ...] = (
+    # identity and continuation
+    "study", "index", "case_id", "problem", "chain", "chain_position", "warm_start_from", "start",
+    # parameters of the case
+    "initial_radius_au", "target_radius_au", "a_c_mm_s2", "alpha_max_deg", "target_phase_deg", "coasting",
+    # outcome
+    "status", "reason", "solver_status",
+    # minimum-time optimum
+    "t_f_days", "t_f_other_days", "thrust_time_days", "thrust_time_eq5_days", "thrust_ratio_eq5", "coast_fraction",
+    "coast_arcs", "switch_times_days", "revolutions",
+    # constant pitch alpha = +-alpha_max to the target radius: Eqs. (5)-(6) against propagation
+    "pitch_angle_deg", "t_constant_pitch_analytic_days", "t_constant_pitch_numerical_days",
+    "constant_pitch_relative_error", "constant_pitch_note",
+    # re-integration of the optimum
+    "verification_ok", "miss_radius_m", "miss_radial_velocity_m_s", "miss_angular_momentum_m2_s",
+    # cost
+    "iterations", "wall_time_s", "solver",
+    # provenance
+    "package_version", "solver_source_hash",
+)
+"""Columns of the summary table, in order; also the keys of every case record.
+
+Exactly :data:`CASE_COLUMNS` and :data:`~esail_ocp.mintime.record.RESULT_COLUMNS`,
+interleaved so that the tables written before the provenance columns existed
+keep their header (the two provenance columns come last).
+"""
+
+if set(RECORD_COLUMNS) != set(CASE_COLUMNS) | set(RESULT_COLUMNS) or set(CASE_COLUMNS) & set(RESULT_COLUMNS) \
+        or len(set(RECORD_COLUMNS)) != len(RECORD_COLUMNS):
+    raise ImportError("RECORD_COLUMNS must be CASE_COLUMNS and RESULT_COLUMNS, each column once")
+
+TIMING_COLUMNS: tuple[str, ...] = ("wall_time_s",)
+"""Columns that depend on the machine's load rather than on the case."""
+
+_TEXT_COLUMNS = frozenset({
+    "study", "case_id", "problem", "warm_start_from", "start", "status", "reason", "solver_status",
+    "constant_pitch_note", "solver", "package_version", "solver_source_hash",
+})
+"""Read back as text even where they look like numbers (a version "1.0", an all-digit hash)."""
+
+
+def _package_version() -> str:
+    import esail_ocp  # here, not at import: this module is imported while esail_ocp initialises
+
+    return str(esail_ocp.__version__)
+
+
+def case_record(study_name: str, case: Any, result: Any, error: str | None, wall_time: float,
+                warm_start_from: str, solver_id: str, solver_source_hash: str | None = None) -> dict[str, Any]:
+    """The flat record of one finished (or failed) case; keys as :data:`RECORD_COLUMNS`.
+
+    Parameters
+    ----------
+    study_name : str
+    case : Case
+    result : MinTimeResult or alike, or None
+        None when the solver raised (``error`` says what), giving status "error".
+    error : str or None
+    wall_time : float
+        Wall-clock time measured around the solve [s]; used when the result has none.
+    warm_start_from : str
+        Case id of the guess ("" for a cold start).
+    solver_id, solver_source_hash : str
+        The solver and the hash of its source (:func:`esail_ocp.studies.provenance.solver_source_hash`).
+    """
+    if result is None:
+        outcome = {**problem_record(case.problem), "status": "error", "reason": error or "solver returned None",
+                   "wall_time_s": wall_time}
+    else:
+        outcome = result_record(result, case.problem)
+        if not math.isfinite(outcome["wall_time_s"]):
+            outcome["wall_time_s"] = wall_time
+    record: dict[str, Any] = dict.fromkeys(RECORD_COLUMNS)
+    record.update(outcome)
+    record.update(
+        study=study_name, index=case.index, case_id=case.case_id, chain=case.chain,
+        chain_position=case.chain_position, warm_start_from=warm_start_from, solver=solver_id,
+        package_version=_package_version(), solver_source_hash=solver_source_hash,
+    )
+    return record
+
+
+# --------------------------------------------------------------------------- the CSV table
+
+
+def _csv_cell(value: Any) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value) if math.isfinite(value) else ""
+    if isinstance(value, (list, tuple)):
+        return ";".join(_csv_cell(v) for v in value)
+    return str(value)
+
+
+def summary_csv(records: Iterable[Mapping[str, Any]]) -> str:
+    """The text of ``summary.csv``: a header of :data:`RECORD_COLUMNS`, one row per record, in order.
+
+    Non-finite floats and None give empty cells, booleans ``true``/``false``,
+    lists ``;``-separated values.
+    """
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(RECORD_COLUMNS)
+    for record in records:
+        writer.writerow([_csv_cell(record.get(column)) for column in RECORD_COLUMNS])
+    return buffer.getvalue()
+
+
+def _parse_cell(column: str, text: str) -> Any:
+    if column == "switch_times_days":
+        return [float(v) for v in text.split(";")] if text else []
+    if text == "":
+        return None
+    if column in _TEXT_COLUMNS:
+        return text
+    if text in ("true", "false"):
+        return text == "true"
+    for kind in (int, float):
+        try:
+            return kind(text)
+        except ValueError:
+            pass
+    return text
+
+
+def read_summary(path: str | os.PathLike) -> list[dict[str, Any]]:
+    """Read a ``summary.csv`` (or the folder holding it) back into records.
+
+    Numbers come back as int or float, ``true``/``false`` as bool, empty cells
+    as None, the switching times as a list of floats [days], and the text
+    columns (names, ids, statuses, versions, hashes) as str.  Tables written
+    before a column existed read back without it.
+    """
+    path = Path(path)
+    if path.is_dir():
+        path = path / "summary.csv"
+    with open(path, newline="", encoding="utf-8") as handle:
+        rows = list(csv.DictReader(handle))
+    return [{column: _parse_cell(column, value) for column, value in row.items()} for row in rows]
