@@ -1,8 +1,8 @@
 """Figures of a study, drawn from its records (the rows of ``summary.csv``).
 
 Every ``plot_*`` function takes a sequence of records (dicts with the keys of
-:data:`esail_ocp.studies.store.RECORD_COLUMNS`, as returned by
-:func:`esail_ocp.studies.run.run_study` or :func:`esail_ocp.studies.store.read_summary`),
+:data:`esail_ocp.studies.records.RECORD_COLUMNS`, as returned by
+:func:`esail_ocp.studies.run.run_study` or :func:`esail_ocp.studies.records.read_summary`),
 draws only the cases whose status is ``ok``, and returns ``(fig, ax)``; none
 calls ``plt.show()``.  :func:`write_study_figures` picks the figures that the
 swept axes call for and writes them as PNG beside the table.

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import hashlib
 import importlib
-from functools import lru_cache
+from functools import cache
 from pathlib import Path
 from typing import Any
 
@@ -34,7 +34,7 @@ def _source_files(module_name: str) -> list[tuple[str, Path]]:
     return [(module_name, origin)] if origin.suffix == ".py" else []
 
 
-@lru_cache(maxsize=None)
+@cache
 def module_source_hash(module_names: tuple[str, ...]) -> str:
     """sha256 (hex) over the source text of the named modules and packages; computed once per process.
 
