@@ -1,0 +1,197 @@
+"""The work a minimum-time problem asks for, estimated and bounded before any NLP is built.
+
+The mesh of :mod:`esail_ocp.mintime.solver` is sized from the analytic spiral:
+``Heuristics.intervals_per_revolution`` intervals per revolution on the first mesh and
+``Heuristics.phase_intervals_per_revolution`` on the multi-phase re-solve.  An input the
+field checks of :class:`~esail_ocp.mintime.problem.Transfer` accept can still ask for
+thousands of revolutions (a target of 0.01 AU, a_c = 1e-4 mm/s^2, alpha_max = 0.01 deg),
+that is millions of NLP variables and tens of GiB, or a process killed by
+``std::bad_alloc``.  :func:`check_budget` estimates the size in closed form, in
+microseconds and without allocating, and rejects such a problem with a ValueError naming
+the field and the limit; it also rejects radii that are physically meaningless (below
+the Sun's surface, plainly in the wrong unit, far beyond the heliopause) and transfers
+longer than a stated horizon.
+
+The revolutions are those of a spiral through circular orbits with h changing at the
+Eq. (5) rate ``c = a_c r_earth sin(alpha_max)``: ``theta_dot = h / r^2 = mu^2 / h^3`` and
+``dh/dt = c`` give ``theta = mu^2 / (2 c) |1/h0^2 - 1/hf^2|``.  For Earth-Mars at 0.1 mm/s^2
+and 30 deg that is 3.2 revolutions (the optimum makes 3.4).
+
+References
+----------
+Quarta & Mengali, Eq. (5) and the minimum-time rendezvous paragraph.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import Any
+
+from esail_ocp.constants import AU, MM_PER_S2, MU_SUN, YEAR
+
+__all__ = [
+    "BudgetEstimate", "BudgetLimits", "MAX_FLIGHT_TIME", "MAX_NLP_VARIABLES", "MAX_RADIUS", "MAX_REVOLUTIONS",
+    "SUN_RADIUS", "check_budget", "estimate_budget",
+]
+
+SUN_RADIUS = 6.957e8
+"""Nominal solar radius [m] (IAU 2015 Resolution B3): no heliocentric orbit lies inside the Sun."""
+
+MAX_RADIUS = 1000.0 * AU
+"""Largest orbit radius [m]: far beyond the heliopause (~120 AU), where the solar wind that pushes an E-sail ends."""
+
+MAX_FLIGHT_TIME = 100.0 * YEAR
+"""Longest Eq. (5) thrust time [s]: a century, beyond any mission; the paper's slowest case (t* >= 59.2 years) is inside."""
+
+MAX_REVOLUTIONS = 80.0
+"""Most revolutions of the spiral: at 12 intervals per revolution the multi-phase mesh reaches MAX_NLP_VARIABLES there."""
+
+MAX_NLP_VARIABLES = 25_000
+"""Most variables of one NLP: 1000 intervals of degree 4, measured at 1.2 GB and 8 s to build (the memory grows with
+the square of the nodes, as the LGR differentiation matrices are assembled dense: 4000 intervals took 17.6 GB)."""
+
+_UNIT_HINT_BELOW = 1.0e4
+"""A radius below this [m] was almost certainly given in AU (1.524 for Mars): the message says so."""
+
+
+@dataclass(frozen=True)
+class BudgetLimits:
+    """The limits :func:`check_budget` applies; the module constants are the defaults, each with its reason."""
+
+    sun_radius: float = SUN_RADIUS
+    max_radius: float = MAX_RADIUS
+    max_flight_time: float = MAX_FLIGHT_TIME
+    max_revolutions: float = MAX_REVOLUTIONS
+    max_nlp_variables: int = MAX_NLP_VARIABLES
+
+
+@dataclass(frozen=True)
+class BudgetEstimate:
+    """Closed-form size of the problem's NLPs, before any is built.
+
+    ``flight_time`` is the Eq. (5) thrust time [s], ``revolutions`` those of the circular
+    spiral, ``first_intervals`` / ``phase_intervals`` the mesh intervals of the first and of
+    the multi-phase NLP, ``variables`` the decision variables of the larger of the two.
+    """
+
+    flight_time: float
+    revolutions: float
+    first_intervals: int
+    phase_intervals: int
+    degree: int
+    nodes: int
+    variables: int
+
+
+def _real(name: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) and not hasattr(value, "__float__"):
+        raise TypeError(f"{name} must be a real number, got {type(value).__name__} {value!r}")
+    x = float(value)
+    if not math.isfinite(x):
+        raise ValueError(f"{name} must be finite, got {x!r}")
+    return x
+
+
+def _radius(name: str, value: Any, limits: BudgetLimits) -> float:
+    r = _real(name, value)
+    if r < limits.sun_radius:
+        hint = f"; radii are in metres: {r:g} AU would be {r * AU:.6g} m" if 0 < r < _UNIT_HINT_BELOW else ""
+        raise ValueError(f"{name} = {r:.6g} m is inside the Sun: allowed range [{limits.sun_radius:.6g}, "
+                         f"{limits.max_radius:.6g}] m (the solar radius to {limits.max_radius / AU:g} AU){hint}")
+    if r > limits.max_radius:
+        raise ValueError(f"{name} = {r:.6g} m = {r / AU:.6g} AU is beyond the solar wind: allowed range "
+                         f"[{limits.sun_radius:.6g}, {limits.max_radius:.6g}] m (up to {limits.max_radius / AU:g} AU, "
+                         "MAX_RADIUS)")
+    return r
+
+
+def _option(options: Any, name: str, default: Any) -> Any:
+    return default if options is None else getattr(options, name, default)
+
+
+def estimate_budget(problem: Any, options: Any = None, limits: BudgetLimits | None = None) -> BudgetEstimate:
+    """Size of the NLPs of ``problem`` under ``options`` (a Collocation, or None for the defaults).
+
+    Validates the physics first (radii, a_c, alpha_max) and raises ValueError or TypeError
+    naming the field; does not check the limits on time, revolutions and variables.
+    """
+    limits = BudgetLimits() if limits is None else limits
+    r0 = _radius("initial_radius", getattr(problem, "initial_radius"), limits)
+    rf = _radius("target_radius", getattr(problem, "target_radius"), limits)
+    a_c = _real("characteristic_acceleration", getattr(problem, "characteristic_acceleration"))
+    if not a_c > 0.0:
+        raise ValueError(f"characteristic_acceleration must be > 0 m/s^2, got {a_c!r}")
+    alpha_max = _real("alpha_max", getattr(problem, "alpha_max"))
+    if not 0.0 < alpha_max < 0.5 * math.pi:
+        raise ValueError(f"alpha_max must be in (0, 90) deg, got {math.degrees(alpha_max):.6g} deg")
+    rate = a_c * AU * math.sin(alpha_max)  # dh/dt of Eq. (5) [m^2/s^2]
+    h0, hf = math.sqrt(MU_SUN * r0), math.sqrt(MU_SUN * rf)
+    flight_time = abs(hf - h0) / rate
+    revolutions = MU_SUN**2 / (2.0 * rate) * abs(1.0 / h0**2 - 1.0 / hf**2) / (2.0 * math.pi)
+    if getattr(problem, "target_phase", None) is not None:
+        revolutions += 1.0  # a phased rendezvous may wait up to one synodic lap
+    heuristics = _option(options, "heuristics", None)
+    per_rev = getattr(heuristics, "intervals_per_revolution", 6)
+    per_rev_phase = getattr(heuristics, "phase_intervals_per_revolution", 12)
+    degree = int(_option(options, "degree", 4))
+    # min() keeps the arithmetic finite for absurd revolutions; the limits are checked on revolutions first
+    revs = min(revolutions, 1e12)
+    first = max(int(_option(options, "intervals", 40)), math.ceil(per_rev * revs))
+    phase = max(int(_option(options, "phase_intervals", 60)), math.ceil(per_rev_phase * revs))
+    if not _option(options, "refine_structure", True):
+        phase = 0
+    intervals = max(first, phase)
+    nodes = intervals * degree + 1
+    variables = 4 * nodes + 2 * (nodes - 1) + 1
+    return BudgetEstimate(flight_time, revolutions, first, phase, degree, nodes, variables)
+
+
+def check_budget(problem: Any, options: Any = None, limits: BudgetLimits | None = None) -> None:
+    """Reject, before any allocation, a problem that is meaningless or too big to solve.
+
+    Parameters
+    ----------
+    problem : Transfer
+        Anything with ``initial_radius``, ``target_radius`` [m], ``characteristic_acceleration``
+        [m/s^2], ``alpha_max`` [rad] and optionally ``target_phase``.
+    options : Collocation, optional
+        ``intervals``, ``phase_intervals``, ``degree``, ``refine_structure`` and
+        ``heuristics`` are read; the defaults otherwise.
+    limits : BudgetLimits, optional
+        The module constants by default.
+
+    Raises
+    ------
+    ValueError
+        Naming the field (or the option) and the limit: a radius inside the Sun or beyond
+        MAX_RADIUS, an Eq. (5) thrust time beyond MAX_FLIGHT_TIME, more than
+        MAX_REVOLUTIONS revolutions, or more than MAX_NLP_VARIABLES NLP variables.
+    TypeError
+        For a field that is not a real number (``True`` is not an acceleration).
+    """
+    limits = BudgetLimits() if limits is None else limits
+    est = estimate_budget(problem, options, limits)
+    a_c_mm = float(problem.characteristic_acceleration) / MM_PER_S2
+    alpha_deg = math.degrees(float(problem.alpha_max))
+    if est.flight_time > limits.max_flight_time:
+        raise ValueError(
+            f"characteristic_acceleration = {a_c_mm:g} mm/s^2 with alpha_max = {alpha_deg:g} deg needs an Eq. (5) "
+            f"thrust time of {est.flight_time / YEAR:.4g} years from {problem.initial_radius / AU:.6g} AU to "
+            f"target_radius = {problem.target_radius / AU:.6g} AU: more than MAX_FLIGHT_TIME = "
+            f"{limits.max_flight_time / YEAR:g} years; raise characteristic_acceleration or alpha_max"
+        )
+    if est.revolutions > limits.max_revolutions:
+        raise ValueError(
+            f"target_radius = {problem.target_radius / AU:.6g} AU from {problem.initial_radius / AU:.6g} AU at "
+            f"characteristic_acceleration = {a_c_mm:g} mm/s^2, alpha_max = {alpha_deg:g} deg is a spiral of about "
+            f"{est.revolutions:.4g} revolutions: more than MAX_REVOLUTIONS = {limits.max_revolutions:g} "
+            f"(the mesh has intervals per revolution, so it would need about {est.variables:.3g} NLP variables)"
+        )
+    if est.variables > limits.max_nlp_variables:
+        raise ValueError(
+            f"the mesh (intervals = {est.first_intervals}, phase_intervals = {est.phase_intervals}, degree = "
+            f"{est.degree}) gives {est.variables} NLP variables: more than MAX_NLP_VARIABLES = "
+            f"{limits.max_nlp_variables} (about 1 GB and 10 s per NLP build there, growing with the square); "
+            "lower intervals, phase_intervals or degree"
+        )
