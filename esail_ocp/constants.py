@@ -88,6 +88,18 @@ class CanonicalUnits:
         """SI value of one canonical unit of each state (r, theta, r_dot, h)."""
         return (self.length, 1.0, self.velocity, self.angular_momentum)
 
+    def state_to_si(self, states):
+        """Canonical states ``(..., 4)`` (r, theta, r_dot, h) as an SI array; the one state conversion."""
+        import numpy as np  # local: the constants stay importable without numpy
+
+        return np.asarray(states, dtype=float) * np.array(self.state_scale())
+
+    def state_from_si(self, states):
+        """SI states ``(..., 4)`` (r [m], theta, r_dot [m/s], h [m^2/s]) as a canonical array."""
+        import numpy as np
+
+        return np.asarray(states, dtype=float) / np.array(self.state_scale())
+
 
 SUN_AU = CanonicalUnits()
 """The canonical units used throughout the package (length 1 AU, mu_sun = 1)."""

@@ -5,9 +5,9 @@ the numerics a :class:`Collocation`, the answer a :class:`MinTimeResult`.
 """
 
 from esail_ocp.mintime.guess import InitialGuess, analytic_guess, linear_guess
-from esail_ocp.mintime.problem import Collocation, Transfer
+from esail_ocp.mintime.problem import Collocation, Heuristics, Transfer
 from esail_ocp.mintime.result import MinTimeResult, Stage
 from esail_ocp.mintime.solver import solve_min_time
 
-__all__ = ["Collocation", "InitialGuess", "MinTimeResult", "Stage", "Transfer", "analytic_guess", "linear_guess",
-           "solve_min_time"]
+__all__ = ["Collocation", "Heuristics", "InitialGuess", "MinTimeResult", "Stage", "Transfer", "analytic_guess",
+           "linear_guess", "solve_min_time"]

@@ -137,7 +137,7 @@ def plot_switching_function(result: MinTimeResult) -> tuple[Figure, np.ndarray]:
     fig = Figure(figsize=(9, 5), layout="constrained")
     axes = fig.subplots(2, 1, sharex=True)
     days = result.t / DAY
-    sw = result.switching_function
+    sw = result.switching_function_canonical
     scale = np.max(np.abs(sw)) if sw.size and np.any(np.isfinite(sw)) else 1.0
     axes[0].plot(days, sw / scale, color="k", lw=1.0)
     axes[0].axhline(0.0, color="0.5", lw=0.6)

@@ -17,13 +17,14 @@ minimum-time rendezvous discussion after Fig. 3.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import asdict, dataclass, replace
 from typing import Any
 
 from esail_ocp.constants import ALPHA_MAX_DEFAULT, AU, MM_PER_S2
 
-__all__ = ["Transfer", "Collocation", "CONTROL_FORMS"]
+__all__ = ["Transfer", "Collocation", "Heuristics", "CONTROL_FORMS"]
 
 CONTROL_FORMS: tuple[str, ...] = ("sector", "pitch")
 """Control parametrisations of the NLP: the convex acceleration-vector sector
@@ -148,6 +149,116 @@ class Transfer:
 
 
 @dataclass(frozen=True)
+class Heuristics:
+    """Every threshold the minimum-time pipeline decides by, each with the reason for its value.
+
+    The pipeline of :mod:`esail_ocp.mintime.solver` reads its thresholds from
+    here and nowhere else; a :class:`Collocation` carries one (the defaults) and
+    the result records it with the options.
+
+    Parameters
+    ----------
+    short_arc_fraction : float
+        An arc shorter than this fraction of t_f may be dropped when a multi-phase re-solve fails: such an arc
+        is usually a single-mesh artefact, in (0, 1).
+    min_gain : float
+        An inserted arc must shorten t_f by more than this fraction, else the dip of the switching function was
+        noise of the costate estimate, in [0, 1).
+    duration_bound_factor : float
+        Upper bound of the single-phase t_f as a multiple of max(guess t_f, Eq. 5 thrust time): loose enough
+        never to be active, tight enough to keep Ipopt out of absurd iterates, > 1.
+    arc_freedom_relative, arc_freedom_total : float
+        A multi-phase arc duration d may move by ``relative d + total t_f``: the phase meshes were sized for
+        the detected durations, and an arc that grows several-fold on a coarse mesh buys a spurious gain, >= 0.
+    bound_tolerance : float
+        Fraction of its trust region within which a duration counts as on its bound, in (0, 1).
+    warm_max_iter : int
+        Ipopt iterations of a warm-started multi-phase re-solve: it converges in tens of iterations or not at all.
+    continuation_max_iter : int
+        Iterations of a continuation attempt: a neighbour's structure that persists re-solves in <= 21 on the
+        a_c sweeps (15 % steps); failed attempts spent 26-60 at 60.
+    continuation_recentres : int
+        Re-centrings of a continuation attempt that converges with an arc on its trust-region bound: the arcs
+        of a neighbour move by more than the trust region.
+    structure_retries : int
+        Short arcs dropped (one per retry) after a failed multi-phase re-solve.
+    max_insertions : int
+        Rounds of inserting the arcs the switching function asks for.
+    max_collapses : int
+        Re-meshes after vanished arcs that do not count against ``Collocation.phase_refinements``.
+    intervals_per_revolution : int
+        Least first-mesh intervals per revolution of the guess: a coarse first mesh of a many-revolution
+        transfer wastes Ipopt iterations (Earth-Mars, 3.4 rev, is unaffected).
+    phase_intervals_per_revolution : int
+        The same for the multi-phase re-solve, whose arcs carry the whole accuracy.
+    max_arcs : int
+        More arcs than this means a chattering or singular throttle, not bang-coast: no multi-phase re-solve.
+    throttle_on : float
+        Throttle above which a node is on a thrust arc (the bang-coast throttle is 0 or 1), in (0, 1).
+    switching_clear : float
+        ``|S| / max|S|`` below which a node sits at a switch and the sign of S is not read, in [0, 1).
+    insertion_threshold : float
+        ``S / max|S|`` of the wrong sign beyond which an arc is inserted: above the noise of the LGR costate
+        estimate (``|H + 1|`` ~ 1e-4), in (0, 1).
+    vanished_arc_fraction : float
+        A phase shorter than this fraction of t_f is an arc the re-solve shrank to nothing, in [0, 1).
+
+    Raises
+    ------
+    ValueError
+        Naming the field and its allowed range.
+    """
+
+    short_arc_fraction: float = 0.02
+    min_gain: float = 1e-8
+    duration_bound_factor: float = 20.0
+    arc_freedom_relative: float = 0.25
+    arc_freedom_total: float = 0.02
+    bound_tolerance: float = 1e-6
+    warm_max_iter: int = 400
+    continuation_max_iter: int = 30
+    continuation_recentres: int = 2
+    structure_retries: int = 2
+    max_insertions: int = 2
+    max_collapses: int = 4
+    intervals_per_revolution: int = 6
+    phase_intervals_per_revolution: int = 12
+    max_arcs: int = 100
+    throttle_on: float = 0.5
+    switching_clear: float = 1e-3
+    insertion_threshold: float = 2e-4
+    vanished_arc_fraction: float = 1e-9
+
+    def __post_init__(self) -> None:
+        set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731
+        for name, (low, high) in _HEURISTIC_COUNTS.items():
+            set_(name, _integer(name, getattr(self, name), low, high))
+        for name, (low, low_open, high, high_open) in _HEURISTIC_REALS.items():
+            value = _finite(name, getattr(self, name))
+            if (value <= low if low_open else value < low) or (value >= high if high_open else value > high):
+                raise ValueError(f"{name} must be in {'(' if low_open else '['}{low}, {high}{')' if high_open else ']'}"
+                                 f", got {value!r}")
+            set_(name, value)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain dictionary of the fields (JSON-serialisable)."""
+        return asdict(self)
+
+
+_HEURISTIC_COUNTS = {"warm_max_iter": (1, 100000), "continuation_max_iter": (1, 100000),
+                     "continuation_recentres": (0, 100), "structure_retries": (0, 100), "max_insertions": (0, 100),
+                     "max_collapses": (0, 100), "intervals_per_revolution": (0, 1000),
+                     "phase_intervals_per_revolution": (0, 1000), "max_arcs": (1, 100000)}
+_HEURISTIC_REALS = {  # name: (low, low open, high, high open)
+    "short_arc_fraction": (0.0, True, 1.0, True), "min_gain": (0.0, False, 1.0, True),
+    "duration_bound_factor": (1.0, True, math.inf, True), "arc_freedom_relative": (0.0, False, math.inf, True),
+    "arc_freedom_total": (0.0, False, math.inf, True), "bound_tolerance": (0.0, True, 1.0, True),
+    "throttle_on": (0.0, True, 1.0, True), "switching_clear": (0.0, False, 1.0, True),
+    "insertion_threshold": (0.0, True, 1.0, True), "vanished_arc_fraction": (0.0, False, 1.0, True),
+}
+
+
+@dataclass(frozen=True)
 class Collocation:
     """Numerical options of the minimum-time solver.
 
@@ -185,6 +296,8 @@ class Collocation:
         Ipopt linear solver (``"mumps"`` is always available).
     verbose : bool
         Let Ipopt print its iterations.
+    heuristics : Heuristics
+        The thresholds of the pipeline (a dictionary of its fields is accepted).
 
     Raises
     ------
@@ -205,9 +318,15 @@ class Collocation:
     verify_tolerance: float = 1e-6 * AU
     linear_solver: str = "mumps"
     verbose: bool = False
+    heuristics: Heuristics = dataclasses.field(default_factory=Heuristics)
 
     def __post_init__(self) -> None:
         set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731
+        if isinstance(self.heuristics, dict):  # from to_dict() or a JSON record
+            set_("heuristics", Heuristics(**self.heuristics))
+        if not isinstance(self.heuristics, Heuristics):
+            raise ValueError(f"heuristics must be an esail_ocp.mintime.problem.Heuristics, "
+                             f"got {type(self.heuristics).__name__}")
         set_("intervals", _integer("intervals", self.intervals, 2, 2000))
         set_("degree", _integer("degree", self.degree, 1, 12))
         set_("max_refinements", _integer("max_refinements", self.max_refinements, 0, 20))

@@ -16,13 +16,19 @@ from typing import Any
 import numpy as np
 
 from esail_ocp.constants import AU, DAY, MM_PER_S2
+from esail_ocp.mintime.controls import pitch_throttle
+from esail_ocp.mintime.interpolant import ControlInterpolant
+from esail_ocp.mintime.pmp import sign_violations
 from esail_ocp.mintime.problem import Collocation, Transfer
 from esail_ocp.mintime.structure import Arc
-from esail_ocp.mintime.verify import Verification
+from esail_ocp.mintime.verify import Verification, reintegrate
 
 __all__ = ["Stage", "MinTimeResult"]
 
-_ARRAYS = ("t", "states", "controls", "pitch_angle", "throttle", "costates", "switching_function", "hamiltonian")
+_ARRAYS = ("t", "states", "controls", "pitch_angle", "throttle", "costates_canonical", "switching_function_canonical",
+           "hamiltonian")
+_OLD_NAMES = {"costates_canonical": "costates", "switching_function_canonical": "switching_function"}
+"""Fields renamed since results/solve/*.json were written: read under the old key too."""
 
 
 @dataclass(frozen=True)
@@ -62,12 +68,12 @@ class MinTimeResult:
         (u_r, u_theta) = throttle (cos alpha, sin alpha), Eq. (1).
     pitch_angle, throttle : (n,) ndarray
         alpha [rad] (NaN on coast) and throttle in [0, 1].
-    costates : (n, 4) ndarray
-        Costate estimates from the NLP multipliers (canonical units).
-    switching_function : (n,) ndarray
-        Positive where the necessary conditions call for thrust.
+    costates_canonical : (n, 4) ndarray
+        Costate estimates from the NLP multipliers, in canonical units (AU, mu_sun = 1).
+    switching_function_canonical : (n,) ndarray
+        Positive where the necessary conditions call for thrust (canonical units).
     hamiltonian : (n,) ndarray
-        ``lambda . f``; constant -1 on an extremal (canonical units).
+        ``lambda . f``; constant -1 on an extremal (dimensionless: J = t_f in any time unit).
     arcs : tuple of Arc
     thrust_time, thrust_time_eq5 : float
         Total thrust-arc time and Eq. (5)'s circle-to-circle value [s].
@@ -84,6 +90,9 @@ class MinTimeResult:
     max_mesh_error : float
         Largest per-interval error estimate of the final mesh.
     stages : tuple of Stage
+    control_interpolant : ControlInterpolant or None
+        The control polynomials of the solution (None for a failed solve or an old file); used by
+        :meth:`control_at` and :meth:`simulate`.
     """
 
     success: bool
@@ -97,8 +106,8 @@ class MinTimeResult:
     controls: np.ndarray
     pitch_angle: np.ndarray
     throttle: np.ndarray
-    costates: np.ndarray
-    switching_function: np.ndarray
+    costates_canonical: np.ndarray
+    switching_function_canonical: np.ndarray
     hamiltonian: np.ndarray
     arcs: tuple[Arc, ...]
     thrust_time: float
@@ -111,6 +120,7 @@ class MinTimeResult:
     wall_time: float
     max_mesh_error: float
     stages: tuple[Stage, ...] = ()
+    control_interpolant: ControlInterpolant | None = None
 
     @property
     def thrust_arcs(self) -> int:
@@ -166,9 +176,7 @@ class MinTimeResult:
             lines.append(f"  verification     {verdict}: {self.verification.message}")
             finite = self.hamiltonian[np.isfinite(self.hamiltonian)]
             if finite.size:
-                sw = self.switching_function
-                clear = np.abs(sw) > 1e-3 * np.max(np.abs(sw))  # nodes at a switch have S ~ 0
-                wrong = int(np.sum((sw[clear] > 0) != (self.throttle[clear] > 0.5)))
+                wrong = sign_violations(self.switching_function_canonical, self.throttle, self.options.heuristics)
                 lines.append(
                     f"  costates         max |H + 1| = {np.max(np.abs(finite + 1.0)):.1e} "
                     "(H = -1 on a minimum-time extremal); sign of the switching function "
@@ -191,6 +199,71 @@ class MinTimeResult:
 
         return result_record(self)
 
+    # ----------------------------------------------------------------- the trajectory at any time
+    def control_at(self, times) -> np.ndarray:
+        """Pitch angle [rad] and throttle at any times in ``[0, t_f]``.
+
+        Parameters
+        ----------
+        times : float or array_like
+            Times [s].
+
+        Returns
+        -------
+        (n, 2) ndarray
+            Columns pitch angle alpha [rad] (NaN where the throttle is zero) and throttle in [0, 1], from the
+            collocation control polynomials (Eq. 1: ``u = throttle (cos alpha, sin alpha)``).
+
+        Raises
+        ------
+        ValueError
+            For a time outside ``[0, t_f]`` or a result without control polynomials (failed, or an old file).
+        """
+        times = self._times(times)
+        pitch, throttle = pitch_throttle(self.control_interpolant(times))
+        return np.column_stack([pitch, throttle])
+
+    def simulate(self, times) -> np.ndarray:
+        """The re-integrated trajectory (CVODES Adams, 1e-12) at any times in ``[0, t_f]``.
+
+        The optimum's control is flown from the parking orbit exactly as the
+        verification does (:func:`esail_ocp.mintime.verify.reintegrate`), so
+        ``simulate(t_f)`` is the state the verification measured the miss of.
+
+        Parameters
+        ----------
+        times : float or array_like
+            Times [s].
+
+        Returns
+        -------
+        (n, 4) ndarray
+            SI states (r [m], theta [rad], r_dot [m/s], h [m^2/s]).
+
+        Raises
+        ------
+        ValueError
+            For a time outside ``[0, t_f]`` or a result without control polynomials.
+
+        References
+        ----------
+        Quarta & Mengali, Eqs. (2)-(4).
+        """
+        times = self._times(times)
+        _, states, _ = reintegrate(self.problem, self.t, self.controls, self.arcs, self.flight_time,
+                                   self.control_interpolant, self.control_interpolant.breaks, times)
+        return states
+
+    def _times(self, times) -> np.ndarray:
+        if self.control_interpolant is None:
+            raise ValueError("this result has no control polynomials (a failed solve, or a file written before "
+                             "they were saved): nothing to evaluate")
+        times = np.atleast_1d(np.asarray(times, dtype=float))
+        if times.ndim != 1 or not np.all(np.isfinite(times)) or np.any(times < 0.0) or \
+                np.any(times > self.flight_time * (1.0 + 1e-15)):
+            raise ValueError(f"times must be finite and within [0, t_f] = [0, {self.flight_time!r}] s")
+        return times
+
     # ----------------------------------------------------------------- save/load
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready dictionary (floats keep their exact repr)."""
@@ -203,6 +276,8 @@ class MinTimeResult:
                 out[f.name] = asdict(value)
             elif f.name in ("arcs", "stages"):
                 out[f.name] = [asdict(v) for v in value]
+            elif f.name == "control_interpolant":
+                out[f.name] = None if value is None else value.to_dict()
             elif f.name == "switch_times":
                 out[f.name] = list(value)
             else:
@@ -214,7 +289,12 @@ class MinTimeResult:
         """Inverse of :meth:`to_dict`."""
         kw: dict[str, Any] = {}
         for f in fields(cls):
-            value = data[f.name]
+            if f.name not in data and _OLD_NAMES.get(f.name) in data:
+                value = data[_OLD_NAMES[f.name]]
+            elif f.name == "control_interpolant":
+                value = data.get(f.name)
+            else:
+                value = data[f.name]
             if f.name in _ARRAYS:
                 value = np.asarray(value["data"], dtype=float).reshape(value["shape"])
             elif f.name == "problem":
@@ -229,6 +309,8 @@ class MinTimeResult:
                 value = tuple(Stage(**v) for v in value)
             elif f.name == "switch_times":
                 value = tuple(float(v) for v in value)
+            elif f.name == "control_interpolant" and value is not None:
+                value = ControlInterpolant.from_dict(value)
             kw[f.name] = value
         return cls(**kw)
 

@@ -4,9 +4,11 @@ A minimum-time E-sail rendezvous between circular orbits consists of thrust
 arcs (throttle one) and coast arcs (throttle zero); on the thrust arcs of a
 low-performance sail the pitch angle sits at +alpha_max (raising) or
 -alpha_max (lowering).  The single-phase collocation solution places the
-switches only to within a mesh interval; this module reads the arc sequence
-off that solution so that :mod:`esail_ocp.mintime.solver` can re-solve with one
-phase per arc and the switch times as free variables.
+switches only to within a mesh interval; this module holds all the arc logic:
+it reads the arc sequence off a solution (:func:`arcs_of`), lays out one phase
+mesh per arc, merges, drops and inserts arcs (:func:`drop_arc`,
+:func:`missing_arcs`), so that :mod:`esail_ocp.mintime.solver` can re-solve with
+one phase per arc and the switch times as free variables.
 
 References
 ----------
@@ -17,13 +19,20 @@ equal to its maximum value".
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from collections.abc import Sequence
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from esail_ocp.collocation.transcription import Mesh
+from esail_ocp.constants import SUN_AU
+from esail_ocp.mintime.attempt import Attempt, node_data
+from esail_ocp.mintime.controls import control_set, pitch_throttle
+from esail_ocp.mintime.pmp import switching_function
+from esail_ocp.mintime.problem import Heuristics, Transfer
 
-__all__ = ["Arc", "detect_arcs", "arc_meshes", "switch_times_of", "drop_arc", "THRUST", "COAST"]
+__all__ = ["Arc", "detect_arcs", "merge_neighbours", "arcs_of", "arc_meshes", "switch_times_of", "drop_arc",
+           "arc_to_drop", "missing_arcs", "THRUST", "COAST"]
 
 THRUST = "thrust"
 COAST = "coast"
@@ -72,7 +81,7 @@ def detect_arcs(
     t: np.ndarray,
     throttle: np.ndarray,
     pitch_angle: np.ndarray,
-    threshold: float = 0.5,
+    threshold: float | None = None,
     min_duration: float = 0.0,
 ) -> tuple[Arc, ...]:
     """Split a control history into thrust and coast arcs.
@@ -85,8 +94,8 @@ def detect_arcs(
         Throttle at the nodes (the last node repeats the last control).
     pitch_angle : (n,) ndarray
         Pitch angle at the nodes [rad] (NaN where the throttle is zero).
-    threshold : float
-        Throttle above which a node is on a thrust arc.
+    threshold : float, optional
+        Throttle above which a node is on a thrust arc; ``Heuristics().throttle_on`` by default.
     min_duration : float
         Arcs shorter than this [s] are merged into their neighbours (a lone
         node of intermediate throttle at a switch is not an arc).
@@ -98,51 +107,80 @@ def detect_arcs(
         between the last node of one kind and the first of the next.
     """
     t = np.asarray(t, dtype=float)
-    on = np.asarray(throttle, dtype=float) > threshold
+    on = np.asarray(throttle, dtype=float) > (Heuristics().throttle_on if threshold is None else threshold)
     pitch = np.asarray(pitch_angle, dtype=float)
     eta = np.asarray(throttle, dtype=float)
     body = slice(0, t.size - 1)  # the final node carries no control of its own
-    kinds = on[body]
-    change = np.nonzero(kinds[1:] != kinds[:-1])[0]
+    kinds = [THRUST if k else COAST for k in on[body]]
+    change = [i for i in range(len(kinds) - 1) if kinds[i + 1] != kinds[i]]
     bounds = [t[0]] + [0.5 * (t[i] + t[i + 1]) for i in change] + [t[-1]]
-    labels = [bool(kinds[0])] + [bool(kinds[i + 1]) for i in change]
-    # merge arcs shorter than min_duration into the preceding arc
-    merged_b, merged_l = [bounds[0]], []
-    for k, lab in enumerate(labels):
-        dur = bounds[k + 1] - bounds[k]
-        if merged_l and (dur < min_duration or lab == merged_l[-1]):
-            merged_b[-1] = bounds[k + 1]
+    labels = [kinds[0]] + [kinds[i + 1] for i in change]
+    for k in range(1, len(labels)):  # an arc shorter than min_duration joins the preceding one
+        if bounds[k + 1] - bounds[k] < min_duration:
+            labels[k] = labels[k - 1]
+    arcs = merge_neighbours([Arc(lab, lo, hi) for lab, lo, hi in zip(labels, bounds[:-1], bounds[1:])])
+    if len(arcs) > 1 and arcs[0].duration < min_duration:  # a short first arc joins the second
+        arcs = merge_neighbours([replace(arcs[0], kind=arcs[1].kind)] + list(arcs[1:]))
+    out = []
+    for arc in arcs:
+        if arc.kind == COAST:
+            out.append(arc)
             continue
-        merged_l.append(lab)
-        merged_b.append(bounds[k + 1])
-    if len(merged_l) > 1 and merged_b[1] - merged_b[0] < min_duration:
-        merged_b.pop(1)
-        merged_l.pop(0)
-    # merging may leave equal neighbours; collapse them
-    final_b, final_l = [merged_b[0]], []
-    for k, lab in enumerate(merged_l):
-        if final_l and lab == final_l[-1]:
-            final_b[-1] = merged_b[k + 1]
+        inside = (t[body] >= arc.start) & (t[body] <= arc.end) & on[body]
+        p = pitch[body][inside]
+        p = p[np.isfinite(p)]
+        out.append(Arc(THRUST, arc.start, arc.end, float(np.mean(p)), float(np.min(p)), float(np.max(p)),
+                       float(np.min(eta[body][inside]))) if p.size else Arc(THRUST, arc.start, arc.end))
+    return tuple(out)
+
+
+def merge_neighbours(arcs: Sequence[Arc]) -> tuple[Arc, ...]:
+    """Neighbouring arcs of one kind joined into one (duration-weighted mean pitch, extreme pitch and throttle).
+
+    The one merge of the package: after detection, after a vanished arc, after a dropped one.
+    """
+    merged: list[Arc] = []
+    for a in arcs:
+        if not merged or merged[-1].kind != a.kind:
+            merged.append(a)
+        elif a.kind == COAST:
+            merged[-1] = Arc(COAST, merged[-1].start, a.end)
         else:
-            final_l.append(lab)
-            final_b.append(merged_b[k + 1])
+            b = merged[-1]
+            pitch = [p for p in (b.pitch_angle, a.pitch_angle) if p is not None]
+            merged[-1] = Arc(
+                THRUST, b.start, a.end,
+                float(np.average(pitch, weights=[b.duration, a.duration][:len(pitch)])) if pitch else None,
+                min((p for p in (b.pitch_min, a.pitch_min) if p is not None), default=None),
+                max((p for p in (b.pitch_max, a.pitch_max) if p is not None), default=None),
+                min((p for p in (b.throttle_min, a.throttle_min) if p is not None), default=None),
+            )
+    return tuple(merged)
+
+
+def arcs_of(att: Attempt, heuristics: Heuristics | None = None) -> tuple[Arc, ...]:
+    """The arcs of a solve: detected from the throttle of a single phase, one per (non-vanished) phase otherwise."""
+    h = Heuristics() if heuristics is None else heuristics
+    t, _, u, _, _ = node_data(att)
+    if len(att.kinds) == 1 and att.kinds[0] in ("sector", "pitch"):
+        pitch, throttle = pitch_throttle(u)
+        return detect_arcs(t, throttle, pitch, h.throttle_on)
     arcs = []
-    for k, lab in enumerate(final_l):
-        lo, hi = final_b[k], final_b[k + 1]
-        if lab:
-            inside = (t[body] >= lo) & (t[body] <= hi) & on[body]
-            p = pitch[body][inside]
-            p = p[np.isfinite(p)]
-            if p.size:
-                arcs.append(
-                    Arc(THRUST, lo, hi, float(np.mean(p)), float(np.min(p)), float(np.max(p)),
-                        float(np.min(eta[body][inside])))
-                )
-            else:
-                arcs.append(Arc(THRUST, lo, hi))
-        else:
+    for ph, k in zip(att.solution.phases, att.kinds):
+        lo, hi = ph.start * SUN_AU.time, (ph.start + ph.duration) * SUN_AU.time
+        if hi - lo <= h.vanished_arc_fraction * t[-1]:
+            continue  # an arc the re-solve shrank to nothing
+        if k == COAST:
             arcs.append(Arc(COAST, lo, hi))
-    return tuple(arcs)
+            continue
+        p, eta = pitch_throttle(control_set(k).model_controls(ph.controls))
+        finite = p[np.isfinite(p)]
+        if finite.size:
+            arcs.append(Arc(THRUST, lo, hi, float(finite.mean()), float(finite.min()), float(finite.max()),
+                            float(eta.min())))
+        else:
+            arcs.append(Arc(THRUST, lo, hi, throttle_min=float(eta.min())))
+    return merge_neighbours(arcs)
 
 
 def switch_times_of(arcs: tuple[Arc, ...]) -> tuple[float, ...]:
@@ -161,19 +199,75 @@ def arc_meshes(arcs: tuple[Arc, ...], intervals: int, degree: int) -> tuple[Mesh
     return tuple(Mesh.uniform(int(c), degree) for c in counts)
 
 
-def drop_arc(arcs: list[Arc], i: int) -> list[Arc]:
-    """Remove arc ``i``, its time going to the neighbours (merged if of one kind)."""
+def drop_arc(arcs: Sequence[Arc], i: int) -> list[Arc]:
+    """Remove arc ``i``, its time going to the neighbours (merged if of one kind, else split at its midpoint)."""
+    arcs = list(arcs)
     out = arcs[:i] + arcs[i + 1:]
     if 0 < i < len(arcs) - 1 and arcs[i - 1].kind == arcs[i + 1].kind:
-        left, right = arcs[i - 1], arcs[i + 1]
-        out[i - 1:i + 1] = [Arc(left.kind, left.start, right.end, left.pitch_angle, left.pitch_min, left.pitch_max,
-                                left.throttle_min)]
-    elif i == 0:
-        out[0] = Arc(**{**out[0].__dict__, "start": arcs[0].start})
+        out[i - 1] = replace(arcs[i - 1], end=arcs[i].end)  # now adjacent to its twin, which it absorbs
+        return list(merge_neighbours(out))
+    if i == 0:
+        out[0] = replace(out[0], start=arcs[0].start)
     elif i == len(arcs) - 1:
-        out[-1] = Arc(**{**out[-1].__dict__, "end": arcs[-1].end})
+        out[-1] = replace(out[-1], end=arcs[-1].end)
     else:
         mid = 0.5 * (arcs[i].start + arcs[i].end)
-        out[i - 1] = Arc(**{**out[i - 1].__dict__, "end": mid})
-        out[i] = Arc(**{**out[i].__dict__, "start": mid})
+        out[i - 1] = replace(out[i - 1], end=mid)
+        out[i] = replace(out[i], start=mid)
     return out
+
+
+def arc_to_drop(arcs: Sequence[Arc], heuristics: Heuristics) -> int | None:
+    """The shortest arc below ``heuristics.short_arc_fraction`` of t_f, or None (none, or a single arc)."""
+    t_f = arcs[-1].end
+    short = [i for i, a in enumerate(arcs) if a.duration < heuristics.short_arc_fraction * t_f]
+    if not short or len(arcs) <= 1:
+        return None
+    return min(short, key=lambda j: arcs[j].duration)
+
+
+def missing_arcs(att: Attempt, problem: Transfer, heuristics: Heuristics | None = None) -> list[Arc] | None:
+    """Arcs with the ones the switching function asks for inserted, or None if it asks for none.
+
+    A thrust arc on which ``S / max|S|`` falls below ``-insertion_threshold`` at
+    interior nodes gets a coast arc over those nodes, and a coast arc on which it
+    rises above the threshold a thrust arc (pitch from the costates).
+    """
+    h = Heuristics() if heuristics is None else heuristics
+    t, x, _, lam, _ = node_data(att)
+    a_c = problem.characteristic_acceleration / SUN_AU.acceleration
+    s_fun, alpha_star = switching_function(x, lam, a_c, problem.alpha_max)
+    s_rel = s_fun / np.max(np.abs(s_fun))
+    out: list[Arc] = []
+    changed = False
+    for arc in arcs_of(att, h):
+        split = _split_arc(arc, t, s_rel, alpha_star, h.insertion_threshold)
+        changed = changed or len(split) > 1
+        out += split
+    return out if changed else None
+
+
+def _split_arc(arc: Arc, t: np.ndarray, s_rel: np.ndarray, alpha_star: np.ndarray, threshold: float) -> list[Arc]:
+    """``arc`` with the opposite arc inserted over the worst run of nodes where ``s_rel`` has the wrong sign."""
+    inside = np.nonzero((t > arc.start) & (t < arc.end))[0]
+    sign = -1.0 if arc.kind == THRUST else 1.0
+    bad = inside[sign * s_rel[inside] > threshold]
+    if bad.size == 0:
+        return [arc]
+    worst = bad[np.argmax(sign * s_rel[bad])]
+    block = [worst]  # the contiguous run of violating nodes around the worst one
+    for step in (-1, 1):
+        j = worst + step
+        while j in set(bad.tolist()):
+            block.append(j)
+            j += step
+    lo_i, hi_i = min(block), max(block)
+    t_a = 0.5 * (t[lo_i - 1] + t[lo_i]) if lo_i > 0 else t[lo_i]
+    t_b = 0.5 * (t[hi_i] + t[hi_i + 1]) if hi_i + 1 < t.size else t[hi_i]
+    t_a, t_b = max(t_a, arc.start), min(t_b, arc.end)
+    if not arc.start < t_a < t_b < arc.end:
+        return [arc]
+    if arc.kind == THRUST:
+        return [replace(arc, end=t_a), Arc(COAST, t_a, t_b), replace(arc, start=t_b)]
+    pitch = float(np.mean(alpha_star[block]))
+    return [Arc(COAST, arc.start, t_a), Arc(THRUST, t_a, t_b, pitch, pitch, pitch, 1.0), Arc(COAST, t_b, arc.end)]

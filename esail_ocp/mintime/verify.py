@@ -1,12 +1,10 @@
-"""Verification of a minimum-time solution, costates and the switching function.
+"""Verification of a minimum-time solution by re-integration.
 
 Every optimum returned by :func:`esail_ocp.mintime.solver.solve_min_time` is
 re-integrated with the high-accuracy propagator (CVODES Adams, 1e-12, the
 analogue of the paper's Adams-Bashforth-Moulton runs) under its own control,
-and the miss on the target orbit is reported.  The costates are the LGR
-estimates from the NLP multipliers; the switching function they imply says
-where the necessary conditions want thrust (positive) and coasting
-(negative).
+and the miss on the target orbit is reported.  The necessary conditions
+(costates, switching function) are checked in :mod:`esail_ocp.mintime.pmp`.
 
 References
 ----------
@@ -26,7 +24,7 @@ from esail_ocp.constants import SUN_AU
 from esail_ocp.dynamics.model import N_STATES, esail_ode
 from esail_ocp.dynamics.propagate import circular_state, propagate_piecewise, to_canonical_state, to_si_state
 
-__all__ = ["Verification", "verify_controls", "switching_function", "hamiltonian", "piecewise_controls"]
+__all__ = ["Verification", "verify_controls", "reintegrate", "piecewise_controls"]
 
 
 @dataclass(frozen=True)
@@ -150,37 +148,82 @@ def verify_controls(
     no hold error enters; without them, it is held piecewise constant at the
     node values (first order, see :func:`piecewise_controls`).
     """
+    x, _, pieces = reintegrate(problem, t, controls, arcs, flight_time, control_at, control_breaks)
+    return _compare(problem, x, flight_time, tolerance, pieces)
+
+
+def reintegrate(
+    problem, t: np.ndarray, controls: np.ndarray, arcs, flight_time: float, control_at=None, control_breaks=None,
+    times=None,
+) -> tuple[np.ndarray, np.ndarray, int]:
+    """Fly a solution's control from the parking orbit at 1e-12, as :func:`verify_controls` does.
+
+    Parameters are those of :func:`verify_controls`; ``times`` [s] are extra
+    output times in ``[0, t_f]``, each reached by a side integration from the
+    start of its piece so that the chain to t_f is the verification's own.
+
+    Returns
+    -------
+    final_state : (4,) ndarray
+        SI state at the end of the last piece.
+    states : (len(times), 4) ndarray
+        SI states at ``times``.
+    pieces : int
+        Number of pieces integrated.
+    """
     a_c = problem.characteristic_acceleration
     x = circular_state(problem.initial_radius)
+    times = np.zeros(0) if times is None else np.atleast_1d(np.asarray(times, dtype=float))
+    states = np.tile(x, (times.size, 1))  # a time at the start of the first piece is the initial state
     if control_at is None or control_breaks is None:
         switch, u = piecewise_controls(t, controls, arcs)
         switch[-1] = flight_time
-        traj = propagate_piecewise(a_c, switch, u, x, rtol=1e-12, atol=1e-12)
-        return _compare(problem, traj.final_state, flight_time, tolerance, len(u))
+        final = propagate_piecewise(a_c, switch, u, x, rtol=1e-12, atol=1e-12).final_state
+        later = times > switch[0]
+        if np.any(later):
+            states[later] = propagate_piecewise(a_c, switch, u, x, times[later], rtol=1e-12, atol=1e-12).states
+        return final, states, len(u)
     breaks = np.asarray(control_breaks, dtype=float)
     pieces = 0
+    for lo, hi, u in _pieces(t, controls, arcs, breaks):
+        inside = (times > lo) & (times < hi)
+        if u is not None:
+            if np.any(inside):
+                states[inside] = propagate_piecewise(a_c, [lo, hi], u, x, times[inside], rtol=1e-12,
+                                                     atol=1e-12).states
+            x = propagate_piecewise(a_c, [lo, hi], u, x, rtol=1e-12, atol=1e-12).final_state
+        else:
+            if np.any(inside):
+                states[inside] = _integrate_polynomial_control(a_c, x, lo, hi, control_at, times[inside])
+            x = _integrate_polynomial_control(a_c, x, lo, hi, control_at)
+        states[times >= hi] = x
+        pieces += 1
+    return x, states, pieces
+
+
+def _pieces(t, controls, arcs, breaks):
+    """(start, end, u) of each integration piece: ``u`` for a constant-control arc, None for an interval of the
+    control polynomial."""
     for arc in arcs:
         if arc.end <= arc.start:
             continue
         sub_t, sub_u = piecewise_controls(t, controls, (arc,))
         if len(sub_u) == 1:  # coast, or constant pitch at full throttle
-            x = propagate_piecewise(a_c, [arc.start, arc.end], sub_u, x, rtol=1e-12, atol=1e-12).final_state
-            pieces += 1
+            yield arc.start, arc.end, sub_u
             continue
         edges = np.unique(np.concatenate([[arc.start, arc.end], breaks[(breaks > arc.start) & (breaks < arc.end)]]))
         for lo, hi in zip(edges[:-1], edges[1:]):
-            x = _integrate_polynomial_control(a_c, x, lo, hi, control_at)
-            pieces += 1
-    return _compare(problem, x, flight_time, tolerance, pieces)
+            yield lo, hi, None
 
 
 _CHEBYSHEV_POINTS = 12
 
 
 @lru_cache(maxsize=4)
-def _polynomial_integrator(m: int) -> ca.Function:
+def _polynomial_integrator(m: int, tau_out: tuple[float, ...] = (1.0,)) -> ca.Function:
     """CVODES-Adams integrator on tau in [0, 1] of dt f(x, u(tau), a_c), u the Lagrange
-    interpolant through ``m`` Chebyshev points; ``p = (a_c, dt, u_r[0..m), u_theta[0..m))``."""
+    interpolant through ``m`` Chebyshev points; ``p = (a_c, dt, u_r[0..m), u_theta[0..m))``; outputs at
+    ``tau_out``."""
     x = ca.SX.sym("x", N_STATES)
     tau = ca.SX.sym("tau")
     p = ca.SX.sym("p", 2 + 2 * m)
@@ -194,19 +237,29 @@ def _polynomial_integrator(m: int) -> ca.Function:
         u = u + basis * ca.vertcat(p[2 + j], p[2 + m + j])
     dae = {"x": x, "t": tau, "p": p, "ode": p[1] * esail_ode()(x, u, p[0])}
     opts = {"abstol": 1e-12, "reltol": 1e-12, "linear_multistep_method": "adams", "max_num_steps": 100000}
-    return ca.integrator("verify_polynomial", "cvodes", dae, 0.0, 1.0, opts)
+    if tau_out == (1.0,):
+        return ca.integrator("verify_polynomial", "cvodes", dae, 0.0, 1.0, opts)
+    return ca.integrator("verify_polynomial", "cvodes", dae, 0.0, list(tau_out), opts)
 
 
 def _chebyshev(m: int) -> np.ndarray:
     return 0.5 * (1.0 - np.cos((2.0 * np.arange(m) + 1.0) * np.pi / (2.0 * m)))
 
 
-def _integrate_polynomial_control(a_c: float, x_si: np.ndarray, lo: float, hi: float, control_at) -> np.ndarray:
+def _integrate_polynomial_control(a_c: float, x_si: np.ndarray, lo: float, hi: float, control_at,
+                                  times=None) -> np.ndarray:
+    """The state at ``hi`` (4,), or at each of ``times`` in (lo, hi) (k, 4), under the degree-11 Chebyshev
+    interpolant of ``control_at`` on [lo, hi]."""
     m = _CHEBYSHEV_POINTS
     u = np.asarray(control_at(lo + (hi - lo) * _chebyshev(m)), dtype=float)
     p = np.concatenate([[a_c / SUN_AU.acceleration, (hi - lo) / SUN_AU.time], u[:, 0], u[:, 1]])
-    out = _polynomial_integrator(m)(x0=to_canonical_state(x_si), p=p)
-    return to_si_state(np.asarray(out["xf"]).ravel())
+    if times is None:
+        out = _polynomial_integrator(m)(x0=to_canonical_state(x_si), p=p)
+        return to_si_state(np.asarray(out["xf"]).ravel())
+    grid, back = np.unique(np.asarray(times, dtype=float), return_inverse=True)
+    tau = tuple(float(v) for v in (grid - lo) / (hi - lo))
+    xs = np.asarray(_polynomial_integrator(m, tau)(x0=to_canonical_state(x_si), p=p)["xf"]).T
+    return to_si_state(xs)[back.ravel()]
 
 
 def _compare(problem, final_state, flight_time: float, tolerance: float, pieces: int) -> Verification:
@@ -230,51 +283,3 @@ def _compare(problem, final_state, flight_time: float, tolerance: float, pieces:
         + (f", phase {miss_phase:.3e} rad" if miss_phase is not None else "")
     )
     return Verification(float(miss[0]), float(miss[1]), float(miss[2]), miss_phase, bool(ok), message, pieces)
-
-
-def switching_function(states_canonical: np.ndarray, costates: np.ndarray, a_c: float, alpha_max: float):
-    """Switching function and the pitch angle the costates ask for.
-
-    With ``H = lambda . f`` minimised by the control, the control enters
-    ``H`` as ``a_c (lambda_rdot u_r / r + lambda_h u_theta)`` (Eqs. 3-4).  Over
-    the admissible sector the best full-throttle direction is the pitch angle
-    nearest to the direction of ``-(lambda_rdot / r, lambda_h)`` within
-    ``[-alpha_max, alpha_max]``, and thrusting pays iff
-
-        S = -a_c (lambda_rdot cos(alpha*) / r + lambda_h sin(alpha*)) > 0.
-
-    Parameters
-    ----------
-    states_canonical : (n, 4) ndarray
-    costates : (n, 4) ndarray
-        Costates in canonical units.
-    a_c : float
-        Characteristic acceleration, canonical.
-    alpha_max : float
-        [rad].
-
-    Returns
-    -------
-    S : (n,) ndarray
-        Switching function (canonical): thrust where S > 0, coast where S < 0.
-    alpha_star : (n,) ndarray
-        Pitch angle [rad] that minimises H on a thrust arc.
-
-    References
-    ----------
-    Quarta & Mengali, Eqs. (3)-(4); Pontryagin's minimum principle.
-    """
-    x = np.asarray(states_canonical, dtype=float)
-    lam = np.asarray(costates, dtype=float)
-    q_r, q_t = -lam[:, 2] / x[:, 0], -lam[:, 3]
-    alpha_star = np.clip(np.arctan2(q_t, q_r), -alpha_max, alpha_max)
-    s = a_c * (q_r * np.cos(alpha_star) + q_t * np.sin(alpha_star))
-    return s, alpha_star
-
-
-def hamiltonian(states_canonical, costates, controls, a_c: float, ode) -> np.ndarray:
-    """``H = lambda . f(x, u)`` at the nodes (canonical); -1 along a minimum-time extremal
-    written in Mayer form (``J = t_f``, free final time)."""
-    f = ode.map(len(states_canonical))
-    xdot = np.asarray(f(np.asarray(states_canonical).T, np.asarray(controls).T, a_c)).T
-    return np.sum(np.asarray(costates) * xdot, axis=1)

@@ -103,7 +103,7 @@ def test_costates_satisfy_the_necessary_conditions(earth_mars):
     # free final time, J = t_f, autonomous dynamics: H = lambda . f = -1 all along
     assert np.max(np.abs(r.hamiltonian + 1.0)) < 1e-3
     # coasting where the switching function is negative, thrusting where it is positive
-    s = r.switching_function / np.max(np.abs(r.switching_function))
+    s = r.switching_function_canonical / np.max(np.abs(r.switching_function_canonical))
     clear = np.abs(s) > 1e-3
     assert np.all((s[clear] > 0) == (r.throttle[clear] > 0.5))
 
@@ -151,7 +151,8 @@ def test_bad_input_names_the_parameter(kwargs, name):
 def test_save_load_round_trip_is_exact(earth_mars, tmp_path):
     path = earth_mars.save(tmp_path / "em.json")
     back = MinTimeResult.load(path)
-    for key in ("t", "states", "controls", "pitch_angle", "throttle", "costates", "switching_function"):
+    for key in ("t", "states", "controls", "pitch_angle", "throttle", "costates_canonical",
+                "switching_function_canonical"):
         assert np.array_equal(getattr(back, key), getattr(earth_mars, key), equal_nan=True)
     assert back.arcs == earth_mars.arcs and back.problem == earth_mars.problem
     assert back.verification == earth_mars.verification and back.stages == earth_mars.stages
@@ -239,7 +240,7 @@ def test_a_coast_arc_the_first_mesh_missed_is_inserted():
     r = solve_min_time(EARTH_MARS.with_overrides(characteristic_acceleration=0.095 * MM_PER_S2))
     assert r.success and r.verification.ok
     assert "inserted the arc" in r.message
-    s = r.switching_function / np.max(np.abs(r.switching_function))
+    s = r.switching_function_canonical / np.max(np.abs(r.switching_function_canonical))
     for arc in r.arcs:
         inside = (r.t > arc.start) & (r.t < arc.end)
         assert np.all(s[inside] > -2e-4) if arc.kind == "thrust" else np.all(s[inside] < 2e-4)

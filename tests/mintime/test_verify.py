@@ -1,4 +1,4 @@
-"""Verification by re-integration, the piecewise control, costates and the switching function."""
+"""Verification by re-integration, the piecewise control, costates and the switching function (pmp.py)."""
 
 import math
 
@@ -6,9 +6,10 @@ import numpy as np
 import pytest
 
 from esail_ocp.constants import AU, DAY, SUN_AU
+from esail_ocp.mintime.pmp import switching_function
 from esail_ocp.mintime.solver import solve_min_time
 from esail_ocp.mintime.structure import Arc, detect_arcs
-from esail_ocp.mintime.verify import piecewise_controls, switching_function, verify_controls
+from esail_ocp.mintime.verify import piecewise_controls, verify_controls
 from esail_ocp.problems import EARTH_MARS
 
 ALPHA = math.radians(30.0)
@@ -88,8 +89,8 @@ def test_switching_function_cases():
 def test_switching_function_agrees_with_the_optimal_pitch(result):
     # on thrust arcs the costates ask for the pitch the NLP chose
     a_c = result.problem.characteristic_acceleration / SUN_AU.acceleration
-    x = result.states / np.array(SUN_AU.state_scale())
-    _, alpha = switching_function(x, result.costates, a_c, result.problem.alpha_max)
+    x = SUN_AU.state_from_si(result.states)
+    _, alpha = switching_function(x, result.costates_canonical, a_c, result.problem.alpha_max)
     on = result.throttle > 0.5
     assert np.allclose(alpha[on], result.pitch_angle[on], atol=1e-6)
 
@@ -106,6 +107,6 @@ def test_varying_pitch_arc_is_reintegrated_exactly():
     assert r.verification.pieces < 100 and r.verification.miss_radius < 1e-7 * AU
     # and the sweep is what the costates ask for (alpha* of the switching function)
     a_c = r.problem.characteristic_acceleration / SUN_AU.acceleration
-    _, alpha = switching_function(r.states / np.array(SUN_AU.state_scale()), r.costates, a_c, r.problem.alpha_max)
+    _, alpha = switching_function(SUN_AU.state_from_si(r.states), r.costates_canonical, a_c, r.problem.alpha_max)
     on = r.throttle > 0.5
     assert np.allclose(alpha[on], r.pitch_angle[on], atol=1e-4)

@@ -1,0 +1,163 @@
+"""One Ipopt solve of the E-sail phases: the NLP, its outcome, and the outcome unpacked by name.
+
+:func:`solve_phases` states the minimum-time NLP (``J = t_f``, one phase per
+control set, the target-orbit and optional phasing conditions at t_f) in
+canonical units and returns an :class:`Attempt`; the other functions read an
+attempt back as node data or as an SI guess for the next solve.
+
+References
+----------
+Quarta & Mengali, Eqs. (1)-(4) and the minimum-time rendezvous paragraph.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass
+
+import casadi as ca
+import numpy as np
+
+from esail_ocp.collocation.nlp import MultiPhaseCollocation, Solution
+from esail_ocp.collocation.transcription import Mesh, interval_errors
+from esail_ocp.constants import SUN_AU
+from esail_ocp.dynamics.model import N_STATES
+from esail_ocp.mintime.controls import control_set
+from esail_ocp.mintime.guess import InitialGuess
+from esail_ocp.mintime.pmp import node_costates
+from esail_ocp.mintime.problem import Collocation, Transfer
+
+__all__ = ["Attempt", "solve_phases", "duration_bounds", "node_data", "as_guess"]
+
+_STATE_LOWER = np.array([0.05, -1e4, -10.0, 0.05])  # canonical; keeps r, h away from the singularity
+_STATE_UPPER = np.array([100.0, 1e4, 10.0, 100.0])
+# A warm start from a converged solution must not be pushed off its active bounds by the barrier.
+_WARM = {"mu_init": 1e-6, "bound_push": 1e-9, "bound_frac": 1e-9}
+
+
+@dataclass(frozen=True)
+class Attempt:
+    """One Ipopt solve and what it produced (canonical units).
+
+    ``kinds`` names the control set of each phase (keys of
+    :data:`esail_ocp.mintime.controls.CONTROL_SETS`), ``errors`` the per-interval
+    error estimates of each phase, ``at_bound`` the phases whose duration ended
+    on its trust-region bound.
+    """
+
+    solution: Solution
+    kinds: tuple[str, ...]
+    errors: tuple[np.ndarray, ...]
+    wall_time: float
+    at_bound: tuple[int, ...] = ()
+
+    @property
+    def max_error(self) -> float:
+        """Largest per-interval error estimate over all phases."""
+        return float(max((e.max() for e in self.errors if e.size), default=0.0))
+
+    @property
+    def flight_time(self) -> float:
+        """Sum of the phase durations (canonical); NaN without a solution."""
+        return sum(ph.duration for ph in self.solution.phases) if self.solution.phases else float("nan")
+
+
+def duration_bounds(problem: Transfer, options: Collocation, durations: Sequence[float],
+                    thrust_time_eq5: float) -> list[tuple[float, float]]:
+    """Canonical duration bounds of each phase from SI ``durations``.
+
+    One phase: ``[0, duration_bound_factor * max(t_f, T5)]``.  Several: each
+    duration ``d`` may move by ``arc_freedom_relative d + arc_freedom_total t_f``
+    (a trust region: the phase meshes were sized for these durations).
+    """
+    h = options.heuristics
+    if len(durations) == 1:
+        return [(0.0, h.duration_bound_factor * max(durations[0], thrust_time_eq5) / SUN_AU.time)]
+    spread = [h.arc_freedom_relative * d + h.arc_freedom_total * sum(durations) for d in durations]
+    return [(max(0.0, d - s) / SUN_AU.time, (d + s) / SUN_AU.time) for d, s in zip(durations, spread)]
+
+
+def _final_constraint(problem: Transfer, phase_turns: int | None) -> tuple[ca.Function, int]:
+    """Target circle at t_f (r, r_dot = 0, circular h) and, phased, the body's polar angle plus 2 pi k."""
+    xf = ca.SX.sym("xf", N_STATES)
+    tf = ca.SX.sym("tf")
+    rf = problem.target_radius / SUN_AU.length
+    g = [xf[0] - rf, xf[2], xf[3] - math.sqrt(rf)]
+    if problem.phased:
+        g.append(xf[1] - rf**-1.5 * tf - problem.target_phase - 2.0 * math.pi * phase_turns)
+    return ca.Function("final", [xf, tf], [ca.vertcat(*g)]), len(g)
+
+
+def solve_phases(problem: Transfer, options: Collocation, kinds: Sequence[str], meshes: Sequence[Mesh], guess,
+                 starts: Sequence[float], durations: Sequence[float], phase_turns: int | None,
+                 thrust_time_eq5: float, warm: bool = False, max_iter: int | None = None) -> Attempt:
+    """Solve the NLP with one phase per control set ``kinds[j]`` on ``meshes[j]`` from an SI ``guess``.
+
+    ``starts`` and ``durations`` [s] place the phases on the guess; ``warm``
+    keeps the barrier off the guess's active bounds; ``max_iter`` caps the
+    Ipopt iterations of a multi-phase solve (a single phase gets
+    ``options.max_iterations``).
+    """
+    tic = time.perf_counter()
+    a_c = problem.characteristic_acceleration / SUN_AU.acceleration
+    sets = [control_set(k) for k in kinds]
+    bounds = duration_bounds(problem, options, durations, thrust_time_eq5)
+    final, n_final = _final_constraint(problem, phase_turns)
+    tf = ca.SX.sym("tf")
+    objective = ca.Function("J", [ca.SX.sym("xf", N_STATES), tf], [tf])
+    x0 = np.array([problem.initial_radius / SUN_AU.length, 0.0, 0.0,
+                   math.sqrt(problem.initial_radius / SUN_AU.length)])
+    cap = options.heuristics.warm_max_iter if max_iter is None else max_iter
+    ocp = MultiPhaseCollocation(
+        [c.phase(problem, m, b) for c, m, b in zip(sets, meshes, bounds)], [a_c], x0, _STATE_LOWER, _STATE_UPPER,
+        final, np.zeros(n_final), np.zeros(n_final), objective,
+        {"tol": options.ipopt_tol, "linear_solver": options.linear_solver,
+         "max_iter": min(options.max_iterations, cap) if len(kinds) > 1 else options.max_iterations,
+         "print_level": 5 if options.verbose else 0, **(_WARM if warm else {})},
+    )
+    sol = ocp.solve([c.phase_guess(guess, s, d, m) for c, s, d, m in zip(sets, starts, durations, meshes)])
+    errors = tuple(
+        interval_errors(ph.mesh, ph.states, ph.controls, ph.duration, c.rhs(a_c)) for ph, c in zip(sol.phases, sets)
+    ) if sol.phases else ()
+    hit = _at_bound(sol, bounds, options.heuristics.bound_tolerance)
+    return Attempt(sol, tuple(kinds), errors, time.perf_counter() - tic, hit)
+
+
+def _at_bound(sol: Solution, bounds, tolerance: float) -> tuple[int, ...]:
+    """Phases whose duration ended on a (nonzero) bound of the trust region."""
+    hits = []
+    for k, (ph, (lo, hi)) in enumerate(zip(sol.phases, bounds)):
+        tol = tolerance * (hi - lo)
+        if (lo > 0.0 and ph.duration - lo < tol) or hi - ph.duration < tol:
+            hits.append(k)
+    return tuple(hits)
+
+
+def node_data(att: Attempt) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """Node data of an attempt, phases concatenated: t [s], states and costates (canonical), controls, kinds.
+
+    A phase boundary appears twice (end of one phase, start of the next), with
+    the same state and each phase's own control.
+    """
+    t, x, u, kind = [], [], [], []
+    for ph, k in zip(att.solution.phases, att.kinds):
+        v = control_set(k).model_controls(ph.controls)
+        t.append(ph.t * SUN_AU.time)
+        x.append(ph.states)
+        u.append(np.vstack([v, v[-1:]]))
+        kind += [k] * ph.mesh.n_nodes
+    return np.concatenate(t), np.vstack(x), np.vstack(u), node_costates(att.solution), np.array(kind)
+
+
+def as_guess(att: Attempt) -> InitialGuess:
+    """The solution of an attempt as an SI guess (phase boundaries appear twice)."""
+    t, x, u = [], [], []
+    for ph, kind in zip(att.solution.phases, att.kinds):
+        t.append(ph.t * SUN_AU.time)
+        x.append(SUN_AU.state_to_si(ph.states))
+        v = control_set(kind).model_controls(ph.controls)
+        u.append(np.vstack([v, v[-1:]]))
+    return InitialGuess(np.concatenate(t), np.vstack(x), np.vstack(u))
+

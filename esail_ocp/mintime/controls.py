@@ -1,0 +1,229 @@
+"""The control sets of the minimum-time NLP, one class each, and their registry.
+
+A phase of the NLP flies one control set: its decision controls ``v``, their
+bounds and path constraints, the model control ``u = throttle (cos alpha,
+sin alpha)`` they produce (Eq. 1), how a guess is mapped onto them, and the
+vectorised right-hand side used by the mesh error estimate.  Four are defined:
+
+* ``"sector"``: ``v = u = (u_r, u_theta)`` in the convex sector ``u_r >= 0``,
+  ``|u| <= 1``, ``|u_theta| <= u_r tan(alpha_max)`` (Eq. 1 with a throttle); the
+  default of the single-phase solve;
+* ``"pitch"``: ``v = (alpha, throttle)``; measured to stall in spurious local
+  optima (``benchmarks/bench_mintime.py``);
+* ``"thrust"``: ``v = (alpha,)`` at full throttle, a thrust arc of the multi-phase solve;
+* ``"coast"``: no control, ``u = 0``.
+
+``Collocation.control_form`` names the single-phase set by its key in
+:data:`CONTROL_SETS`.  All quantities are canonical (AU, mu_sun = 1).
+
+References
+----------
+Quarta & Mengali, Eqs. (1)-(4).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from typing import ClassVar
+
+import casadi as ca
+import numpy as np
+
+from esail_ocp.collocation.nlp import Phase, PhaseGuess
+from esail_ocp.collocation.transcription import Mesh
+from esail_ocp.constants import SUN_AU
+from esail_ocp.dynamics.model import N_CONTROLS, N_STATES, controls_to_pitch, esail_ode
+from esail_ocp.mintime.problem import Transfer
+
+__all__ = ["ControlSet", "Sector", "PitchThrottle", "FullThrust", "Coast", "CONTROL_SETS", "control_set",
+           "pitch_throttle"]
+
+
+class ControlSet:
+    """A control parametrisation of one NLP phase.
+
+    To add one (a new thrust model), subclass, set :attr:`name` and
+    :attr:`n_controls`, and implement :meth:`model_controls` (on a CasADi
+    column and on an ``(m, n_controls)`` array), :meth:`decision_controls` (its
+    inverse, for a guess) and :meth:`phase` (the bounds and path constraints);
+    then add the class to :data:`CONTROL_SETS` under its name.  :meth:`ode`,
+    :meth:`rhs` and :meth:`phase_guess` follow from these.
+    """
+
+    name: ClassVar[str] = ""
+    n_controls: ClassVar[int] = 0
+
+    def model_controls(self, v):
+        """Model control ``u = throttle (cos alpha, sin alpha)`` of the decision controls ``v``.
+
+        ``v`` is a CasADi column (returns a column) or an ``(m, n_controls)`` array (returns ``(m, 2)``).
+        """
+        raise NotImplementedError
+
+    def decision_controls(self, u: np.ndarray) -> np.ndarray:
+        """Decision controls ``(m, n_controls)`` closest to the model controls ``u (m, 2)`` of a guess."""
+        raise NotImplementedError
+
+    def phase(self, problem: Transfer, mesh: Mesh, bounds: tuple[float, float]) -> Phase:
+        """The NLP phase on ``mesh`` with canonical duration bounds ``bounds``."""
+        raise NotImplementedError
+
+    def ode(self) -> ca.Function:
+        """``(x, v, a_c) -> x_dot`` (Eqs. 2-4) for the decision controls ``v``."""
+        x = ca.SX.sym("x", N_STATES)
+        a_c = ca.SX.sym("a_c")
+        v = ca.SX.sym("v", self.n_controls)
+        return ca.Function(f"esail_{self.name}", [x, v, a_c], [esail_ode()(x, self.model_controls(v), a_c)])
+
+    def rhs(self, a_c: float) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
+        """Vectorised ``f(x (n, 4), v (n, n_controls)) -> (n, 4)`` at the canonical ``a_c``."""
+        ode = self.ode()
+
+        def rhs(x: np.ndarray, v: np.ndarray) -> np.ndarray:
+            f = ode.map(x.shape[0])
+            return np.asarray(f(x.T, v.T if v.shape[1] else ca.DM.zeros(0, x.shape[0]), a_c)).T
+
+        return rhs
+
+    def phase_guess(self, guess, start: float, duration: float, mesh: Mesh) -> PhaseGuess:
+        """Sample an SI guess (``t``, ``states``, ``controls``) on the phase nodes, in canonical decision variables.
+
+        ``start`` and ``duration`` are in seconds.
+        """
+        t_nodes = start + duration * mesh.nodes()
+        t_g = np.asarray(guess.t, dtype=float)
+        x = np.column_stack([np.interp(t_nodes, t_g, np.asarray(guess.states)[:, j]) for j in range(N_STATES)])
+        u = np.column_stack([np.interp(t_nodes[:-1], t_g, np.asarray(guess.controls)[:, j]) for j in range(2)])
+        return PhaseGuess(SUN_AU.state_from_si(x), self.decision_controls(u), duration / SUN_AU.time)
+
+    def __repr__(self) -> str:
+        return f"{type(self).__name__}()"
+
+
+def _guess_pitch(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    alpha, eta = controls_to_pitch(u)
+    return np.where(np.isfinite(alpha), alpha, 0.0), eta  # the pitch of a zero thrust: along the radius
+
+
+class Sector(ControlSet):
+    """``v = (u_r, u_theta)`` in the convex sector of Eq. (1) with a throttle.
+
+    ``u_r >= 0``, ``|u| <= 1``, ``|u_theta| <= u_r tan(alpha_max)``.
+    """
+
+    name = "sector"
+    n_controls = 2
+
+    def model_controls(self, v):
+        return v
+
+    def decision_controls(self, u: np.ndarray) -> np.ndarray:
+        return u
+
+    def phase(self, problem: Transfer, mesh: Mesh, bounds: tuple[float, float]) -> Phase:
+        a = problem.alpha_max
+        eta_lower = 0.0 if problem.coasting else 1.0
+        s = math.sin(a)
+        return Phase(
+            self.ode(), mesh, (0.0, -s), (1.0, s), _sector_path(a),
+            (eta_lower**2 if not problem.coasting else -np.inf, -np.inf, -np.inf), (1.0, 0.0, 0.0),
+            duration_lower=bounds[0], duration_upper=bounds[1],
+        )
+
+
+def _sector_path(alpha_max: float) -> ca.Function:
+    """(|u|^2, u_theta - u_r tan(alpha_max), -u_theta - u_r tan(alpha_max)): the convex sector."""
+    x = ca.SX.sym("x", N_STATES)
+    v = ca.SX.sym("v", N_CONTROLS)
+    a_c = ca.SX.sym("a_c")
+    tan_a = math.tan(alpha_max)
+    g = ca.vertcat(v[0] ** 2 + v[1] ** 2, v[1] - tan_a * v[0], -v[1] - tan_a * v[0])
+    return ca.Function("sector", [x, v, a_c], [g])
+
+
+class PitchThrottle(ControlSet):
+    """``v = (alpha, throttle)``, ``u = throttle (cos alpha, sin alpha)``, alpha in [-alpha_max, alpha_max]."""
+
+    name = "pitch"
+    n_controls = 2
+
+    def model_controls(self, v):
+        if isinstance(v, np.ndarray):
+            return np.column_stack([v[:, 1] * np.cos(v[:, 0]), v[:, 1] * np.sin(v[:, 0])])
+        return ca.vertcat(v[1] * ca.cos(v[0]), v[1] * ca.sin(v[0]))
+
+    def decision_controls(self, u: np.ndarray) -> np.ndarray:
+        return np.column_stack(_guess_pitch(u))
+
+    def phase(self, problem: Transfer, mesh: Mesh, bounds: tuple[float, float]) -> Phase:
+        a = problem.alpha_max
+        eta_lower = 0.0 if problem.coasting else 1.0
+        return Phase(self.ode(), mesh, (-a, eta_lower), (a, 1.0), duration_lower=bounds[0], duration_upper=bounds[1])
+
+
+class FullThrust(ControlSet):
+    """``v = (alpha,)`` at full throttle: a thrust arc."""
+
+    name = "thrust"
+    n_controls = 1
+
+    def model_controls(self, v):
+        if isinstance(v, np.ndarray):
+            alpha = v[:, 0]
+            eta = np.ones_like(alpha)
+            return np.column_stack([eta * np.cos(alpha), eta * np.sin(alpha)])
+        return ca.vertcat(1.0 * ca.cos(v[0]), 1.0 * ca.sin(v[0]))
+
+    def decision_controls(self, u: np.ndarray) -> np.ndarray:
+        return _guess_pitch(u)[0][:, None]
+
+    def phase(self, problem: Transfer, mesh: Mesh, bounds: tuple[float, float]) -> Phase:
+        a = problem.alpha_max
+        return Phase(self.ode(), mesh, (-a,), (a,), duration_lower=bounds[0], duration_upper=bounds[1])
+
+
+class Coast(ControlSet):
+    """No control, ``u = 0``: a coast arc."""
+
+    name = "coast"
+    n_controls = 0
+
+    def model_controls(self, v):
+        if isinstance(v, np.ndarray):
+            return np.zeros((v.shape[0], N_CONTROLS))
+        return ca.DM.zeros(N_CONTROLS)
+
+    def decision_controls(self, u: np.ndarray) -> np.ndarray:
+        return np.zeros((u.shape[0], 0))
+
+    def phase(self, problem: Transfer, mesh: Mesh, bounds: tuple[float, float]) -> Phase:
+        return Phase(self.ode(), mesh, duration_lower=bounds[0], duration_upper=bounds[1])
+
+
+CONTROL_SETS: dict[str, type[ControlSet]] = {
+    "sector": Sector, "pitch": PitchThrottle, "thrust": FullThrust, "coast": Coast,
+}
+"""Control sets by name; ``Collocation.control_form`` and the arc kinds are keys of this."""
+
+
+def control_set(name: str) -> ControlSet:
+    """The control set registered under ``name`` in :data:`CONTROL_SETS`.
+
+    Raises
+    ------
+    ValueError
+        For an unknown name, listing the known ones.
+    """
+    try:
+        return CONTROL_SETS[name]()
+    except KeyError:
+        raise ValueError(f"control set must be one of {tuple(CONTROL_SETS)}, got {name!r}") from None
+
+
+def pitch_throttle(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Pitch angle [rad] and throttle of model controls ``u (n, 2)``; the pitch is NaN where the throttle is
+    (numerically, <= 1e-6) zero, since the pitch of no thrust is meaningless."""
+    pitch, throttle = controls_to_pitch(u)
+    pitch = np.where(throttle > 1e-6, pitch, np.nan)
+    return pitch, throttle

@@ -1,0 +1,97 @@
+"""The control of a collocation solution at any time: its LGR polynomials, interval by interval.
+
+Kept with the result (:attr:`MinTimeResult.control_interpolant`), so that a
+loaded result can be re-integrated and sampled without the NLP.
+
+References
+----------
+Garg et al. (2010), the LGR collocation the NLP of :mod:`esail_ocp.collocation` implements.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from esail_ocp.collocation.transcription import lagrange_matrix, lgr_points
+from esail_ocp.constants import SUN_AU
+from esail_ocp.dynamics.model import N_CONTROLS
+from esail_ocp.mintime.controls import control_set
+
+__all__ = ["ControlInterpolant"]
+
+
+@dataclass(frozen=True, eq=False)
+class ControlInterpolant:
+    """``u(t)`` [t in s] from the decision-control polynomials of every mesh interval of every phase.
+
+    Attributes
+    ----------
+    bounds : (m, 2) ndarray
+        Start and end [s] of each mesh interval, phases concatenated.
+    degrees : tuple of int
+        LGR points of each interval.
+    control_sets : tuple of str
+        Control set of each interval (keys of :data:`esail_ocp.mintime.controls.CONTROL_SETS`).
+    values : (sum(degrees), 2) ndarray
+        Decision controls at the collocation points, NaN-padded to two columns.
+    """
+
+    bounds: np.ndarray
+    degrees: tuple[int, ...]
+    control_sets: tuple[str, ...]
+    values: np.ndarray
+
+    @classmethod
+    def from_attempt(cls, att) -> ControlInterpolant:
+        """The interpolant of an :class:`~esail_ocp.mintime.attempt.Attempt`."""
+        bounds, degrees, sets, values = [], [], [], []
+        for ph, kind in zip(att.solution.phases, att.kinds):
+            t0, dur = ph.start * SUN_AU.time, ph.duration * SUN_AU.time
+            for i, (off, deg) in enumerate(zip(ph.mesh.offsets, ph.mesh.degrees)):
+                bounds.append((t0 + dur * ph.mesh.breaks[i], t0 + dur * ph.mesh.breaks[i + 1]))
+                degrees.append(int(deg))
+                sets.append(kind)
+                v = np.full((deg, N_CONTROLS), np.nan)
+                v[:, :ph.controls.shape[1]] = ph.controls[off:off + deg]
+                values.append(v)
+        return cls(np.array(bounds, dtype=float).reshape(-1, 2), tuple(degrees), tuple(sets),
+                   np.vstack(values) if values else np.zeros((0, N_CONTROLS)))
+
+    @property
+    def breaks(self) -> np.ndarray:
+        """Sorted interval boundaries [s], between which the control is smooth."""
+        return np.array(sorted(set(self.bounds[:, 0].tolist()) | set(self.bounds[:, 1].tolist())))
+
+    def __call__(self, times) -> np.ndarray:
+        """Model controls ``(u_r, u_theta)`` at ``times`` [s], shape (n, 2); clipped to ``|u| <= 1``."""
+        times = np.atleast_1d(np.asarray(times, dtype=float))
+        offsets = np.concatenate([[0], np.cumsum(self.degrees)]).astype(int)
+        lo_all, hi_all = self.bounds[:, 0], self.bounds[:, 1]
+        out = np.zeros((len(times), N_CONTROLS))
+        for j, tq in enumerate(times):
+            hit = np.nonzero((lo_all <= tq) & (tq <= hi_all) & (hi_all > lo_all))[0]
+            i = int(hit[0]) if hit.size else len(self.degrees) - 1  # the first interval holding tq
+            lo, hi, deg, cs = lo_all[i], hi_all[i], self.degrees[i], control_set(self.control_sets[i])
+            v = np.ascontiguousarray(self.values[offsets[i]:offsets[i + 1], :cs.n_controls])
+            s = np.clip(2.0 * (tq - lo) / (hi - lo) - 1.0, -1.0, 1.0)
+            vq = lagrange_matrix(lgr_points(deg), [s]) @ v if deg > 1 else v[:1]
+            out[j] = cs.model_controls(vq)[0]
+        norm = np.hypot(out[:, 0], out[:, 1])
+        out[norm > 1.0] /= norm[norm > 1.0, None]
+        return out
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready dictionary (NaN padding written as null; floats keep their exact repr)."""
+        return {"bounds": self.bounds.ravel().tolist(), "degrees": list(self.degrees),
+                "control_sets": list(self.control_sets),
+                "values": [None if np.isnan(v) else v for v in self.values.ravel().tolist()]}
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> ControlInterpolant:
+        """Inverse of :meth:`to_dict`."""
+        values = np.array([np.nan if v is None else v for v in data["values"]], dtype=float)
+        return cls(np.asarray(data["bounds"], dtype=float).reshape(-1, 2), tuple(int(d) for d in data["degrees"]),
+                   tuple(data["control_sets"]), values.reshape(-1, N_CONTROLS))

@@ -1,0 +1,142 @@
+"""The values the stages of :mod:`esail_ocp.mintime.solver` pass along: the log, the policies, the context.
+
+References
+----------
+Quarta & Mengali, the minimum-time rendezvous paragraph.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from esail_ocp.constants import DAY, SUN_AU
+from esail_ocp.mintime.attempt import Attempt, solve_phases
+from esail_ocp.mintime.guess import InitialGuess
+from esail_ocp.mintime.problem import Collocation, Heuristics, Transfer
+from esail_ocp.mintime.result import Stage
+
+__all__ = ["SolveLog", "AttemptPolicy", "SolveContext", "MeshOutcome", "Spent"]
+
+
+class SolveLog:
+    """What a solve did, in order: one :class:`Stage` per Ipopt solve and the notes for the message.
+
+    Parameters
+    ----------
+    name : str
+        Problem name, for the progress lines.
+    progress : bool
+        Print one line per Ipopt solve.
+    """
+
+    def __init__(self, name: str, progress: bool = False) -> None:
+        self.name, self.progress = name, progress
+        self.stages: list[Stage] = []
+        self.notes: list[str] = []
+
+    def stage(self, name: str, attempt: Attempt) -> None:
+        """Record the Ipopt solve ``attempt`` under ``name``."""
+        sol = attempt.solution
+        s = Stage(name, sum(ph.mesh.intervals for ph in sol.phases), sum(ph.mesh.n_nodes for ph in sol.phases),
+                  sol.iterations, sol.status, attempt.flight_time * SUN_AU.time, attempt.max_error,
+                  attempt.wall_time)
+        self.stages.append(s)
+        if self.progress:
+            print(f"[solve_min_time] {self.name} {name}: {s.status}, {s.iterations} it, "
+                  f"t_f {s.flight_time / DAY:.4f} d, mesh error {s.max_mesh_error:.1e}, "
+                  f"{s.wall_time:.2f} s", flush=True)
+
+    def note(self, text: str) -> None:
+        """Add a sentence to the result's message."""
+        self.notes.append(text)
+
+    def branch(self) -> SolveLog:
+        """A log sharing this one's stages with notes of its own (a tentative stage's notes may be dropped)."""
+        other = SolveLog(self.name, self.progress)
+        other.stages = self.stages
+        return other
+
+    def message(self, default: str = "") -> str:
+        """The notes joined by "; ", or ``default`` if there are none."""
+        return "; ".join(self.notes) or default
+
+
+@dataclass(frozen=True)
+class AttemptPolicy:
+    """How :func:`resolve_structure` treats one structure: stage label, barrier, iteration cap, retries.
+
+    Attributes
+    ----------
+    label : str
+        Stage name prefix.
+    first_warm : bool
+        Warm-start barrier on the first solve too (the guess is this problem's own optimum).
+    max_retries : int
+        Short arcs that may be dropped after a failed solve.
+    max_iter : int
+        Ipopt iterations per multi-phase solve.
+    max_recentres : int
+        Re-centrings of a converged solve with a duration on its trust-region bound.
+    """
+
+    label: str
+    first_warm: bool
+    max_retries: int
+    max_iter: int
+    max_recentres: int
+
+    @classmethod
+    def refinement(cls, h: Heuristics) -> AttemptPolicy:
+        """The structure read off the single-phase solution."""
+        return cls("phases", True, h.structure_retries, h.warm_max_iter, 0)
+
+    @classmethod
+    def insertion(cls, h: Heuristics) -> AttemptPolicy:
+        """A structure with arcs inserted: it must converge as it is."""
+        return cls("phases+", True, 0, h.warm_max_iter, 0)
+
+    @classmethod
+    def continuation(cls, h: Heuristics, own: bool) -> AttemptPolicy:
+        """A neighbour's structure: left early if it does not persist; ``own`` if the guess solved this problem."""
+        return cls("warm phases", own, 0, h.continuation_max_iter, h.continuation_recentres)
+
+
+@dataclass(frozen=True)
+class SolveContext:
+    """What every stage reads: the problem, the numerics, the phasing turns, Eq. (5)'s thrust time."""
+
+    problem: Transfer
+    options: Collocation
+    turns: int | None
+    thrust_time_eq5: float
+
+    @property
+    def heuristics(self) -> Heuristics:
+        return self.options.heuristics
+
+    def solve(self, kinds, meshes, guess, starts, durations, warm: bool, max_iter: int | None = None) -> Attempt:
+        return solve_phases(self.problem, self.options, kinds, meshes, guess, starts, durations, self.turns,
+                            self.thrust_time_eq5, warm, max_iter)
+
+
+@dataclass(frozen=True)
+class MeshOutcome:
+    """The single-phase stage: its best attempt (None if the first mesh failed), its last one, and the guess."""
+
+    best: Attempt | None
+    last: Attempt
+    guess: InitialGuess
+
+
+@dataclass(frozen=True)
+class Spent:
+    """What a structure re-solve has used so far: mesh refinements, collapses, retries, re-centrings."""
+
+    refinements: int = 0
+    collapses: int = 0
+    retries: int = 0
+    recentres: int = 0
+
+    def stage_name(self, label: str) -> str:
+        return (f"{label} {self.refinements + self.collapses}" + (f" (retry {self.retries})" if self.retries else "")
+                + (f" (re-centred {self.recentres})" if self.recentres else ""))

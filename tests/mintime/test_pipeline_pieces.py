@@ -1,0 +1,188 @@
+"""The pieces of the pipeline: thresholds as data, control sets as classes, the minimum principle, arc logic,
+and the result's trajectory at any time."""
+
+import dataclasses
+import math
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from esail_ocp.collocation.transcription import Mesh
+from esail_ocp.constants import AU, DAY, SUN_AU
+from esail_ocp.dynamics.model import esail_ode
+from esail_ocp.mintime.controls import CONTROL_SETS, ControlSet, control_set
+from esail_ocp.mintime.guess import analytic_guess
+from esail_ocp.mintime.pmp import hamiltonian, sign_violations, switching_function
+from esail_ocp.mintime.problem import CONTROL_FORMS, Collocation, Heuristics
+from esail_ocp.mintime.result import MinTimeResult
+from esail_ocp.mintime.structure import Arc, arc_to_drop, drop_arc, merge_neighbours
+from esail_ocp.problems import EARTH_MARS
+
+ALPHA = math.radians(30.0)
+REPO = Path(__file__).resolve().parents[2]
+
+
+# ------------------------------------------------------------------ Heuristics
+def test_heuristics_defaults_are_the_measured_values():
+    h = Collocation().heuristics
+    assert h == Heuristics()
+    # the thresholds the pipeline was tuned with (solver.py before issue 7)
+    assert (h.short_arc_fraction, h.min_gain, h.duration_bound_factor) == (0.02, 1e-8, 20.0)
+    assert (h.arc_freedom_relative, h.arc_freedom_total) == (0.25, 0.02)
+    assert (h.warm_max_iter, h.continuation_max_iter, h.continuation_recentres) == (400, 30, 2)
+    assert (h.max_insertions, h.max_collapses, h.intervals_per_revolution, h.max_arcs) == (2, 4, 6, 100)
+    assert (h.switching_clear, h.throttle_on, h.insertion_threshold, h.bound_tolerance) == (1e-3, 0.5, 2e-4, 1e-6)
+
+
+@pytest.mark.parametrize(("field", "value"), [
+    ("short_arc_fraction", 0.0), ("short_arc_fraction", 1.5), ("min_gain", -1e-9), ("duration_bound_factor", 1.0),
+    ("throttle_on", 1.0), ("switching_clear", float("nan")), ("max_arcs", 0), ("warm_max_iter", 2.5),
+    ("max_collapses", True), ("insertion_threshold", "x"),
+])
+def test_bad_heuristic_names_the_field(field, value):
+    with pytest.raises(ValueError, match=field):
+        Heuristics(**{field: value})
+
+
+def test_collocation_takes_heuristics_as_a_dictionary_and_round_trips():
+    c = Collocation(heuristics={"max_arcs": 50})
+    assert c.heuristics.max_arcs == 50 and c.heuristics.throttle_on == 0.5
+    assert Collocation(**dataclasses.asdict(c)) == c
+    with pytest.raises(ValueError, match="heuristics"):
+        Collocation(heuristics=3)
+    with pytest.raises(ValueError, match="max_arcs"):
+        Collocation(heuristics={"max_arcs": -1})
+
+
+# ------------------------------------------------------------------ control sets
+def test_control_set_registry_is_the_one_vocabulary():
+    assert set(CONTROL_FORMS) <= set(CONTROL_SETS)
+    assert set(CONTROL_SETS) == {"sector", "pitch", "thrust", "coast"}
+    for name, cls in CONTROL_SETS.items():
+        assert issubclass(cls, ControlSet) and cls.name == name and control_set(name).name == name
+    with pytest.raises(ValueError, match="control set"):
+        control_set("free")
+
+
+@pytest.mark.parametrize("name", list(CONTROL_SETS))
+def test_control_sets_map_guesses_and_controls_consistently(name):
+    cs = control_set(name)
+    u = np.array([[math.cos(0.3), math.sin(0.3)], [0.5 * math.cos(-0.2), 0.5 * math.sin(-0.2)]])
+    v = cs.decision_controls(u)
+    assert v.shape == (2, cs.n_controls)
+    back = cs.model_controls(v)
+    expected = {"sector": u, "pitch": u, "thrust": u / np.hypot(u[:, 0], u[:, 1])[:, None], "coast": 0 * u}[name]
+    assert np.allclose(back, expected)
+    # the CasADi and numpy forms agree, and the vectorised rhs is the model's
+    col = np.asarray(cs.model_controls(ca.DM(v[0]) if cs.n_controls else ca.DM.zeros(0))).ravel()
+    assert np.allclose(col, back[0])
+    x = np.array([[1.0, 0.0, 0.0, 1.0], [1.2, 0.1, 0.01, 1.1]])
+    f = cs.rhs(0.01)(x, v)
+    direct = np.array([np.asarray(esail_ode()(x[k], back[k], 0.01)).ravel() for k in range(2)])
+    assert np.allclose(f, direct)
+
+
+def test_control_set_phase_bounds():
+    mesh = Mesh.uniform(3, 2)
+    thrust = control_set("thrust").phase(EARTH_MARS, mesh, (0.1, 0.2))
+    assert thrust.control_lower == (-EARTH_MARS.alpha_max,) and thrust.control_upper == (EARTH_MARS.alpha_max,)
+    assert control_set("coast").phase(EARTH_MARS, mesh, (0.1, 0.2)).n_controls == 0
+    guess = control_set("sector").phase_guess(analytic_guess(EARTH_MARS), 0.0, 100 * DAY, mesh)
+    assert guess.states.shape == (mesh.n_nodes, 4) and guess.duration == pytest.approx(100 * DAY / SUN_AU.time)
+
+
+# ------------------------------------------------------------------ minimum principle
+def test_switching_function_cases():
+    x = np.array([[1.0, 0.0, 0.0, 1.0]] * 3)
+    lam = np.array([[0, 0, -1.0, 0.0], [0, 0, -1.0, -10.0], [0, 0, 1.0, 0.0]])
+    s, alpha = switching_function(x, lam, 0.01, ALPHA)
+    assert alpha[0] == 0.0 and alpha[1] == pytest.approx(ALPHA)
+    assert s[0] > 0 and s[1] > 0 and s[2] < 0
+
+
+def test_sign_violations_ignore_nodes_at_a_switch():
+    s = np.array([1.0, 0.5, 1e-4, -1e-4, -1.0])
+    throttle = np.array([1.0, 1.0, 0.0, 1.0, 0.0])  # the two wrong signs sit within 1e-3 max|S|
+    assert sign_violations(s, throttle) == 0
+    assert sign_violations(s, np.array([1.0, 0.0, 0.0, 1.0, 1.0])) == 2
+    assert sign_violations(s, throttle, Heuristics(switching_clear=0.0)) == 2
+
+
+def test_hamiltonian_of_a_coast_is_lambda_dot_f():
+    x = np.array([[1.0, 0.0, 0.0, 1.0]])
+    lam = np.array([[0.0, 2.0, 0.0, 0.0]])  # only theta_dot = h / r^2 = 1 contributes
+    assert hamiltonian(x, lam, np.zeros((1, 2)), 0.01, esail_ode())[0] == pytest.approx(2.0)
+
+
+def test_reference_costates_satisfy_the_minimum_principle(earth_mars):
+    assert np.max(np.abs(earth_mars.hamiltonian + 1.0)) < 1e-3
+    assert sign_violations(earth_mars.switching_function_canonical, earth_mars.throttle) == 0
+
+
+# ------------------------------------------------------------------ arc logic
+def test_merge_neighbours_joins_arcs_of_one_kind():
+    arcs = [Arc("thrust", 0.0, 1.0, 0.1, 0.1, 0.1, 1.0), Arc("thrust", 1.0, 3.0, 0.4, 0.4, 0.4, 1.0),
+            Arc("coast", 3.0, 4.0), Arc("coast", 4.0, 5.0)]
+    out = merge_neighbours(arcs)
+    assert [(a.kind, a.start, a.end) for a in out] == [("thrust", 0.0, 3.0), ("coast", 3.0, 5.0)]
+    assert out[0].pitch_angle == pytest.approx(0.3) and (out[0].pitch_min, out[0].pitch_max) == (0.1, 0.4)
+
+
+def test_drop_arc_gives_its_time_to_the_neighbours():
+    arcs = [Arc("thrust", 0.0, 10.0), Arc("coast", 10.0, 10.1), Arc("thrust", 10.1, 20.0)]
+    assert [(a.kind, a.start, a.end) for a in drop_arc(arcs, 1)] == [("thrust", 0.0, 20.0)]
+    assert [(a.start, a.end) for a in drop_arc(arcs, 0)] == [(0.0, 10.1), (10.1, 20.0)]
+    assert arc_to_drop(arcs, Heuristics()) == 1
+    assert arc_to_drop(arcs, Heuristics(short_arc_fraction=0.001)) is None
+
+
+# ------------------------------------------------------------------ the result at any time
+def test_simulate_at_the_final_time_is_the_verified_end_state(earth_mars):
+    r = earth_mars
+    end = r.simulate(r.flight_time)[0]
+    # the verification measured the miss of exactly this state
+    assert abs(end[0] - r.problem.target_radius) == pytest.approx(r.verification.miss_radius, rel=1e-9, abs=1e-9)
+    assert abs(end[2]) == pytest.approx(r.verification.miss_radial_velocity, rel=1e-9, abs=1e-15)
+    start = r.simulate(0.0)[0]
+    assert start[0] == pytest.approx(r.problem.initial_radius) and start[2] == 0.0
+
+
+def test_simulate_follows_the_collocation_states(earth_venus):
+    r = earth_venus
+    times = np.linspace(0.0, r.flight_time, 7)[1:-1]
+    states = r.simulate(times)
+    at_nodes = np.column_stack([np.interp(times, r.t, r.states[:, j]) for j in range(4)])
+    assert np.allclose(states[:, 0], at_nodes[:, 0], rtol=1e-4)  # node interpolation is the coarse side
+    with pytest.raises(ValueError, match="t_f"):
+        r.simulate(2 * r.flight_time)
+
+
+def test_control_at_gives_the_bang_coast_control(earth_mars, earth_venus):
+    for r, sign in ((earth_mars, 1.0), (earth_venus, -1.0)):
+        for arc in r.arcs:
+            mid = np.linspace(arc.start, arc.end, 5)[1:-1]
+            c = r.control_at(mid)
+            if arc.kind == "thrust":
+                assert np.allclose(c[:, 0], sign * r.problem.alpha_max, atol=1e-7) and np.allclose(c[:, 1], 1.0)
+            else:
+                assert np.all(np.isnan(c[:, 0])) and np.allclose(c[:, 1], 0.0)
+
+
+def test_result_with_control_polynomials_round_trips(earth_mars, tmp_path):
+    back = MinTimeResult.load(earth_mars.save(tmp_path / "em.json"))
+    times = np.array([0.0, 100 * DAY, earth_mars.flight_time])
+    assert np.array_equal(back.control_at(times), earth_mars.control_at(times), equal_nan=True)
+
+
+@pytest.mark.parametrize("name", ["earth-mars", "earth-venus"])
+def test_committed_results_still_load(name):
+    path = REPO / "results" / "solve" / f"{name}.json"
+    if not path.exists():
+        pytest.fail(f"{path} is missing")
+    r = MinTimeResult.load(path)
+    assert r.costates_canonical.shape == (r.t.size, 4) and r.switching_function_canonical.shape == r.t.shape
+    assert r.verification.ok and r.problem.target_radius > 0.5 * AU
+    with pytest.raises(ValueError, match="control polynomials"):
+        r.control_at(0.0)
