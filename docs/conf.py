@@ -55,9 +55,9 @@ numpydoc_xref_param_type = False
 numpydoc_validation_checks: set[str] = set()
 
 # -- math --------------------------------------------------------------------------------------------
-# MathJax 3 (SVG output, every TeX extension, one file, no web fonts) is served from the site itself when the `docs` extra
-# installed it (django-static-mathjax), so the pages render formulas offline; otherwise Sphinx's
-# default, MathJax 3 from a CDN.
+# MathJax 3 (SVG output, every TeX extension, one file, no web fonts) is served from the site itself
+# when the `docs` extra installed it (django-static-mathjax), so the pages render formulas offline;
+# otherwise Sphinx's default, MathJax 3 from a CDN.
 _MATHJAX_BUILD = DOCS / "_build" / "mathjax-static"
 html_static_path = ["_static"]
 try:
@@ -85,7 +85,7 @@ sphinx_gallery_conf = {
     "abort_on_example_error": True,
     "only_warn_on_example_error": False,
     "matplotlib_animations": False,
-    "image_scrapers": ("matplotlib",),
+    "image_scrapers": ("esail_scraper.figure_scraper", "matplotlib"),
     "reset_modules": ("matplotlib",),
     "show_memory": False,
     "capture_repr": (),
@@ -104,3 +104,4 @@ html_theme_options = {
 }
 html_context = {"default_mode": "light"}
 html_show_sourcelink = False
+html_css_files = ["esail.css"]

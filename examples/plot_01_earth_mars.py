@@ -36,7 +36,7 @@ print(f"thrust time / Eq. (5): {result.thrust_ratio:.6f}")
 # %%
 # The trajectory
 # --------------
-# Thrust arcs solid, coast arcs dashed; Earth's and Mars' orbits dotted.
+# Thrust arcs solid, coast arcs dashed; the parking and target orbits in thin grey.
 from esail_ocp.mintime.plot import plot_states_controls, plot_switching_function, plot_trajectory
 
 fig, ax = plot_trajectory(result)

@@ -183,7 +183,7 @@ def _simple_value(value: object) -> bool:
 
 def render(page: ModulePage, pages: dict[str, ModulePage], documented: set[str]) -> str:
     """The reStructuredText of one module page."""
-    title = f"``{page.name}``"
+    title = page.name
     parts = [f".. _api-{page.name}:\n", _heading(title), f".. automodule:: {page.name}\n   :no-members:\n"]
     if page.reexports:
         parts.append(".. currentmodule:: None\n")

@@ -1,0 +1,80 @@
+"""The public API as a user's type checker sees it: checked by mypy in tests/test_typing.py, never run.
+
+Each line uses an entry point the way the README and the guide do and pins the type it gives
+back; the ``# type: ignore[...]`` lines must be errors (``warn_unused_ignores`` fails the check if a
+hint stops rejecting them).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+import esail_ocp
+from esail_ocp import (
+    Collocation,
+    InitialGuess,
+    MinTimeResult,
+    Study,
+    Transfer,
+    get_problem,
+    get_study,
+    read_summary,
+    run_study,
+    solve_min_time,
+)
+from esail_ocp.constants import AU, DAY, MM_PER_S2, YEAR
+from esail_ocp.dynamics import analytic
+from esail_ocp.dynamics.propagate import propagate_constant_pitch
+from esail_ocp.mintime.plot import plot_trajectory
+from esail_ocp.studies.run import StudyResult
+
+
+def solve_and_inspect(folder: Path) -> float:
+    problem: Transfer = get_problem("earth-mars")
+    options = Collocation(intervals=30, degree=4)
+    result: MinTimeResult = solve_min_time(problem, options)
+    ok: bool = result.success and result.verification.ok
+    summary: str = result.summary()
+    t_f: float = result.flight_time / DAY
+    ratio: float = result.thrust_ratio
+    switches: tuple[float, ...] = result.switch_times
+    saved: Path = result.save(folder / "earth-mars.json")
+    again: MinTimeResult = MinTimeResult.load(saved)
+    warm = solve_min_time(problem.with_overrides(characteristic_acceleration=0.12 * MM_PER_S2), options,
+                          initial_guess=again)
+    guess = InitialGuess(t=result.t, states=result.states, controls=result.controls)
+    cold = solve_min_time(problem, initial_guess=guess)
+    fig, ax = plot_trajectory(result)
+    solve_min_time("earth-mars")  # type: ignore[arg-type]
+    Transfer(target_radius="1.5 AU")  # type: ignore[arg-type]
+    print(ok, summary, ratio, switches, warm.flight_time, cold.iterations, fig, ax)
+    return t_f
+
+
+def custom_transfer() -> Transfer:
+    return Transfer(name="to-1.3-au", initial_radius=AU, target_radius=1.3 * AU,
+                    characteristic_acceleration=0.3 * MM_PER_S2, alpha_max=float(np.radians(25.0)))
+
+
+def study(folder: Path) -> int:
+    sweep = Study(name="demo", problem="earth-mars",
+                  characteristic_acceleration=list(np.array([0.3, 0.4]) * MM_PER_S2))
+    result: StudyResult = run_study(sweep, folder, executor="serial", progress=False, plots=False)
+    shipped: Study = get_study("ac-sweep")
+    rows = read_summary(result.summary_path)
+    print(result.summary(), shipped.name, len(rows))
+    return result.count("ok")
+
+
+def analytic_model() -> None:
+    ac, alpha = 0.1 * MM_PER_S2, np.radians(30)
+    spiral: analytic.AnalyticTrajectory = analytic.analytic_trajectory(np.linspace(0, 10 * YEAR, 50), ac, alpha)
+    print(spiral.r[-1], analytic.critical_time(ac, alpha), analytic.flight_time_to_radius(1.524 * AU, ac, alpha))
+    print(analytic.thrust_time_circle_to_circle(AU, 1.524 * AU, ac))
+    flyby = propagate_constant_pitch(ac, alpha, np.linspace(0, 6 * YEAR, 20), stop_radius=1.524 * AU)
+    print(flyby.event_time)
+
+
+version: str = esail_ocp.__version__
