@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 
 _COMMANDS = {
@@ -37,7 +38,7 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of ``esail-ocp``; returns the process exit code.
 
     0 success, 1 a failed or unverified solve, 2 a bad command line or input file,
-    3 an executor failure, 130 interrupted (SIGINT), 143 terminated (SIGTERM); every
+    3 an executor or internal failure, 130 interrupted (SIGINT), 143 terminated (SIGTERM); every
     non-zero status comes with one line on stderr that names the option or file.
     """
     from esail_ocp.interrupts import exit_code, signal_name, sigterm_raises
@@ -57,3 +58,9 @@ def main(argv: list[str] | None = None) -> int:
             print(f"{prog}: error: out of memory; reduce the problem or the mesh (see --intervals)",
                   file=sys.stderr)
             return 2
+        except Exception as exc:  # a bug, not an input error: one line, the traceback on request
+            if os.environ.get("ESAIL_OCP_TRACEBACK"):
+                raise
+            print(f"{prog}: internal error: {type(exc).__name__}: {exc} (set ESAIL_OCP_TRACEBACK=1 for the "
+                  "traceback)", file=sys.stderr)
+            return 3

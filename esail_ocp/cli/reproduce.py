@@ -6,6 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from esail_ocp.cli.checks import check_output_dir
 from esail_ocp.paper.reproduce import DEFAULT_OUT, reproduce
 
 __all__ = ["add_arguments", "main"]
@@ -20,6 +21,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def main(args: argparse.Namespace) -> int:
     """Run the reproduction; print the table; exit 1 if a paper number is not matched."""
+    try:
+        check_output_dir(args.out, "--out")
+    except ValueError as exc:
+        print(f"esail-ocp reproduce: error: {exc}", file=sys.stderr)
+        return 2
     rows = reproduce(args.out, with_minimum_time=not args.no_minimum_time)
     print((args.out / "paper_numbers.md").read_text())
     missing = [r.key for r in rows if r.paper is not None and r.agrees is not True]

@@ -4,7 +4,9 @@ Writes ``<out>/<name>.json`` (the :class:`~esail_ocp.mintime.result.MinTimeResul
 ``<name>_record.json`` (the flat record) and three figures (trajectory,
 states and controls, switching function).  Exit code 0 only for a converged
 and verified optimum; 1 when Ipopt failed or the verification failed; 2 for
-bad input.
+bad input (checked before the solve: the problem, its size against
+:mod:`esail_ocp.mintime.budget`, the output folder, the warm start); 130 / 143
+when interrupted by SIGINT / SIGTERM, with nothing written.
 """
 
 from __future__ import annotations
@@ -13,8 +15,8 @@ import argparse
 import json
 import math
 import sys
-from pathlib import Path
 
+from esail_ocp.cli.checks import check_output_dir, load_initial_guess
 from esail_ocp.constants import AU, MM_PER_S2
 
 __all__ = ["add_arguments", "main"]
@@ -70,30 +72,44 @@ def _build(args: argparse.Namespace):
 
 def main(args: argparse.Namespace) -> int:
     """Run ``esail-ocp solve``; returns the exit code."""
-    from esail_ocp.mintime.result import MinTimeResult
     from esail_ocp.mintime.solver import solve_min_time
+
+    from esail_ocp.mintime.budget import check_budget
 
     try:
         problem, options = _build(args)
-        guess = MinTimeResult.load(args.initial_guess) if getattr(args, "initial_guess", None) else None
-    except (ValueError, OSError, KeyError) as exc:
+        check_budget(problem, options)
+        out = check_output_dir(args.out, "--out")
+        guess = load_initial_guess(args.initial_guess) if getattr(args, "initial_guess", None) else None
+    except (ValueError, TypeError, OSError, KeyError) as exc:
         print(f"esail-ocp solve: error: {exc}", file=sys.stderr)
         return 2
-    result = solve_min_time(problem, options, initial_guess=guess, progress=True)
+    try:
+        result = solve_min_time(problem, options, initial_guess=guess, progress=True)
+    except (ValueError, TypeError) as exc:
+        print(f"esail-ocp solve: error: {exc}", file=sys.stderr)
+        return 2
+    except RuntimeError as exc:  # CasADi/Ipopt refusing the numerical options (an unknown linear solver, ...)
+        last = str(exc).strip().splitlines()[-1] if str(exc).strip() else type(exc).__name__
+        print(f"esail-ocp solve: error: the numerical options were refused: {last}", file=sys.stderr)
+        return 2
     print(result.summary())
-    out = Path(args.out)
     stem = problem.name if not _overridden(args) else _stem(problem)
-    path = result.save(out / f"{stem}.json")
-    (out / f"{stem}_record.json").write_text(json.dumps(result.to_record(), indent=1, default=float))
-    written = [path]
-    if not args.no_plots and result.t.size:
-        from esail_ocp.mintime.plot import plot_states_controls, plot_switching_function, plot_trajectory
+    try:
+        path = result.save(out / f"{stem}.json")
+        (out / f"{stem}_record.json").write_text(json.dumps(result.to_record(), indent=1, default=float))
+        written = [path]
+        if not args.no_plots and result.t.size:
+            from esail_ocp.mintime.plot import plot_states_controls, plot_switching_function, plot_trajectory
 
-        for suffix, fn in (("trajectory", plot_trajectory), ("states", plot_states_controls),
-                           ("switching", plot_switching_function)):
-            fig, _ = fn(result)
-            fig.savefig(out / f"{stem}_{suffix}.png", dpi=130)
-            written.append(out / f"{stem}_{suffix}.png")
+            for suffix, fn in (("trajectory", plot_trajectory), ("states", plot_states_controls),
+                               ("switching", plot_switching_function)):
+                fig, _ = fn(result)
+                fig.savefig(out / f"{stem}_{suffix}.png", dpi=130)
+                written.append(out / f"{stem}_{suffix}.png")
+    except OSError as exc:
+        print(f"esail-ocp solve: error: --out {out}: cannot write the result ({exc})", file=sys.stderr)
+        return 2
     print("wrote " + ", ".join(str(p) for p in written))
     if not result.success:
         print(f"esail-ocp solve: no optimum: {result.status}: {result.message}", file=sys.stderr)

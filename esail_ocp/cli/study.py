@@ -13,7 +13,8 @@ Examples
 A study that is stopped (Ctrl-C, kill -9, a lost machine) is started again
 with the same command: finished cases are skipped.  Exit status: 0 if every
 case is ok, 1 if some case failed or did not verify, 2 for a bad command line
-or study definition, 3 if the executor itself failed, 130 if interrupted.
+or study definition (or a folder another run holds), 3 if the executor itself
+failed, 130 if interrupted (SIGINT), 143 if terminated (SIGTERM).
 """
 
 from __future__ import annotations
@@ -27,6 +28,12 @@ from typing import Any
 
 import numpy as np
 
+from esail_ocp.cli.checks import (
+    check_grid_size,
+    check_output_dir,
+    connect_scheduler,
+    check_study_size,
+)
 from esail_ocp.constants import AU, MM_PER_S2
 
 __all__ = ["add_arguments", "main", "parse_values"]
@@ -49,23 +56,39 @@ def parse_values(tokens: list[str], field: str) -> tuple[float, ...]:
                     raise ValueError(f"{field}: {part!r} is not LOW:HIGH:N") from None
                 if n < 1:
                     raise ValueError(f"{field}: N must be >= 1 in {part!r}")
+                check_grid_size(field, n)
+                if not (math.isfinite(low) and math.isfinite(high)):
+                    raise ValueError(f"{field}: LOW and HIGH must be finite numbers in {part!r}")
                 logarithmic = field == "--ac" and low > 0 and high > 0
                 grid = np.geomspace(low, high, n) if logarithmic else np.linspace(low, high, n)
                 values += [float(f"{v:.6g}") for v in grid]
             else:
                 try:
-                    values.append(float(part))
+                    value = float(part)
                 except ValueError:
                     raise ValueError(f"{field}: {part!r} is not a number") from None
+                if not math.isfinite(value):
+                    raise ValueError(f"{field}: {part!r} is not a finite number")
+                values.append(value)
+            check_grid_size(field, len(values))
+    if not values:
+        raise ValueError(f"{field}: no values given")
     return tuple(values)
 
 
 def _collocation_overrides(items: list[str]) -> dict[str, Any]:
+    from dataclasses import fields
+
+    from esail_ocp.mintime.problem import Collocation
+
+    known = [f.name for f in fields(Collocation) if f.init and f.name != "heuristics"]
     out: dict[str, Any] = {}
     for item in items:
         key, sep, text = item.partition("=")
         if not sep:
             raise ValueError(f"--collocation: expected KEY=VALUE, got {item!r}")
+        if key.strip() not in known:
+            raise ValueError(f"--collocation: unknown option {key.strip()!r} in {item!r}; known: {', '.join(known)}")
         low = text.strip().lower()
         if low in ("true", "false"):
             value: Any = low == "true"
@@ -112,7 +135,13 @@ def _load_solver(spec: str):
     module_name, sep, attr = spec.partition(":")
     if not sep or not module_name or not attr:
         raise ValueError(f"--solver: expected MODULE:NAME, got {spec!r}")
-    return getattr(importlib.import_module(module_name), attr)
+    try:
+        solver = getattr(importlib.import_module(module_name), attr)
+    except Exception as exc:  # ImportError, AttributeError, or whatever the module raises on import
+        raise ValueError(f"--solver {spec}: cannot load it ({type(exc).__name__}: {exc})") from None
+    if not callable(solver):
+        raise ValueError(f"--solver {spec}: {type(solver).__name__} is not callable")
+    return solver
 
 
 def _study_from_args(args: argparse.Namespace):
@@ -140,43 +169,77 @@ def _study_from_args(args: argparse.Namespace):
     if any(k in ("characteristic_acceleration", "alpha_max", "target_radius", "target_phase") for k in changes) \
             and study.product == "zip":
         changes["product"] = "grid"
-    return study.with_overrides(**changes) if changes else study
+    axes = ("characteristic_acceleration", "target_radius", "alpha_max", "target_phase")
+    lengths = {axis: len(changes.get(axis, getattr(study, axis, None)) or ()) for axis in axes}
+    check_study_size(lengths, changes.get("product", study.product), len(study.base_problems))
+    try:
+        return study.with_overrides(**changes) if changes else study
+    except TypeError as exc:
+        raise ValueError(f"the study's overrides: {exc}") from None
 
 
 def main(args: argparse.Namespace) -> int:
     """Run ``esail-ocp study`` with parsed ``args``; returns the exit status."""
-    from esail_ocp.studies.run import StudyExecutionError, run_study
 
     if args.list or not args.name:
         from esail_ocp.registry import named_studies
 
-        for name, study in named_studies().items():
+        studies = named_studies()
+        if not args.list:
+            print(f"esail-ocp study: error: a study name is required, one of: {', '.join(studies)} "
+                  "(or --list)", file=sys.stderr)
+            return 2
+        for name, study in studies.items():
             print(f"{name:14s} {len(study.cases()):4d} cases  {study.description}")
-        return 0 if args.list else 2
+        return 0
     try:
-        study = _study_from_args(args)
-        solver = _load_solver(args.solver) if args.solver else None
         if sum(bool(x) for x in (args.serial, args.scheduler)) > 1:
             raise ValueError("--serial and --scheduler exclude each other")
         if args.workers is not None and args.workers < 1:
             raise ValueError(f"--workers must be >= 1, got {args.workers}")
-    except (ValueError, ImportError, AttributeError) as exc:
+        study = _study_from_args(args)
+        solver = _load_solver(args.solver) if args.solver else None
+        out = check_output_dir(args.out if args.out is not None else Path("results") / "studies" / study.name)
+        client = connect_scheduler(args.scheduler) if args.scheduler else None
+    except (ValueError, TypeError, ImportError) as exc:
         print(f"esail-ocp study: error: {exc}", file=sys.stderr)
         return 2
-    executor = "serial" if args.serial else args.scheduler
+    try:
+        return _run(args, study, solver, out, "serial" if args.serial else client)
+    finally:
+        if client is not None:
+            client.close()
+
+
+def _run(args: argparse.Namespace, study, solver, out: Path, executor) -> int:
+    from esail_ocp.interrupts import exit_code, signal_name
+    from esail_ocp.studies.run import StudyExecutionError, run_study
+
     print(f"study {study.name}: {len(study.cases())} cases in {len(study.chains())} continuation chains",
           file=sys.stderr)
     try:
-        result = run_study(study, args.out, solve_case=solver, executor=executor, workers=args.workers,
+        result = run_study(study, out, solve_case=solver, executor=executor, workers=args.workers,
                            resume=not args.fresh, retry_failed=args.retry_failed, progress=not args.no_progress,
                            plots=not args.no_plots)
     except StudyExecutionError as exc:
         print(f"esail-ocp study: {exc}", file=sys.stderr)
         return 3
-    except KeyboardInterrupt:
-        print("\nesail-ocp study: interrupted; finished cases are stored, run the same command to resume",
-              file=sys.stderr)
-        return 130
+    except KeyboardInterrupt as exc:
+        print(f"esail-ocp study: interrupted ({signal_name(exc)}); finished cases are stored in {out}, "
+              "run the same command to resume", file=sys.stderr)
+        return exit_code(exc)
+    except RuntimeError as exc:
+        if "another run" in str(exc):  # the store's lock: a second run on the same folder
+            print(f"esail-ocp study: error: --out {out}: {exc}", file=sys.stderr)
+            return 2
+        print(f"esail-ocp study: the run failed: {type(exc).__name__}: {exc}", file=sys.stderr)
+        return 3
+    except (ImportError, ValueError, TypeError) as exc:
+        print(f"esail-ocp study: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"esail-ocp study: error: --out {out}: {exc}", file=sys.stderr)
+        return 3
     print(result.summary())
     return 0 if result.count("ok") == len(result.records) == len(study.cases()) else 1
 

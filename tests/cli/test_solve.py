@@ -23,7 +23,7 @@ def test_solve_writes_result_record_and_figures(tmp_path, capsys):
     result = MinTimeResult.load(tmp_path / "earth-venus.json")
     assert result.success and result.verification.ok
     record = json.loads((tmp_path / "earth-venus_record.json").read_text())
-    assert record["flight_time_days"] == pytest.approx(result.flight_time / 86400.0)
+    assert record["t_f_days"] == pytest.approx(result.flight_time / 86400.0)
     for suffix in ("trajectory", "states", "switching"):
         assert (tmp_path / f"earth-venus_{suffix}.png").stat().st_size > 1000
 
