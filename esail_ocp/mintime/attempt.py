@@ -25,7 +25,7 @@ from esail_ocp.collocation.transcription import Mesh, interval_errors
 from esail_ocp.constants import SUN_AU
 from esail_ocp.dynamics.model import N_STATES
 from esail_ocp.mintime.controls import control_set
-from esail_ocp.mintime.guess import InitialGuess
+from esail_ocp.mintime.guess import GuessLike, InitialGuess
 from esail_ocp.mintime.pmp import node_costates
 from esail_ocp.mintime.problem import Collocation, Transfer
 
@@ -90,8 +90,8 @@ def _final_constraint(problem: Transfer, phase_turns: int | None) -> tuple[ca.Fu
     return ca.Function("final", [xf, tf], [ca.vertcat(*g)]), len(g)
 
 
-def solve_phases(problem: Transfer, options: Collocation, kinds: Sequence[str], meshes: Sequence[Mesh], guess,
-                 starts: Sequence[float], durations: Sequence[float], phase_turns: int | None,
+def solve_phases(problem: Transfer, options: Collocation, kinds: Sequence[str], meshes: Sequence[Mesh],
+                 guess: GuessLike, starts: Sequence[float], durations: Sequence[float], phase_turns: int | None,
                  thrust_time_eq5: float, warm: bool = False, max_iter: int | None = None) -> Attempt:
     """Solve the NLP with one phase per control set ``kinds[j]`` on ``meshes[j]`` from an SI ``guess``.
 

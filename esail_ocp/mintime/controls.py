@@ -34,6 +34,7 @@ from esail_ocp.collocation.nlp import Phase, PhaseGuess
 from esail_ocp.collocation.transcription import Mesh
 from esail_ocp.constants import SUN_AU
 from esail_ocp.dynamics.model import N_CONTROLS, N_STATES, controls_to_pitch, esail_ode
+from esail_ocp.mintime.guess import GuessLike
 from esail_ocp.mintime.problem import Transfer
 
 __all__ = ["ControlSet", "Sector", "PitchThrottle", "FullThrust", "Coast", "CONTROL_SETS", "control_set",
@@ -54,7 +55,7 @@ class ControlSet:
     name: ClassVar[str] = ""
     n_controls: ClassVar[int] = 0
 
-    def model_controls(self, v):
+    def model_controls(self, v: ca.SX | ca.DM | np.ndarray) -> ca.SX | ca.DM | np.ndarray:
         """Model control ``u = throttle (cos alpha, sin alpha)`` of the decision controls ``v``.
 
         ``v`` is a CasADi column (returns a column) or an ``(m, n_controls)`` array (returns ``(m, 2)``).
@@ -86,7 +87,7 @@ class ControlSet:
 
         return rhs
 
-    def phase_guess(self, guess, start: float, duration: float, mesh: Mesh) -> PhaseGuess:
+    def phase_guess(self, guess: GuessLike, start: float, duration: float, mesh: Mesh) -> PhaseGuess:
         """Sample an SI guess (``t``, ``states``, ``controls``) on the phase nodes, in canonical decision variables.
 
         ``start`` and ``duration`` are in seconds.
@@ -115,7 +116,7 @@ class Sector(ControlSet):
     name = "sector"
     n_controls = 2
 
-    def model_controls(self, v):
+    def model_controls(self, v: ca.SX | ca.DM | np.ndarray) -> ca.SX | ca.DM | np.ndarray:
         return v
 
     def decision_controls(self, u: np.ndarray) -> np.ndarray:
@@ -148,7 +149,7 @@ class PitchThrottle(ControlSet):
     name = "pitch"
     n_controls = 2
 
-    def model_controls(self, v):
+    def model_controls(self, v: ca.SX | ca.DM | np.ndarray) -> ca.SX | ca.DM | np.ndarray:
         if isinstance(v, np.ndarray):
             return np.column_stack([v[:, 1] * np.cos(v[:, 0]), v[:, 1] * np.sin(v[:, 0])])
         return ca.vertcat(v[1] * ca.cos(v[0]), v[1] * ca.sin(v[0]))
@@ -168,7 +169,7 @@ class FullThrust(ControlSet):
     name = "thrust"
     n_controls = 1
 
-    def model_controls(self, v):
+    def model_controls(self, v: ca.SX | ca.DM | np.ndarray) -> ca.SX | ca.DM | np.ndarray:
         if isinstance(v, np.ndarray):
             alpha = v[:, 0]
             eta = np.ones_like(alpha)
@@ -189,7 +190,7 @@ class Coast(ControlSet):
     name = "coast"
     n_controls = 0
 
-    def model_controls(self, v):
+    def model_controls(self, v: ca.SX | ca.DM | np.ndarray) -> ca.SX | ca.DM | np.ndarray:
         if isinstance(v, np.ndarray):
             return np.zeros((v.shape[0], N_CONTROLS))
         return ca.DM.zeros(N_CONTROLS)

@@ -8,8 +8,11 @@ Quarta & Mengali, Eqs. (5)-(10) (the spiral) and Eq. (5) with h = sqrt(mu r)
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
+from types import SimpleNamespace
+from typing import Protocol
 
 import numpy as np
 
@@ -17,7 +20,7 @@ from esail_ocp.constants import SUN_AU
 from esail_ocp.dynamics import analytic
 from esail_ocp.mintime.problem import Transfer
 
-__all__ = ["InitialGuess", "analytic_guess", "linear_guess", "eq5_thrust_time"]
+__all__ = ["InitialGuess", "analytic_guess", "linear_guess", "eq5_thrust_time", "time_scaled", "GuessLike"]
 
 
 def eq5_thrust_time(problem: Transfer) -> float:
@@ -26,6 +29,14 @@ def eq5_thrust_time(problem: Transfer) -> float:
         problem.initial_radius, problem.target_radius, problem.characteristic_acceleration,
         problem.alpha_max, alpha_max=problem.alpha_max,
     ))
+
+
+class GuessLike(Protocol):
+    """Anything a solve can start from: SI node times ``t`` [s], ``states (n, 4)`` and ``controls (n, 2)``."""
+
+    t: np.ndarray
+    states: np.ndarray
+    controls: np.ndarray
 
 
 @dataclass(frozen=True)
@@ -103,3 +114,30 @@ def linear_guess(problem: Transfer, flight_time: float, revolutions: float | Non
     alpha = problem.alpha_max if problem.raising else -problem.alpha_max
     controls = np.tile([math.cos(alpha), math.sin(alpha)], (samples, 1))
     return InitialGuess(t, states, controls)
+
+
+def time_scaled(guess: GuessLike, problem: Transfer) -> GuessLike:
+    """A neighbour's result (another a_c) stretched in time by the ratio of the Eq. (5) thrust times.
+
+    ``guess`` is a converged :class:`~esail_ocp.mintime.result.MinTimeResult` (or
+    anything with ``t``, ``states``, ``controls``, ``arcs`` and ``problem``); it is
+    returned unchanged if it solved ``problem`` itself or the ratio is undefined.
+
+    Eq. (5)'s thrust time is inversely proportional to a_c, so this is exact
+    for the total thrust time of a bang-coast optimum at |alpha| = alpha_max
+    and only a first guess for the coast arcs.  ``r_dot`` is scaled with it.
+    """
+    old = getattr(guess, "problem", None)
+    if not isinstance(old, Transfer) or old == problem:
+        return guess
+    try:
+        ratio = eq5_thrust_time(problem) / eq5_thrust_time(old)
+    except ValueError:
+        return guess
+    if not (math.isfinite(ratio) and ratio > 0.0):
+        return guess
+    states = np.array(guess.states, dtype=float)
+    states[:, 2] /= ratio
+    arcs = tuple(dataclasses.replace(a, start=a.start * ratio, end=a.end * ratio) for a in guess.arcs)
+    return SimpleNamespace(t=np.asarray(guess.t, dtype=float) * ratio, states=states, controls=guess.controls,
+                           arcs=arcs, success=True, problem=old)

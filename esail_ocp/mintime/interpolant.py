@@ -11,7 +11,7 @@ Garg et al. (2010), the LGR collocation the NLP of :mod:`esail_ocp.collocation` 
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -19,6 +19,9 @@ from esail_ocp.collocation.transcription import lagrange_matrix, lgr_points
 from esail_ocp.constants import SUN_AU
 from esail_ocp.dynamics.model import N_CONTROLS
 from esail_ocp.mintime.controls import control_set
+
+if TYPE_CHECKING:
+    from esail_ocp.mintime.attempt import Attempt
 
 __all__ = ["ControlInterpolant"]
 
@@ -45,7 +48,7 @@ class ControlInterpolant:
     values: np.ndarray
 
     @classmethod
-    def from_attempt(cls, att) -> ControlInterpolant:
+    def from_attempt(cls, att: Attempt) -> ControlInterpolant:
         """The interpolant of an :class:`~esail_ocp.mintime.attempt.Attempt`."""
         bounds, degrees, sets, values = [], [], [], []
         for ph, kind in zip(att.solution.phases, att.kinds):
@@ -65,7 +68,7 @@ class ControlInterpolant:
         """Sorted interval boundaries [s], between which the control is smooth."""
         return np.array(sorted(set(self.bounds[:, 0].tolist()) | set(self.bounds[:, 1].tolist())))
 
-    def __call__(self, times) -> np.ndarray:
+    def __call__(self, times: float | np.ndarray) -> np.ndarray:
         """Model controls ``(u_r, u_theta)`` at ``times`` [s], shape (n, 2); clipped to ``|u| <= 1``."""
         times = np.atleast_1d(np.asarray(times, dtype=float))
         offsets = np.concatenate([[0], np.cumsum(self.degrees)]).astype(int)

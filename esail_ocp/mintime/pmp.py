@@ -13,6 +13,7 @@ Quarta & Mengali, Eqs. (2)-(4); Pontryagin's minimum principle.
 
 from __future__ import annotations
 
+import casadi as ca
 import numpy as np
 
 from esail_ocp.collocation.nlp import Solution
@@ -78,7 +79,7 @@ def switching_function(states_canonical: np.ndarray, costates: np.ndarray, a_c: 
 
 
 def hamiltonian(states_canonical: np.ndarray, costates: np.ndarray, controls: np.ndarray, a_c: float,
-                ode) -> np.ndarray:
+                ode: ca.Function) -> np.ndarray:
     """``H = lambda . f(x, u)`` at the nodes (canonical).
 
     ``ode`` is the model ``(x, u, a_c) -> x_dot`` (:func:`esail_ocp.dynamics.model.esail_ode`).  H is -1 along

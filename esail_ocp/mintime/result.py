@@ -200,7 +200,7 @@ class MinTimeResult:
         return result_record(self)
 
     # ----------------------------------------------------------------- the trajectory at any time
-    def control_at(self, times) -> np.ndarray:
+    def control_at(self, times: float | np.ndarray) -> np.ndarray:
         """Pitch angle [rad] and throttle at any times in ``[0, t_f]``.
 
         Parameters
@@ -223,7 +223,7 @@ class MinTimeResult:
         pitch, throttle = pitch_throttle(self.control_interpolant(times))
         return np.column_stack([pitch, throttle])
 
-    def simulate(self, times) -> np.ndarray:
+    def simulate(self, times: float | np.ndarray) -> np.ndarray:
         """The re-integrated trajectory (CVODES Adams, 1e-12) at any times in ``[0, t_f]``.
 
         The optimum's control is flown from the parking orbit exactly as the
@@ -254,7 +254,7 @@ class MinTimeResult:
                                    self.control_interpolant, self.control_interpolant.breaks, times)
         return states
 
-    def _times(self, times) -> np.ndarray:
+    def _times(self, times: float | np.ndarray) -> np.ndarray:
         if self.control_interpolant is None:
             raise ValueError("this result has no control polynomials (a failed solve, or a file written before "
                              "they were saved): nothing to evaluate")

@@ -45,7 +45,7 @@ from __future__ import annotations
 import dataclasses
 import math
 import time
-from types import SimpleNamespace
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -53,7 +53,7 @@ from esail_ocp.collocation.transcription import Mesh
 from esail_ocp.constants import DAY, SUN_AU
 from esail_ocp.dynamics.model import N_STATES
 from esail_ocp.mintime.attempt import Attempt, as_guess, node_data
-from esail_ocp.mintime.guess import InitialGuess, analytic_guess, eq5_thrust_time, linear_guess
+from esail_ocp.mintime.guess import GuessLike, InitialGuess, analytic_guess, eq5_thrust_time, linear_guess, time_scaled
 from esail_ocp.mintime.pmp import sign_violations, switching_function
 from esail_ocp.mintime.problem import Collocation, Transfer
 from esail_ocp.mintime.result import MinTimeResult
@@ -157,7 +157,7 @@ def _run(problem: Transfer, options: Collocation, guess, progress: bool, note: s
         log.note(note)
     if options.refine_structure and problem.coasting and getattr(guess, "success", False) and \
             getattr(guess, "arcs", ()):
-        guess = _time_scaled(guess, problem)  # the full solve, if it comes to that, starts from it too
+        guess = time_scaled(guess, problem)  # the full solve, if it comes to that, starts from it too
         warm = warm_structure(ctx, guess, log)
         if warm is not None:
             return assemble(problem, options, warm, log.stages, tic, True, log.message())
@@ -172,7 +172,7 @@ def _run(problem: Transfer, options: Collocation, guess, progress: bool, note: s
     return assemble(problem, options, best, log.stages, tic, best.solution.success, log.message("converged"))
 
 
-def first_mesh(ctx: SolveContext, guess, log: SolveLog) -> MeshOutcome:
+def first_mesh(ctx: SolveContext, guess: GuessLike, log: SolveLog) -> MeshOutcome:
     """Single-phase solve on a uniform first mesh, then mesh refinement while the error estimate is too large.
 
     An "acceptable" (not fully converged) iterate may seed the next mesh but
@@ -243,11 +243,11 @@ def insert_arcs(ctx: SolveContext, best: Attempt, log: SolveLog) -> Attempt:
     return best
 
 
-def warm_structure(ctx: SolveContext, guess, log: SolveLog) -> Attempt | None:
+def warm_structure(ctx: SolveContext, guess: GuessLike, log: SolveLog) -> Attempt | None:
     """Continuation: re-solve directly with the arc structure of a converged neighbouring result.
 
     The guess has been stretched by the Eq. (5) thrust-time ratio
-    (:func:`_time_scaled`); each solve is cut off after
+    (:func:`~esail_ocp.mintime.guess.time_scaled`); each solve is cut off after
     ``Heuristics.continuation_max_iter`` iterations, and a converged one with a
     duration on its bound re-centred (``continuation_recentres`` times).
     Accepted only if the re-solve converges with no duration on its bound,
@@ -286,8 +286,8 @@ def _violations(ctx: SolveContext, att: Attempt) -> int:
 
 
 # --------------------------------------------------------------------------- one structure, re-solved
-def resolve_structure(ctx: SolveContext, best: Attempt | None, guess, arcs, policy: AttemptPolicy,
-                      log: SolveLog) -> Attempt | None:
+def resolve_structure(ctx: SolveContext, best: Attempt | None, guess: GuessLike, arcs: Sequence[Arc],
+                      policy: AttemptPolicy, log: SolveLog) -> Attempt | None:
     """Re-solve with one phase per arc and free switch times; refine the phase meshes.
 
     Returns the last converged attempt whose durations are inside their trust
@@ -380,26 +380,3 @@ def _phase_turns(problem: Transfer, guess) -> int | None:
     n_target = math.sqrt(SUN_AU.mu / problem.target_radius**3)
     theta_f = float(np.asarray(guess.states)[-1, 1])
     return int(round((theta_f - n_target * float(guess.t[-1]) - problem.target_phase) / (2.0 * math.pi)))
-
-
-def _time_scaled(guess, problem: Transfer):
-    """A neighbour's result (another a_c) stretched in time by the ratio of the Eq. (5) thrust times.
-
-    Eq. (5)'s thrust time is inversely proportional to a_c, so this is exact
-    for the total thrust time of a bang-coast optimum at |alpha| = alpha_max
-    and only a first guess for the coast arcs.  ``r_dot`` is scaled with it.
-    """
-    old = getattr(guess, "problem", None)
-    if not isinstance(old, Transfer) or old == problem:
-        return guess
-    try:
-        ratio = eq5_thrust_time(problem) / eq5_thrust_time(old)
-    except ValueError:
-        return guess
-    if not (math.isfinite(ratio) and ratio > 0.0):
-        return guess
-    states = np.array(guess.states, dtype=float)
-    states[:, 2] /= ratio
-    arcs = tuple(dataclasses.replace(a, start=a.start * ratio, end=a.end * ratio) for a in guess.arcs)
-    return SimpleNamespace(t=np.asarray(guess.t, dtype=float) * ratio, states=states, controls=guess.controls,
-                           arcs=arcs, success=True, problem=old)

@@ -7,11 +7,13 @@ Quarta & Mengali, the minimum-time rendezvous paragraph.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
+from esail_ocp.collocation.transcription import Mesh
 from esail_ocp.constants import DAY, SUN_AU
 from esail_ocp.mintime.attempt import Attempt, solve_phases
-from esail_ocp.mintime.guess import InitialGuess
+from esail_ocp.mintime.guess import GuessLike, InitialGuess
 from esail_ocp.mintime.problem import Collocation, Heuristics, Transfer
 from esail_ocp.mintime.result import Stage
 
@@ -112,9 +114,12 @@ class SolveContext:
 
     @property
     def heuristics(self) -> Heuristics:
+        """The thresholds of the pipeline (``options.heuristics``)."""
         return self.options.heuristics
 
-    def solve(self, kinds, meshes, guess, starts, durations, warm: bool, max_iter: int | None = None) -> Attempt:
+    def solve(self, kinds: Sequence[str], meshes: Sequence[Mesh], guess: GuessLike, starts: Sequence[float],
+              durations: Sequence[float], warm: bool, max_iter: int | None = None) -> Attempt:
+        """One Ipopt solve of this problem (:func:`esail_ocp.mintime.attempt.solve_phases`)."""
         return solve_phases(self.problem, self.options, kinds, meshes, guess, starts, durations, self.turns,
                             self.thrust_time_eq5, warm, max_iter)
 
@@ -138,5 +143,6 @@ class Spent:
     recentres: int = 0
 
     def stage_name(self, label: str) -> str:
+        """``label`` numbered by the solves so far, with the retries and re-centrings spent."""
         return (f"{label} {self.refinements + self.collapses}" + (f" (retry {self.retries})" if self.retries else "")
                 + (f" (re-centred {self.recentres})" if self.recentres else ""))

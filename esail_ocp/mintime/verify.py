@@ -14,8 +14,10 @@ simulations section (Adams-Bashforth-Moulton, tolerances 1e-12).
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import lru_cache
+from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
@@ -23,6 +25,10 @@ import numpy as np
 from esail_ocp.constants import SUN_AU
 from esail_ocp.dynamics.model import N_STATES, esail_ode
 from esail_ocp.dynamics.propagate import circular_state, propagate_piecewise, to_canonical_state, to_si_state
+
+if TYPE_CHECKING:
+    from esail_ocp.mintime.problem import Transfer
+    from esail_ocp.mintime.structure import Arc
 
 __all__ = ["Verification", "verify_controls", "reintegrate", "piecewise_controls"]
 
@@ -58,7 +64,8 @@ class Verification:
     pieces: int = 0
 
 
-def piecewise_controls(t: np.ndarray, controls: np.ndarray, arcs, control_at=None,
+def piecewise_controls(t: np.ndarray, controls: np.ndarray, arcs: Sequence[Arc],
+                       control_at: Callable[[np.ndarray], np.ndarray] | None = None,
                        substeps: int = 16) -> tuple[np.ndarray, np.ndarray]:
     """Piecewise-constant version of a collocation control history.
 
@@ -114,8 +121,8 @@ def piecewise_controls(t: np.ndarray, controls: np.ndarray, arcs, control_at=Non
 
 
 def verify_controls(
-    problem, t: np.ndarray, controls: np.ndarray, arcs, flight_time: float, tolerance: float, control_at=None,
-    control_breaks=None,
+    problem: Transfer, t: np.ndarray, controls: np.ndarray, arcs: Sequence[Arc], flight_time: float, tolerance: float,
+    control_at: Callable[[np.ndarray], np.ndarray] | None = None, control_breaks: np.ndarray | None = None,
 ) -> Verification:
     """Re-integrate the control at 1e-12 and measure the miss on the target.
 
@@ -153,8 +160,9 @@ def verify_controls(
 
 
 def reintegrate(
-    problem, t: np.ndarray, controls: np.ndarray, arcs, flight_time: float, control_at=None, control_breaks=None,
-    times=None,
+    problem: Transfer, t: np.ndarray, controls: np.ndarray, arcs: Sequence[Arc], flight_time: float,
+    control_at: Callable[[np.ndarray], np.ndarray] | None = None, control_breaks: np.ndarray | None = None,
+    times: np.ndarray | None = None,
 ) -> tuple[np.ndarray, np.ndarray, int]:
     """Fly a solution's control from the parking orbit at 1e-12, as :func:`verify_controls` does.
 
