@@ -161,10 +161,14 @@ def test_save_load_round_trip_is_exact(earth_mars, tmp_path):
 
 def test_record_and_summary(earth_mars):
     rec = earth_mars.to_record()
-    assert all(isinstance(v, (int, float, str, bool, np.floating, np.integer, np.bool_)) for v in rec.values())
-    assert rec["flight_time_days"] == pytest.approx(earth_mars.flight_time / DAY)
+    scalar = (int, float, str, bool, np.floating, np.integer, np.bool_)
+    # the record schema of esail_ocp.mintime.record: scalars, None for what does not apply, switch times as a list
+    assert all(v is None or isinstance(v, scalar) or (isinstance(v, list) and all(isinstance(x, float) for x in v))
+               for v in rec.values())
+    assert rec["switch_times_days"] == pytest.approx([t / DAY for t in earth_mars.switch_times])
+    assert rec["t_f_days"] == pytest.approx(earth_mars.flight_time / DAY)
     assert rec["target_radius_au"] == pytest.approx(1.524)
-    assert rec["characteristic_acceleration_mm_s2"] == pytest.approx(0.1)
+    assert rec["a_c_mm_s2"] == pytest.approx(0.1)
     text = earth_mars.summary()
     assert "flight time" in text and "Eq. 5" in text and "verification" in text
     assert earth_mars.problem.target_radius == pytest.approx(1.524 * AU)
