@@ -7,8 +7,8 @@ The paper's headline case: an E-sail with characteristic acceleration
 Earth's circular orbit (1 AU) to Mars' (1.524 AU) in minimum time.  Quarta & Mengali give
 1782 days, 1617 of them thrusting, which is the thrust time of Eq. (5).
 
-:func:`~esail_ocp.mintime.solver.solve_min_time` returns a frozen
-:class:`~esail_ocp.mintime.result.MinTimeResult`: it never raises on a numerical failure, so
+:func:`~esail_ocp.solve_min_time` returns a frozen
+:class:`~esail_ocp.MinTimeResult`: it never raises on a numerical failure, so
 check ``success`` (Ipopt converged) and ``verification.ok`` (the optimum re-integrated at 1e-12
 meets Mars' orbit) before trusting it.
 """
@@ -17,7 +17,7 @@ meets Mars' orbit) before trusting it.
 # Solve
 # -----
 # The named problems come from :func:`esail_ocp.get_problem`; the default numerics
-# (:class:`~esail_ocp.mintime.problem.Collocation`) are those of the README's table.
+# (:class:`~esail_ocp.Collocation`) are those of the README's table.
 from esail_ocp import get_problem, solve_min_time
 from esail_ocp.constants import DAY
 

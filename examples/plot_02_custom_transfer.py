@@ -2,8 +2,8 @@
 A transfer of your own
 ======================
 
-A :class:`~esail_ocp.mintime.problem.Transfer` holds the physics (radii, characteristic
-acceleration, pitch limit, coasting, phasing), a :class:`~esail_ocp.mintime.problem.Collocation`
+A :class:`~esail_ocp.Transfer` holds the physics (radii, characteristic
+acceleration, pitch limit, coasting, phasing), a :class:`~esail_ocp.Collocation`
 the numerics.  Both are frozen dataclasses that check themselves and name the bad field.
 
 Here: a faster sail (:math:`a_c = 0.3\\,\\mathrm{mm/s^2}`) with a tighter pitch limit

@@ -2,8 +2,8 @@
 A small parameter study
 =======================
 
-A :class:`~esail_ocp.studies.definition.Study` is a base transfer plus the axes to sweep, checked
-when it is built, before any solve.  :func:`~esail_ocp.studies.run.run_study` solves the cases
+A :class:`~esail_ocp.Study` is a base transfer plus the axes to sweep, checked
+when it is built, before any solve.  :func:`~esail_ocp.run_study` solves the cases
 along each continuation chain, each warm-started from its solved neighbour, and writes every
 finished case at once (a JSON record, and ``summary.csv`` rewritten from the records).  Run again
 on the same folder, it skips what is done: a study that was killed resumes where it stopped.
@@ -36,7 +36,7 @@ print(result.summary())
 # The table
 # ---------
 # One row per case, in case order (``summary.csv``); the same rows come back from
-# :func:`~esail_ocp.studies.store.read_summary`.
+# :func:`~esail_ocp.read_summary`.
 for row in read_summary(out / "summary.csv"):
     print(f"a_c = {float(row['a_c_mm_s2']):.2f} mm/s^2: t_f = {float(row['t_f_days']):7.2f} d, "
           f"thrust time / Eq. (5) = {float(row['thrust_ratio_eq5']):.6f}, {row['status']}, {row['start']} start")

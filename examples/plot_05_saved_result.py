@@ -3,8 +3,8 @@ Reading a saved result
 ======================
 
 ``esail-ocp solve earth-mars`` writes ``results/solve/earth-mars.json``;
-:meth:`MinTimeResult.save <esail_ocp.mintime.result.MinTimeResult.save>` writes the same from
-Python.  :meth:`MinTimeResult.load <esail_ocp.mintime.result.MinTimeResult.load>` gives back the
+:meth:`MinTimeResult.save <esail_ocp.MinTimeResult.save>` writes the same from
+Python.  :meth:`MinTimeResult.load <esail_ocp.MinTimeResult.load>` gives back the
 whole result, exactly (a JSON round trip): summary, arcs, costates, verification, and everything
 the plots need, without solving again.
 """

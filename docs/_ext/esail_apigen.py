@@ -18,6 +18,7 @@ import importlib
 import inspect
 import pkgutil
 import re
+import sys
 import textwrap
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -156,6 +157,24 @@ def first_paragraph(obj: object) -> str:
     return " ".join(doc.strip().split("\n\n", 1)[0].split())
 
 
+_ROLE = re.compile(r":(py:)?(func|class|meth|attr|obj|data|exc|mod):`(~?)([A-Za-z_][\w.]*)`")
+
+
+def _absolute_roles(text: str, obj: object) -> str:
+    """Relative cross-references of a docstring made absolute, since a summary table sits on another page."""
+    home = obj.__name__ if inspect.ismodule(obj) else getattr(obj, "__module__", None)
+    if not home:
+        return text
+
+    def absolute(match: re.Match) -> str:
+        prefix, role, tilde, target = match.groups()
+        if target.startswith(PACKAGE) or "." in target and target.split(".")[0] in sys.modules:
+            return match.group(0)
+        return f":{prefix or ''}{role}:`{tilde or '~'}{home}.{target}`"
+
+    return _ROLE.sub(absolute, text)
+
+
 def _summary(items: list[str], current: str | None = None) -> str:
     """A table of links with the first paragraph of each docstring.
 
@@ -171,7 +190,7 @@ def _summary(items: list[str], current: str | None = None) -> str:
         obj = _resolve(dotted)
         role = "mod" if inspect.ismodule(obj) else "obj"
         label = f":py:{role}:`~{dotted}`" if item.startswith("~") or current else f":py:{role}:`{dotted}`"
-        text = escape_plain_text(first_paragraph(obj)) or " "
+        text = _absolute_roles(escape_plain_text(first_paragraph(obj)), obj) or " "
         rows.append(f"   * - {label}\n     - {text}")
     return ".. list-table::\n   :widths: 30 70\n   :class: api-summary\n\n" + "\n".join(rows) + "\n"
 
@@ -284,6 +303,45 @@ def _process_docstring(app, what, name, obj, options, lines) -> None:  # pragma:
     lines[:] = [escape_plain_text(line) for line in lines]
 
 
+def _canonical(obj: object) -> str | None:
+    if inspect.ismodule(obj):
+        return obj.__name__
+    module, qualname = getattr(obj, "__module__", None), getattr(obj, "__qualname__", None)
+    if isinstance(obj, property) and obj.fget is not None:
+        module, qualname = obj.fget.__module__, obj.fget.__qualname__
+    return f"{module}.{qualname}" if module and qualname else None
+
+
+def _missing_reference(app, env, node, contnode):  # pragma: no cover - exercised by sphinx-build
+    """Resolve a Python cross-reference through the object it names: ``esail_ocp.get_problem`` (a re-export)
+    or ``MinTimeResult`` imported into another module point to the one page that documents them."""
+    if node.get("refdomain") != "py":
+        return None
+    target = node.get("reftarget", "")
+    candidates = [target]
+    for context in (node.get("py:class"), node.get("py:module")):
+        if context:
+            candidates.append(f"{context}.{target}")
+    if node.get("py:module") and node.get("py:class"):
+        candidates.append(f"{node['py:module']}.{node['py:class']}.{target}")
+    domain = env.get_domain("py")
+    for candidate in candidates:
+        if not candidate.startswith(PACKAGE + "."):
+            continue
+        try:
+            canonical = _canonical(_resolve(candidate))
+        except Exception:  # noqa: BLE001 - not an object of the package: leave it to Sphinx
+            continue
+        if canonical is None or canonical == candidate:
+            continue
+        new = node.deepcopy()
+        new["reftarget"] = canonical
+        resolved = domain.resolve_xref(env, node["refdoc"], app.builder, "obj", canonical, new, contnode)
+        if resolved is not None:
+            return resolved
+    return None
+
+
 def _builder_inited(app) -> None:  # pragma: no cover - exercised by sphinx-build
     write_api(Path(app.srcdir) / "api" / "generated")
 
@@ -291,4 +349,5 @@ def _builder_inited(app) -> None:  # pragma: no cover - exercised by sphinx-buil
 def setup(app):  # pragma: no cover - exercised by sphinx-build
     app.connect("builder-inited", _builder_inited)
     app.connect("autodoc-process-docstring", _process_docstring, priority=600)  # after numpydoc (500)
+    app.connect("missing-reference", _missing_reference)
     return {"parallel_read_safe": True, "parallel_write_safe": True}
