@@ -19,6 +19,14 @@ def cluster():
         yield c
 
 
+@pytest.fixture(scope="module")
+def tcp_cluster():
+    """Workers in this process, but a scheduler on a TCP port: what ``--scheduler`` accepts (no inproc://)."""
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=False, protocol="tcp",
+                                  dashboard_address=":0") as c:
+        yield c
+
+
 def test_dask_client_gives_the_serial_table(tmp_path, cluster):
     study = _fakes.small_study()
     serial = run_study(study, tmp_path / "serial", solve_case=_fakes.fake_solve, executor="serial",
@@ -53,7 +61,7 @@ def test_dask_failures_are_recorded(tmp_path, cluster):
     assert [r["status"] for r in result.records] == ["ok", "error", "failed", "ok"]
 
 
-def test_cli_scheduler_option(tmp_path, cluster, capsys):
+def test_cli_scheduler_option(tmp_path, tcp_cluster, capsys):
     import argparse
 
     from esail_ocp.cli import study as study_cli
@@ -61,7 +69,7 @@ def test_cli_scheduler_option(tmp_path, cluster, capsys):
     parser = argparse.ArgumentParser()
     study_cli.add_arguments(parser)
     args = parser.parse_args(["ac-sweep", "--ac", "0.1", "0.2", "--out", str(tmp_path), "--no-progress",
-                              "--scheduler", cluster.scheduler_address,
+                              "--scheduler", tcp_cluster.scheduler_address,
                               "--solver", f"{_fakes.fake_solve.__module__}:fake_solve"])
     assert study_cli.main(args) == 0
     assert "4/4 cases, 4 ok" in capsys.readouterr().out
