@@ -44,8 +44,8 @@ __all__ = ["ControlSet", "Sector", "PitchThrottle", "FullThrust", "Coast", "CONT
 class ControlSet:
     """A control parametrisation of one NLP phase.
 
-    To add one (a new thrust model), subclass, set :attr:`name` and
-    :attr:`n_controls`, and implement :meth:`model_controls` (on a CasADi
+    To add one (a new thrust model), subclass, set :attr:`name`,
+    :attr:`n_controls` and :attr:`arc_kind`, and implement :meth:`model_controls` (on a CasADi
     column and on an ``(m, n_controls)`` array), :meth:`decision_controls` (its
     inverse, for a guess) and :meth:`phase` (the bounds and path constraints);
     then add the class to :data:`CONTROL_SETS` under its name.  :meth:`ode`,
@@ -53,7 +53,12 @@ class ControlSet:
     """
 
     name: ClassVar[str] = ""
+    """Key in :data:`CONTROL_SETS`."""
     n_controls: ClassVar[int] = 0
+    """Decision controls per node."""
+    arc_kind: ClassVar[str | None] = None
+    """The arc a phase of this set is (``"thrust"`` or ``"coast"``), or None when its throttle is free and the
+    arcs are detected from it (:func:`esail_ocp.mintime.structure.arcs_of`)."""
 
     def model_controls(self, v: ca.SX | ca.DM | np.ndarray) -> ca.SX | ca.DM | np.ndarray:
         """Model control ``u = throttle (cos alpha, sin alpha)`` of the decision controls ``v``.
@@ -168,6 +173,7 @@ class FullThrust(ControlSet):
 
     name = "thrust"
     n_controls = 1
+    arc_kind = "thrust"
 
     def model_controls(self, v: ca.SX | ca.DM | np.ndarray) -> ca.SX | ca.DM | np.ndarray:
         if isinstance(v, np.ndarray):
@@ -189,6 +195,7 @@ class Coast(ControlSet):
 
     name = "coast"
     n_controls = 0
+    arc_kind = "coast"
 
     def model_controls(self, v: ca.SX | ca.DM | np.ndarray) -> ca.SX | ca.DM | np.ndarray:
         if isinstance(v, np.ndarray):

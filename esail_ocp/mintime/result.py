@@ -21,7 +21,7 @@ from esail_ocp.mintime.interpolant import ControlInterpolant
 from esail_ocp.mintime.pmp import sign_violations
 from esail_ocp.mintime.problem import Collocation, Transfer
 from esail_ocp.mintime.structure import Arc
-from esail_ocp.mintime.verify import Verification, reintegrate
+from esail_ocp.mintime.verify import Verification, piecewise_controls, reintegrate
 
 __all__ = ["Stage", "MinTimeResult"]
 
@@ -243,19 +243,26 @@ class MinTimeResult:
         Raises
         ------
         ValueError
-            For a time outside ``[0, t_f]`` or a result without control polynomials.
+            For a time outside ``[0, t_f]``, or a result without control polynomials (a failed solve, an old
+            file) unless every arc is a constant-control piece.
 
         References
         ----------
         Quarta & Mengali, Eqs. (2)-(4).
         """
-        times = self._times(times)
-        _, states, _ = reintegrate(self.problem, self.t, self.controls, self.arcs, self.flight_time,
-                                   self.control_interpolant, self.control_interpolant.breaks, times)
+        times = self._times(times, polynomials=not self._bang_coast())
+        ci = self.control_interpolant
+        _, states, _ = reintegrate(self.problem, self.t, self.controls, self.arcs, self.flight_time, ci,
+                                   None if ci is None else ci.breaks, times)
         return states
 
-    def _times(self, times: float | np.ndarray) -> np.ndarray:
-        if self.control_interpolant is None:
+    def _bang_coast(self) -> bool:
+        """Every arc one constant-control piece (coast, or full throttle at one pitch): no polynomials needed."""
+        return bool(self.arcs) and all(len(piecewise_controls(self.t, self.controls, (a,))[1]) == 1
+                                       for a in self.arcs if a.end > a.start)
+
+    def _times(self, times: float | np.ndarray, polynomials: bool = True) -> np.ndarray:
+        if polynomials and self.control_interpolant is None:
             raise ValueError("this result has no control polynomials (a failed solve, or a file written before "
                              "they were saved): nothing to evaluate")
         times = np.atleast_1d(np.asarray(times, dtype=float))

@@ -162,18 +162,19 @@ def arcs_of(att: Attempt, heuristics: Heuristics | None = None) -> tuple[Arc, ..
     """The arcs of a solve: detected from the throttle of a single phase, one per (non-vanished) phase otherwise."""
     h = Heuristics() if heuristics is None else heuristics
     t, _, u, _, _ = node_data(att)
-    if len(att.kinds) == 1 and att.kinds[0] in ("sector", "pitch"):
+    sets = [control_set(k) for k in att.kinds]
+    if len(sets) == 1 and sets[0].arc_kind is None:
         pitch, throttle = pitch_throttle(u)
         return detect_arcs(t, throttle, pitch, h.throttle_on)
     arcs = []
-    for ph, k in zip(att.solution.phases, att.kinds):
+    for ph, cs in zip(att.solution.phases, sets):
         lo, hi = ph.start * SUN_AU.time, (ph.start + ph.duration) * SUN_AU.time
         if hi - lo <= h.vanished_arc_fraction * t[-1]:
             continue  # an arc the re-solve shrank to nothing
-        if k == COAST:
+        if cs.arc_kind == COAST:
             arcs.append(Arc(COAST, lo, hi))
             continue
-        p, eta = pitch_throttle(control_set(k).model_controls(ph.controls))
+        p, eta = pitch_throttle(cs.model_controls(ph.controls))
         finite = p[np.isfinite(p)]
         if finite.size:
             arcs.append(Arc(THRUST, lo, hi, float(finite.mean()), float(finite.min()), float(finite.max()),

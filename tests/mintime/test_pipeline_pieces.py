@@ -159,6 +159,16 @@ def test_simulate_follows_the_collocation_states(earth_venus):
         r.simulate(2 * r.flight_time)
 
 
+def test_simulate_a_varying_pitch_arc_matches_its_verification():
+    # a_c = 0.2 mm/s^2: the first thrust arc sweeps its pitch (test_verify.py), integrated under the polynomials
+    from esail_ocp.mintime import solve_min_time
+
+    r = solve_min_time(EARTH_MARS.with_overrides(characteristic_acceleration=0.2e-3))
+    end = r.simulate([0.5 * r.arcs[0].end, r.flight_time])
+    assert abs(end[1, 0] - r.problem.target_radius) == pytest.approx(r.verification.miss_radius, rel=1e-9, abs=1e-9)
+    assert np.isclose(end[0, 0], np.interp(0.5 * r.arcs[0].end, r.t, r.states[:, 0]), rtol=1e-6)
+
+
 def test_control_at_gives_the_bang_coast_control(earth_mars, earth_venus):
     for r, sign in ((earth_mars, 1.0), (earth_venus, -1.0)):
         for arc in r.arcs:
@@ -185,4 +195,7 @@ def test_committed_results_still_load(name):
     assert r.costates_canonical.shape == (r.t.size, 4) and r.switching_function_canonical.shape == r.t.shape
     assert r.verification.ok and r.problem.target_radius > 0.5 * AU
     with pytest.raises(ValueError, match="control polynomials"):
-        r.control_at(0.0)
+        r.control_at(0.0)  # written before the polynomials were saved
+    # but a bang-coast result needs none to be re-integrated: constant pieces, as the verification flew them
+    end = r.simulate(r.flight_time)[0]
+    assert abs(end[0] - r.problem.target_radius) < r.options.verify_tolerance
