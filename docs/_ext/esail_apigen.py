@@ -268,8 +268,8 @@ def write_api(outdir: Path) -> list[str]:
             """),
         _summary([f"~{full}" if full in documented else full for _, full in top.reexports]),
         "Units are SI (metres, seconds, radians) everywhere in the public API; the canonical units (AU, "
-        "mu_sun = 1) exist only inside the model and the NLP.  The wings, lowest first (a wing imports only "
-        "those before it):\n",
+        "mu_sun = 1) exist only inside the model and the NLP.  The wings, in reading order (the lower ones "
+        "first):\n",
         _summary(wings),
         ".. toctree::\n   :hidden:\n   :maxdepth: 2\n\n" + "\n".join(f"   {m}" for m in [PACKAGE, *wings]) + "\n",
     ]
