@@ -134,3 +134,17 @@ def dying_solve(problem, warm_start):
 
 dying_solve.result_type = FakeResult
 DIE_AC = 0.12 * MM_PER_S2
+
+BAND_AC = (0.1873 * MM_PER_S2, 0.2411 * MM_PER_S2)
+"""band_solve: Eq. (5) fails (thrust ratio 1.02, one coast arc fewer) strictly inside this a_c interval."""
+
+
+def band_solve(problem, warm_start):
+    """fake_solve with a band of a_c where the thrust time exceeds Eq. (5), as the real optimum has."""
+    result = fake_solve(problem, warm_start)
+    inside = BAND_AC[0] < problem.characteristic_acceleration < BAND_AC[1]
+    thrust = result.thrust_time_eq5 * (1.02 if inside else 1.0 + 1e-9)
+    return replace(result, thrust_time=thrust, coast_arcs=1 if inside else 2)
+
+
+band_solve.result_type = FakeResult

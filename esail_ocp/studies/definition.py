@@ -75,6 +75,9 @@ class Case:
         The transfer to solve.
     chain, chain_position : int
         Continuation chain and position in it (0 = cold start).
+    refinement_round : int
+        0 for a case of the study's grid; k for a case added by the k-th
+        round of :attr:`Study.refine` (warm-started from its left neighbour).
     """
 
     index: int
@@ -82,6 +85,7 @@ class Case:
     problem: Any
     chain: int = 0
     chain_position: int = 0
+    refinement_round: int = 0
 
 
 @dataclass(frozen=True)
@@ -128,6 +132,13 @@ class Study:
         Numerical options handed to the solver (part of each case's key).
     description : str
         One line for humans.
+    refine : Refinement, optional
+        Adaptive refinement along one given axis
+        (:class:`esail_ocp.studies.refine.Refinement`): after the grid,
+        neighbours whose indicators disagree are bisected, round after round,
+        until each such pair is narrower than ``refine.width``.  The added
+        cases are ordinary records (resumable, in the table) with
+        ``refinement_round`` > 0.
 
     Raises
     ------
@@ -151,6 +162,7 @@ class Study:
     compare_cold: bool = False
     options: Any = None
     description: str = ""
+    refine: Any = None
     _cases: tuple = field(default=(), init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
@@ -191,6 +203,13 @@ class Study:
             raise ValueError(f"chain_length must be an integer >= 1, got {self.chain_length!r}")
         if not isinstance(self.compare_cold, bool):
             raise ValueError(f"compare_cold must be True or False, got {self.compare_cold!r}")
+        if self.refine is not None:
+            from esail_ocp.studies.refine import Refinement
+
+            if not isinstance(self.refine, Refinement):
+                raise ValueError(f"refine must be an esail_ocp.studies.refine.Refinement or None, got {self.refine!r}")
+            if self.refine.axis not in given:
+                raise ValueError(f"refine.axis must be one of the given axes {tuple(given)}, got {self.refine.axis!r}")
         set_("_cases", self._build_cases())
 
     # -- axes and cases
@@ -288,6 +307,7 @@ class Study:
             "chain_length": self.chain_length,
             "compare_cold": self.compare_cold,
             "options": _asdict(self.options),
+            "refine": _asdict(self.refine),
             "cases": len(self._cases),
             "chains": len(self.chains()),
         }

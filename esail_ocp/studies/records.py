@@ -34,6 +34,7 @@ CASE_COLUMNS: dict[str, str] = {
     "package_version": "esail_ocp.__version__ of the run that solved the case",
     "solver_source_hash": "sha256 of the case solver's source (esail_ocp.studies.provenance); a stored "
                           "record with another hash is stale",
+    "refinement_round": "0 for a case of the study's grid, k for one added by the k-th round of Study.refine",
 }
 """The study's columns of a case record, with a one-line description each."""
 
@@ -56,12 +57,14 @@ RECORD_COLUMNS: tuple[str, ...] = (
     "iterations", "wall_time_s", "solver",
     # provenance
     "package_version", "solver_source_hash",
+    # adaptive refinement (esail_ocp.studies.refine)
+    "refinement_round",
 )
 """Columns of the summary table, in order; also the keys of every case record.
 
 Exactly :data:`CASE_COLUMNS` and :data:`~esail_ocp.mintime.record.RESULT_COLUMNS`,
 interleaved so that the tables written before the provenance columns existed
-keep their header (the two provenance columns come last).
+keep their header (the provenance and refinement columns come last).
 """
 
 if set(RECORD_COLUMNS) != set(CASE_COLUMNS) | set(RESULT_COLUMNS) or set(CASE_COLUMNS) & set(RESULT_COLUMNS) \
@@ -114,6 +117,7 @@ def case_record(study_name: str, case: Any, result: Any, error: str | None, wall
     record.update(
         study=study_name, index=case.index, case_id=case.case_id, chain=case.chain,
         chain_position=case.chain_position, warm_start_from=warm_start_from, solver=solver_id,
+        refinement_round=getattr(case, "refinement_round", 0),
         package_version=_package_version(), solver_source_hash=solver_source_hash,
     )
     return record

@@ -37,24 +37,21 @@ import concurrent.futures as cf
 import os
 import time
 import warnings
-from collections.abc import Callable
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any, ClassVar
+from typing import Any
 
 from esail_ocp.mintime.record import constant_pitch_comparison
 from esail_ocp.studies.definition import AXES, Case, Study
 from esail_ocp.studies.executors import ProgressBar, SerialExecutor, resolve_executor
 from esail_ocp.studies.provenance import solver_source_hash
-from esail_ocp.studies.records import case_record
 from esail_ocp.studies.store import JSONWarmStart, ResultStore
+from esail_ocp.studies.tasks import MinTimeSolver, SolveCase, _Provenance, _run_case, _solver_id
 
 __all__ = [
     "AXES", "Case", "MinTimeSolver", "ProgressBar", "SerialExecutor", "Study", "StudyExecutionError",
     "StudyResult", "constant_pitch_comparison", "run_study",
 ]
-
-SolveCase = Callable[[Any, Any], Any]
 
 _SUMMARY_EVERY_CASE = 500
 """Up to this many cases the summary table is rewritten after every case ..."""
@@ -64,92 +61,6 @@ _SUMMARY_INTERVAL = 5.0
 
 class StudyExecutionError(RuntimeError):
     """The executor itself failed (lost worker, broken pool); finished cases are kept."""
-
-
-# --------------------------------------------------------------------------- solvers
-
-
-@dataclass(frozen=True)
-class MinTimeSolver:
-    """The Ipopt minimum-time solver as a picklable ``solve_case``.
-
-    Parameters
-    ----------
-    options : Collocation, optional
-        Numerical options passed to :func:`esail_ocp.mintime.solver.solve_min_time`.
-    """
-
-    options: Any = None
-    source_modules: ClassVar[tuple[str, ...]] = ("esail_ocp.mintime", "esail_ocp.collocation", "esail_ocp.dynamics")
-    """The code of the solver: what its ``solver_source_hash`` covers."""
-
-    def __call__(self, problem: Any, warm_start: Any = None) -> Any:
-        from esail_ocp.mintime.solver import solve_min_time
-
-        return solve_min_time(problem, self.options, initial_guess=warm_start)
-
-    def __str__(self) -> str:
-        return "esail_ocp.mintime.solve_min_time"
-
-
-def _solver_id(solver: Any) -> str:
-    if isinstance(solver, MinTimeSolver):
-        return str(solver)
-    module = getattr(solver, "__module__", None) or type(solver).__module__
-    name = getattr(solver, "__qualname__", None) or type(solver).__qualname__
-    return f"{module}.{name}"
-
-
-# --------------------------------------------------------------------------- worker task
-
-
-@dataclass(frozen=True)
-class _Provenance:
-    """Which solver a record comes from: ``solver`` and ``solver_source_hash``."""
-
-    solver_id: str
-    source_hash: str
-
-
-def _solve_once(solve_case: SolveCase, study_name: str, case: Case, guess: Any, source: str,
-                solver: _Provenance) -> tuple[dict[str, Any], Any]:
-    start = time.perf_counter()
-    try:
-        result, error = solve_case(case.problem, guess), None
-    except Exception as exc:
-        result, error = None, f"{type(exc).__name__}: {exc}"
-    wall = time.perf_counter() - start
-    try:
-        record = case_record(study_name, case, result, error, wall, source, solver.solver_id, solver.source_hash)
-    except Exception as exc:  # a malformed result is a failure of the case, not of the study
-        record = case_record(study_name, case, None, f"bad result: {type(exc).__name__}: {exc}", wall, source,
-                             solver.solver_id, solver.source_hash)
-    record["start"] = "cold" if guess is None else "warm"
-    return record, (result if record["status"] == "ok" else None)
-
-
-def _run_case(solve_case: SolveCase, study_name: str, case: Case, warm_start: Any, warm_start_from: str,
-              solver: _Provenance, compare_cold: bool = False) -> tuple[dict[str, Any], Any]:
-    """Worker task: solve one case; never raises for a failure of the case itself.
-
-    With ``compare_cold`` a warm-started case is solved cold as well and the
-    lower t_f is kept; ``iterations`` and ``wall_time_s`` then count both solves.
-    """
-    record, solution = _solve_once(solve_case, study_name, case, warm_start, warm_start_from, solver)
-    if not compare_cold or warm_start is None:
-        return record, solution
-    cold, cold_solution = _solve_once(solve_case, study_name, case, None, warm_start_from, solver)
-    # a margin, so that round-off never flips the choice between equal optima
-    cold_wins = cold["status"] == "ok" and (
-        record["status"] != "ok" or cold["t_f_days"] < record["t_f_days"] * (1.0 - 1e-9))
-    chosen, other = (cold, record) if cold_wins else (record, cold)
-    chosen = {
-        **chosen,
-        "t_f_other_days": other["t_f_days"] if other["status"] == "ok" else None,
-        "iterations": (chosen["iterations"] or 0) + (other["iterations"] or 0),
-        "wall_time_s": chosen["wall_time_s"] + other["wall_time_s"],
-    }
-    return chosen, (cold_solution if cold_wins else solution)
 
 
 @dataclass(frozen=True)
@@ -177,8 +88,8 @@ class StudyResult:
 
     @property
     def complete(self) -> bool:
-        """True if every case of the study has a record."""
-        return len(self.records) == len(self.study.cases())
+        """True if every case of the study's grid has a record (refined cases come on top)."""
+        return {c.case_id for c in self.study.cases()} <= {r.get("case_id") for r in self.records}
 
     def column(self, name: str) -> list[Any]:
         """One column of the table, in case order."""
@@ -268,8 +179,11 @@ def run_study(
     store = ResultStore(directory, JSONWarmStart(getattr(solver, "result_type", None)))
     with store:
         run = _StudyRun(study, store, solver, provenance, progress)
-        stale = run.reuse(store.load_records() if resume else {}, retry_failed, resume_stale)
+        known = store.load_records() if resume else {}
+        stale = run.reuse(known, retry_failed, resume_stale)
         solved_now = run.solve_pending(executor, workers)
+        if study.refine is not None:
+            solved_now += run.refine(executor, workers, known, retry_failed, resume_stale)
         records = tuple(run.ordered())
         figures: tuple[Path, ...] = ()
         if plots and records:
@@ -286,8 +200,8 @@ class _StudyRun:
     def __init__(self, study: Study, store: ResultStore, solver: SolveCase, provenance: _Provenance,
                  progress: bool | Any) -> None:
         self.study, self.store, self.solver, self.provenance, self.progress = study, store, solver, provenance, progress
-        self.cases = study.cases()
-        self.chains = study.chains()
+        self.cases = list(study.cases())
+        self.chains = list(study.chains())
         self.records: dict[str, dict[str, Any]] = {}
         self.position = [0] * len(self.chains)
         self.warm: list[tuple[str, Any]] = [("", None)] * len(self.chains)
@@ -301,25 +215,63 @@ class _StudyRun:
 
     def reuse(self, known: dict[str, dict[str, Any]], retry_failed: bool, resume_stale: bool) -> int:
         """Take the stored records that need no new solve; returns the number of stale ones found."""
-        stale = 0
-        for c in self.cases:
-            r = known.get(c.case_id)
-            if r is None or r.get("solver") != self.provenance.solver_id:
-                continue
-            if r.get("status") != "ok" and retry_failed:
-                continue
-            if r.get("solver_source_hash") != self.provenance.source_hash:
-                stale += 1
-                if not resume_stale:
-                    continue
-            self.records[c.case_id] = {**r, "index": c.index, "study": self.study.name, "chain": c.chain,
-                                       "chain_position": c.chain_position}
+        stale = sum(self._reuse(c, known, retry_failed, resume_stale) for c in self.cases)
         if stale and resume_stale:
             warnings.warn(f"study {self.study.name!r}: {stale} stored cases in {self.store.directory} were solved by "
                           "another solver source (solver_source_hash differs or is missing) and are kept; "
                           "run_study(..., resume_stale=False) solves them again", stacklevel=3)
         self.store.write_summary(self.ordered())
         return stale
+
+    def _reuse(self, c: Case, known: dict[str, dict[str, Any]], retry_failed: bool, resume_stale: bool) -> bool:
+        """Take the stored record of case ``c`` if it needs no new solve; True if it is stale."""
+        r = known.get(c.case_id)
+        if r is None or r.get("solver") != self.provenance.solver_id:
+            return False
+        if r.get("status") != "ok" and retry_failed:
+            return False
+        stale = r.get("solver_source_hash") != self.provenance.source_hash
+        if stale and not resume_stale:
+            return True
+        self.records[c.case_id] = {**r, "index": c.index, "study": self.study.name, "chain": c.chain,
+                                   "chain_position": c.chain_position, "refinement_round": c.refinement_round}
+        return stale
+
+    def refine(self, executor: Any, workers: int | None, known: dict[str, dict[str, Any]], retry_failed: bool,
+               resume_stale: bool) -> int:
+        """Rounds of :attr:`Study.refine`: bisect disagreeing neighbours until none is wider than its width.
+
+        Each planned case is a chain of its own, warm-started from the stored
+        solution of its left neighbour; the plan depends on the records only,
+        so the cases and numbers do not depend on the executor.
+        """
+        from esail_ocp.studies.definition import _case_key
+        from esail_ocp.studies.refine import plan_round
+
+        refinement = self.study.refine
+        by_id = {c.case_id: c for c in self.cases}
+        solved = 0
+        for round_ in range(1, refinement.max_rounds + 1):
+            added = 0
+            for neighbour, value in plan_round(self.ordered(), refinement):
+                left = by_id[neighbour["case_id"]]
+                problem = left.problem.with_overrides(**{refinement.axis: value})
+                case_id = _case_key(problem, self.study.options)
+                if case_id in by_id:
+                    continue
+                case = Case(index=len(self.cases), case_id=case_id, problem=problem, chain=len(self.chains),
+                            chain_position=1, refinement_round=round_)
+                self.cases.append(case)
+                self.chains.append((case,))
+                self.position.append(0)
+                self.warm.append((left.case_id, self.store.load_solution(left.case_id)))
+                by_id[case_id] = case
+                self._reuse(case, known, retry_failed, resume_stale)
+                added += 1
+            if not added:
+                break
+            solved += self.solve_pending(executor, workers)
+        return solved
 
     def solve_pending(self, executor: Any, workers: int | None) -> int:
         """Solve every case without a record, chains in parallel; returns how many were solved."""

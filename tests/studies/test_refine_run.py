@@ -1,0 +1,47 @@
+"""run_study with Study.refine: bisection rounds as ordinary, resumable, executor-independent records."""
+
+from __future__ import annotations
+
+import pytest
+
+from esail_ocp.constants import MM_PER_S2
+from esail_ocp.studies import Study, read_summary, run_study
+from esail_ocp.studies.refine import Refinement, eq5_bands
+from tests._fakes import BAND_AC, ac_values, band_solve, summary_text
+
+
+def _study(**kw) -> Study:
+    return Study("band", "earth-mars", characteristic_acceleration=ac_values(0.1, 0.15, 0.2, 0.25, 0.32, 0.35),
+                 chain_length=3, refine=Refinement(width=1e-3 * MM_PER_S2), **kw)
+
+
+def test_refined_study_brackets_the_band_edges(tmp_path):
+    study = _study()
+    result = run_study(study, tmp_path, solve_case=band_solve, executor="serial", progress=False, plots=False)
+    assert result.complete and len(result.records) > len(study.cases())
+    assert {r["refinement_round"] for r in result.records} >= {0, 1, 2, 3, 4, 5}
+    rows = read_summary(tmp_path)
+    assert len(rows) == len(result.records) and all(r["status"] == "ok" for r in rows)
+    (band,) = eq5_bands(rows, study.refine)
+    for edge, truth in ((band.lower, BAND_AC[0]), (band.upper, BAND_AC[1])):
+        assert abs(edge.inside - edge.outside) <= 1e-3 * (1 + 1e-9)
+        assert min(edge.inside, edge.outside) <= truth / MM_PER_S2 <= max(edge.inside, edge.outside)
+    refined = [r for r in rows if r["refinement_round"] > 0]
+    assert all(r["start"] == "warm" and r["warm_start_from"] for r in refined)
+
+
+def test_refinement_does_not_depend_on_the_executor_and_resumes(tmp_path):
+    study = _study()
+    serial = run_study(study, tmp_path / "serial", solve_case=band_solve, executor="serial", progress=False,
+                       plots=False)
+    pool = run_study(study, tmp_path / "pool", solve_case=band_solve, workers=2, progress=False, plots=False)
+    assert summary_text(tmp_path / "serial") == summary_text(tmp_path / "pool")
+    again = run_study(study, tmp_path / "pool", solve_case=band_solve, workers=2, progress=False, plots=False)
+    assert again.solved_now == 0 and len(again.records) == len(serial.records) == len(pool.records)
+
+
+def test_refine_must_name_a_given_axis():
+    with pytest.raises(ValueError, match="refine.axis"):
+        Study("x", "earth-mars", characteristic_acceleration=ac_values(0.1, 0.2), refine=Refinement(axis="alpha_max"))
+    with pytest.raises(ValueError, match="refine must be"):
+        Study("x", "earth-mars", characteristic_acceleration=ac_values(0.1, 0.2), refine="yes")
