@@ -26,12 +26,7 @@ import esail_apigen  # noqa: E402
 
 # Public names, outside the packages' __all__, that have no docstring yet: the lead documents them
 # (or makes them private) and removes them from here.  A name not listed fails the test.
-KNOWN_UNDOCUMENTED = {
-    "esail_ocp.mintime.phases.make_phase",
-    "esail_ocp.mintime.phases.final_constraint",
-    "esail_ocp.mintime.phases.vectorised_rhs",
-    "esail_ocp.mintime.solution.arcs_of",
-}
+KNOWN_UNDOCUMENTED: set[str] = set()
 
 
 def _packages() -> list[str]:
