@@ -1,7 +1,9 @@
 """SIGINT and SIGTERM: how a solve, a study and the command line stop when asked to.
 
-- SIGINT raises :class:`KeyboardInterrupt` as usual; inside Ipopt, where CasADi would
-  turn it into a failed solve, :mod:`esail_ocp.collocation.nlp` re-raises it.
+- SIGINT raises :class:`KeyboardInterrupt` as usual; inside Ipopt and CVODES, where
+  CasADi would turn it into a failed solve or a failed propagation,
+  :func:`interrupts_reraised` re-raises it (used by :mod:`esail_ocp.collocation.nlp` and
+  :mod:`esail_ocp.dynamics.propagate`).
 - SIGTERM, while :func:`sigterm_raises` is active (the ``esail-ocp`` command), raises
   :class:`Terminated`, a subclass of KeyboardInterrupt, so that every clean-up path of an
   interrupt (the study's store lock, the pool's workers) runs for it too, and the
@@ -22,7 +24,10 @@ import threading
 from collections.abc import Iterator
 from contextlib import contextmanager
 
-__all__ = ["EXIT_INTERRUPTED", "EXIT_TERMINATED", "Terminated", "exit_code", "init_pool_worker", "sigterm_raises"]
+__all__ = [
+    "EXIT_INTERRUPTED", "EXIT_TERMINATED", "Terminated", "exit_code", "init_pool_worker", "interrupts_reraised",
+    "sigterm_raises",
+]
 
 EXIT_INTERRUPTED = 130
 """Exit status after SIGINT (128 + 2, the shell's convention)."""
@@ -78,3 +83,71 @@ def init_pool_worker(parent_pid: int | None = None) -> None:
             pass
     if parent_pid is not None and os.getppid() != parent_pid:
         os._exit(1)
+
+
+@contextmanager
+def interrupts_reraised() -> Iterator[None]:
+    """Make SIGINT and SIGTERM inside CasADi raise instead of passing for a numerical failure.
+
+    CasADi checks for signals between Ipopt iterations (and CVODES in its right-hand
+    side) by running the Python handler; the handler raises (KeyboardInterrupt), CasADi
+    turns that into a C++ exception, and Ipopt catches it and returns
+    ``NonIpopt_Exception_Thrown`` as if the NLP had failed (CVODES: a RuntimeError
+    ``CV_RHSFUNC_FAIL``, which a caller may take for a failed propagation).
+    Here each Python-level handler of SIGINT and SIGTERM is wrapped for the duration of
+    the solve so that the signal is recorded (the handler still runs, so Ipopt still
+    stops at once), and after the call the recorded signal's handler is run again in
+    Python, where its exception (KeyboardInterrupt, or the CLI's SIGTERM exception)
+    propagates.  Outside the main thread (a Dask worker thread) handlers cannot be set,
+    and nothing changes.
+    """
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    caught: list[tuple[int, object]] = []
+    previous: dict[int, object] = {}
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        handler = signal.getsignal(signum)
+        if not callable(handler):
+            continue  # SIG_DFL / SIG_IGN: the process dies or ignores it without our help
+
+        def wrapper(number, frame, _handler=handler):
+            caught.append((number, _handler))
+            _handler(number, frame)
+
+        previous[signum] = handler
+        signal.signal(signum, wrapper)
+    stderr = sys.stderr
+    sys.stderr = _WithoutInterruptWarning(stderr, caught)
+    try:
+        yield
+    except Exception:  # whatever CasADi made of the interrupt, the interrupt is what is reported
+        if not caught:
+            raise
+    finally:
+        sys.stderr = stderr
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
+    if caught:
+        number, handler = caught[0]
+        handler(number, None)
+        raise KeyboardInterrupt  # a handler that returned: still never report the solve as a failure
+
+
+class _WithoutInterruptWarning:
+    """``sys.stderr`` minus what CasADi writes once a signal has arrived (its ``WARNING(...)`` lines).
+
+    The interrupt is reported once, by whoever catches the KeyboardInterrupt; CasADi's
+    warning would be a second, misleading line (it says the Ipopt call failed).
+    """
+
+    def __init__(self, stream, caught: list) -> None:
+        self._stream, self._caught = stream, caught
+
+    def write(self, text: str) -> int:
+        if self._caught or "KeyboardInterruptException" in text:
+            return len(text)
+        return self._stream.write(text)
+
+    def __getattr__(self, name: str):
+        return getattr(self._stream, name)

@@ -20,17 +20,14 @@ LGR defects and the costate estimate ``lambda_k = -nu_k / w_k``.
 
 from __future__ import annotations
 
-import signal
-import sys
-import threading
-from collections.abc import Iterator, Sequence
-from contextlib import contextmanager
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 
 import casadi as ca
 import numpy as np
 
 from esail_ocp.collocation.transcription import Mesh
+from esail_ocp.interrupts import interrupts_reraised
 
 __all__ = ["Phase", "PhaseGuess", "PhaseSolution", "Solution", "MultiPhaseCollocation"]
 
@@ -116,72 +113,6 @@ class Solution:
     phases: tuple[PhaseSolution, ...]
     final_multipliers: np.ndarray = field(default_factory=lambda: np.zeros(0))
     final_costate: np.ndarray = field(default_factory=lambda: np.zeros(0))
-
-
-@contextmanager
-def _interrupts_reraised() -> Iterator[None]:
-    """Make SIGINT and SIGTERM inside Ipopt raise instead of passing for a numerical failure.
-
-    CasADi checks for signals between Ipopt iterations by running the Python handler;
-    the handler raises (KeyboardInterrupt), CasADi turns that into a C++ exception, and
-    Ipopt catches it and returns ``NonIpopt_Exception_Thrown`` as if the NLP had failed.
-    Here each Python-level handler of SIGINT and SIGTERM is wrapped for the duration of
-    the solve so that the signal is recorded (the handler still runs, so Ipopt still
-    stops at once), and after the call the recorded signal's handler is run again in
-    Python, where its exception (KeyboardInterrupt, or the CLI's SIGTERM exception)
-    propagates.  Outside the main thread (a Dask worker thread) handlers cannot be set,
-    and nothing changes.
-    """
-    if threading.current_thread() is not threading.main_thread():
-        yield
-        return
-    caught: list[tuple[int, object]] = []
-    previous: dict[int, object] = {}
-    for signum in (signal.SIGINT, signal.SIGTERM):
-        handler = signal.getsignal(signum)
-        if not callable(handler):
-            continue  # SIG_DFL / SIG_IGN: the process dies or ignores it without our help
-
-        def wrapper(number, frame, _handler=handler):
-            caught.append((number, _handler))
-            _handler(number, frame)
-
-        previous[signum] = handler
-        signal.signal(signum, wrapper)
-    stderr = sys.stderr
-    sys.stderr = _WithoutInterruptWarning(stderr, caught)
-    try:
-        yield
-    except Exception:  # whatever CasADi made of the interrupt, the interrupt is what is reported
-        if not caught:
-            raise
-    finally:
-        sys.stderr = stderr
-        for signum, handler in previous.items():
-            signal.signal(signum, handler)
-    if caught:
-        number, handler = caught[0]
-        handler(number, None)
-        raise KeyboardInterrupt  # a handler that returned: still never report the solve as a failure
-
-
-class _WithoutInterruptWarning:
-    """``sys.stderr`` minus what CasADi writes once a signal has arrived (its ``WARNING(...)`` lines).
-
-    The interrupt is reported once, by whoever catches the KeyboardInterrupt; CasADi's
-    warning would be a second, misleading line (it says the Ipopt call failed).
-    """
-
-    def __init__(self, stream, caught: list) -> None:
-        self._stream, self._caught = stream, caught
-
-    def write(self, text: str) -> int:
-        if self._caught or "KeyboardInterruptException" in text:
-            return len(text)
-        return self._stream.write(text)
-
-    def __getattr__(self, name: str):
-        return getattr(self._stream, name)
 
 
 class MultiPhaseCollocation:
@@ -316,7 +247,7 @@ class MultiPhaseCollocation:
         """Solve from one :class:`PhaseGuess` per phase; never raises on an Ipopt failure."""
         x0 = self._pack(guesses)
         try:
-            with _interrupts_reraised():
+            with interrupts_reraised():
                 out = self._solver(x0=x0, lbx=self._lbw, ubx=self._ubw, lbg=self._lbg, ubg=self._ubg)
             stats = self._solver.stats()
         except RuntimeError as exc:  # evaluation errors (NaN in the model) surface here

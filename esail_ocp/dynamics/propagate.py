@@ -22,6 +22,7 @@ import numpy as np
 
 from esail_ocp.constants import SUN_AU
 from esail_ocp.dynamics.model import N_CONTROLS, N_STATES, esail_ode, pitch_controls
+from esail_ocp.interrupts import interrupts_reraised
 from esail_ocp.validation import (
     check_characteristic_acceleration,
     check_finite,
@@ -157,7 +158,8 @@ def _normalised_integrator(tau_out: tuple[float, ...], rtol: float, atol: float)
 def _integrate_piece(x0, a_c, u, dt, tau_out, rtol, atol) -> np.ndarray:
     """Integrate one constant-control piece; canonical states at ``tau_out``, shape (k, 4)."""
     F = _normalised_integrator(tuple(float(v) for v in tau_out), rtol, atol)
-    out = F(x0=x0, p=[a_c, u[0], u[1], dt])
+    with interrupts_reraised():  # CVODES turns a Ctrl-C into a RuntimeError (CV_RHSFUNC_FAIL) otherwise
+        out = F(x0=x0, p=[a_c, u[0], u[1], dt])
     return np.asarray(out["xf"]).T
 
 
