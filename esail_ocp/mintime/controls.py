@@ -80,7 +80,8 @@ class ControlSet:
         x = ca.SX.sym("x", N_STATES)
         a_c = ca.SX.sym("a_c")
         v = ca.SX.sym("v", self.n_controls)
-        return ca.Function(f"esail_{self.name}", [x, v, a_c], [esail_ode()(x, self.model_controls(v), a_c)])
+        label = "".join(c if c.isalnum() else "_" for c in self.name)  # CasADi names: letters, digits, '_'
+        return ca.Function(f"esail_{label}", [x, v, a_c], [esail_ode()(x, self.model_controls(v), a_c)])
 
     def rhs(self, a_c: float) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
         """Vectorised ``f(x (n, 4), v (n, n_controls)) -> (n, 4)`` at the canonical ``a_c``."""

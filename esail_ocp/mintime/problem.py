@@ -27,8 +27,9 @@ from esail_ocp.constants import ALPHA_MAX_DEFAULT, AU, MM_PER_S2
 __all__ = ["Transfer", "Collocation", "Heuristics", "CONTROL_FORMS"]
 
 CONTROL_FORMS: tuple[str, ...] = ("sector", "pitch")
-"""Control parametrisations of the NLP: the convex acceleration-vector sector
-``(u_r, u_theta)`` or the pitch angle and throttle ``(alpha, eta)``."""
+"""The built-in control parametrisations of the single-phase NLP: the convex acceleration-vector sector
+``(u_r, u_theta)`` or the pitch angle and throttle ``(alpha, eta)``.  ``Collocation.control_form`` accepts
+any free-throttle control set of :data:`esail_ocp.mintime.controls.CONTROL_SETS`, these and any added there."""
 
 
 def _finite(name: str, value: Any) -> float:
@@ -287,7 +288,8 @@ class Collocation:
         in [2, 2000]; raised to 12 per revolution.
     control_form : str
         ``"sector"`` (convex acceleration-vector sector) or ``"pitch"``
-        (pitch angle and throttle).
+        (pitch angle and throttle): a free-throttle key of
+        :data:`esail_ocp.mintime.controls.CONTROL_SETS`.
     verify_tolerance : float
         Largest accepted final radius miss of the re-integration [m], > 0; the
         radial-velocity and angular-momentum tolerances are the equivalent
@@ -345,8 +347,12 @@ class Collocation:
         if tol <= 0.0:
             raise ValueError(f"verify_tolerance must be > 0 m, got {tol!r}")
         set_("verify_tolerance", tol)
-        if self.control_form not in CONTROL_FORMS:
-            raise ValueError(f"control_form must be one of {CONTROL_FORMS}, got {self.control_form!r}")
+        # imported here: controls.py imports this module for Transfer
+        from esail_ocp.mintime.controls import CONTROL_SETS
+
+        forms = tuple(k for k, c in CONTROL_SETS.items() if c.arc_kind is None)
+        if self.control_form not in forms:
+            raise ValueError(f"control_form must be one of {forms}, got {self.control_form!r}")
         for field in ("refine_structure", "verbose"):
             if not isinstance(getattr(self, field), bool):
                 raise ValueError(f"{field} must be True or False, got {getattr(self, field)!r}")

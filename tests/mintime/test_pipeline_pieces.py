@@ -199,3 +199,59 @@ def test_committed_results_still_load(name):
     # but a bang-coast result needs none to be re-integrated: constant pieces, as the verification flew them
     end = r.simulate(r.flight_time)[0]
     assert abs(end[0] - r.problem.target_radius) < r.options.verify_tolerance
+
+
+# ------------------------------------------------------------------ the pipeline reads its data
+def test_a_new_control_set_is_one_class(monkeypatch):
+    # a sector whose throttle is written as a fraction of the full sector: one subclass, one registry entry
+    from esail_ocp.mintime import solve_min_time
+    from esail_ocp.mintime.controls import Sector
+
+    class ScaledSector(Sector):
+        """The sector with u stored as 2 u (a different NLP scaling of the same control set)."""
+
+        name = "scaled-sector"
+
+        def model_controls(self, v):
+            return 0.5 * v
+
+        def decision_controls(self, u):
+            return 2.0 * u
+
+        def phase(self, problem, mesh, bounds):
+            ph = super().phase(problem, mesh, bounds)
+            x, v, a_c = ca.SX.sym("x", 4), ca.SX.sym("v", 2), ca.SX.sym("a_c")
+            tan_a = math.tan(problem.alpha_max)
+            path = ca.Function("sector", [x, v, a_c], [ca.vertcat(0.25 * (v[0] ** 2 + v[1] ** 2),
+                                                                  v[1] - tan_a * v[0], -v[1] - tan_a * v[0])])
+            return dataclasses.replace(ph, control_lower=(0.0, -2 * math.sin(problem.alpha_max)),
+                                       control_upper=(2.0, 2 * math.sin(problem.alpha_max)), path=path)
+
+    monkeypatch.setitem(CONTROL_SETS, "scaled-sector", ScaledSector)
+    quick = dict(refine_structure=False, max_refinements=0, intervals=30)
+    new = solve_min_time(EARTH_MARS, Collocation(control_form="scaled-sector", **quick))
+    ref = solve_min_time(EARTH_MARS, Collocation(**quick))
+    assert new.success and abs(new.flight_time - ref.flight_time) / DAY < 1e-3
+    with pytest.raises(ValueError, match="control_form"):
+        Collocation(control_form="thrust")  # a fixed-throttle set cannot fly the single phase
+
+
+def test_heuristics_reach_the_pipeline():
+    from esail_ocp.mintime import solve_min_time
+
+    r = solve_min_time(EARTH_MARS, Collocation(max_refinements=0, heuristics={"max_arcs": 2}))
+    assert "arcs detected: the throttle chatters" in r.message and [s.name for s in r.stages] == ["mesh 0"]
+
+
+def test_solve_log_and_policies():
+    from esail_ocp.mintime.stages import AttemptPolicy, SolveLog, Spent
+
+    log = SolveLog("x")
+    branch = log.branch()
+    branch.note("tentative")
+    assert branch.stages is log.stages and log.message("converged") == "converged"
+    assert branch.message() == "tentative"
+    h = Heuristics(continuation_max_iter=7)
+    assert AttemptPolicy.continuation(h, own=False) == AttemptPolicy("warm phases", False, 0, 7, 2)
+    assert AttemptPolicy.refinement(h).max_retries == h.structure_retries
+    assert Spent(refinements=1, collapses=1, retries=2).stage_name("phases") == "phases 2 (retry 2)"
