@@ -109,7 +109,13 @@ def run_study(tries: int) -> bool:
             ok, last = _verdict(code, response, err, 130)
             stored = len(list((folder / "cases").glob("*.json"))) if (folder / "cases").exists() else 0
             resumed = subprocess.run(_cli(*STUDY, "--serial", "--out", str(folder)), capture_output=True)
-            same = resumed.returncode in (0, 1) and _table(folder) == reference
+            table = _table(folder)
+            same = resumed.returncode in (0, 1) and table == reference
+            if not same:
+                diff = sorted({k for a, b in zip(table, reference) for k in a if a.get(k) != b.get(k)})
+                rows = [(a["case_id"][:8], {k: (a.get(k), b.get(k)) for k in diff if a.get(k) != b.get(k)})
+                        for a, b in zip(table, reference) if a != b]
+                print(f"   rows {len(table)} vs {len(reference)}; differing: {rows}")
             ok = ok and same
             passed += ok
             print(f"try {k + 1:2d}: SIGINT at {delay:4.1f} s -> exit {code} after {response:5.2f} s, "

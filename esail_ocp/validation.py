@@ -16,7 +16,7 @@ import numpy as np
 from esail_ocp.constants import ALPHA_MAX_DEFAULT, MM_PER_S2, MU_SUN
 
 __all__ = [
-    "MAX_OUTPUT_TIMES", "MAX_PROPAGATION_REVOLUTIONS", "as_real_array", "check_characteristic_acceleration",
+    "MAX_CHARACTERISTIC_ACCELERATION", "MAX_OUTPUT_TIMES", "MAX_PROPAGATION_REVOLUTIONS", "as_real_array", "check_characteristic_acceleration",
     "check_finite", "check_pitch_angle", "check_positive", "check_real_scalar", "check_state", "check_times",
     "check_tolerance",
 ]
@@ -113,10 +113,15 @@ def check_tolerance(name: str, value) -> float:
     return check_real_scalar(name, value, "", 0.0, 1.0, low_open=True, high_open=True)
 
 
+MAX_CHARACTERISTIC_ACCELERATION = 1.0
+"""Largest a_c [m/s^2]: 10^4 times the paper's 0.1 mm/s^2 and 170 times the Sun's gravity at 1 AU; more is a unit
+error (mm/s^2 given as m/s^2), and near 1e297 m/s^2 a_c r_earth overflows."""
+
+
 def check_characteristic_acceleration(value) -> float:
-    """Validate a characteristic acceleration a_c [m/s^2]: finite and positive (the bad element is shown)."""
+    """Validate a characteristic acceleration a_c [m/s^2]: in (0, 1) m/s^2 (the bad element is shown)."""
     arr = as_real_array("characteristic_acceleration", value, "m/s^2")
-    bad = ~(np.isfinite(arr) & (arr > 0.0))
+    bad = ~(np.isfinite(arr) & (arr > 0.0) & (arr < MAX_CHARACTERISTIC_ACCELERATION))
     if arr.size == 0 or np.any(bad):
         if arr.size:
             first = float(arr.ravel()[np.flatnonzero(bad)[0]])
@@ -124,8 +129,8 @@ def check_characteristic_acceleration(value) -> float:
         else:
             shown = "an empty array"
         raise ValueError(
-            "characteristic_acceleration must be > 0 m/s^2 (allowed range (0, inf); "
-            f"0.1 mm/s^2 = 1e-4 m/s^2 in the paper); got {shown}"
+            "characteristic_acceleration must be > 0 m/s^2 (allowed range (0, 1) m/s^2, "
+            f"MAX_CHARACTERISTIC_ACCELERATION; 0.1 mm/s^2 = 1e-4 m/s^2 in the paper); got {shown}"
         )
     return value
 

@@ -81,7 +81,10 @@ def angular_momentum(t, characteristic_acceleration, pitch_angle, h0, *, alpha_m
     t = check_finite("t", t, "s")
     if np.any(t < 0.0):
         raise ValueError(f"t must be >= 0 s (time since the sail was switched on); got {t.min():g} s")
-    return h0 + characteristic_acceleration * R_EARTH * np.sin(pitch_angle) * t
+    h = h0 + characteristic_acceleration * R_EARTH * np.sin(pitch_angle) * t
+    if not np.all(np.isfinite(h)):
+        raise ValueError(f"t must be small enough for h to stay finite (Eq. 5); got t up to {np.max(t):.6g} s")
+    return h
 
 
 def chi(h, characteristic_acceleration, pitch_angle, *, alpha_max=ALPHA_MAX_DEFAULT):
@@ -195,13 +198,16 @@ def polar_angle(h, characteristic_acceleration, pitch_angle, h0, *, alpha_max=AL
     x = chi(h, characteristic_acceleration, pitch_angle, alpha_max=alpha_max)
     x0 = chi(h0, characteristic_acceleration, pitch_angle, alpha_max=alpha_max)
     s, s0 = np.sqrt(x), np.sqrt(x0)
-    one_minus_s, one_minus_s0 = (1.0 - x) / (1.0 + s), (1.0 - x0) / (1.0 + s0)
-    # (1 - chi) = (1 - s)(1 + s), so s0 - s = (chi0 - chi) / (s0 + s), and chi0 - chi = 4 k (h^2 - h0^2) / mu^2.
     k = _radial_coefficient(characteristic_acceleration, pitch_angle)
     h = np.asarray(h, dtype=float)
+    # 1 - chi = 4 k h^2 / mu^2 taken directly, not as 1 - chi: for a tiny a_c, 1 - chi rounds to 0 and the log
+    # below would be log(0).  (1 - chi) = (1 - s)(1 + s), so s0 - s = (chi0 - chi) / (s0 + s), and
+    # chi0 - chi = 4 k (h^2 - h0^2) / mu^2.
+    one_minus_s = 4.0 * k * h**2 / MU_SUN**2 / (1.0 + s)
+    one_minus_s0 = 4.0 * k * np.asarray(h0, dtype=float) ** 2 / MU_SUN**2 / (1.0 + s0)
     d_chi = 4.0 * k * (h - h0) * (h + h0) / MU_SUN**2
     d_s = np.divide(d_chi, s0 + s, out=np.zeros(np.broadcast(d_chi, s).shape), where=(s0 + s) > 0)
-    diff_first = 2.0 * d_s / (one_minus_s0 * one_minus_s)
+    diff_first = 2.0 * (d_s / one_minus_s0) / one_minus_s  # divided in turn: the product underflows for tiny a_c
     diff_log = 2.0 * (np.log(one_minus_s0) - np.log(one_minus_s))
     return (diff_first + diff_log) / (2.0 * np.tan(pitch_angle))
 

@@ -202,6 +202,7 @@ def propagate_piecewise(
     The integrator is restarted at every switch time, so that a discontinuous
     control never sits inside a step.
     """
+    check_characteristic_acceleration(characteristic_acceleration)
     a_c = check_real_scalar("characteristic_acceleration", characteristic_acceleration, "m/s^2", 0.0,
                             low_open=True) / SUN_AU.acceleration
     tk = check_times("switch_times", switch_times, min_size=2)
@@ -382,6 +383,7 @@ def flyby_time(
 
     target_radius = check_real_scalar("target_radius", target_radius, "m", 0.0, low_open=True)
     initial_radius = check_real_scalar("initial_radius", initial_radius, "m", 0.0, low_open=True)
+    check_characteristic_acceleration(characteristic_acceleration)
     check_real_scalar("characteristic_acceleration", characteristic_acceleration, "m/s^2", 0.0, low_open=True)
     _pitch_angle(pitch_angle)
     try:

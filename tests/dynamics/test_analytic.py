@@ -105,7 +105,7 @@ def test_thrust_time_eq5_earth_mars():
 @pytest.mark.parametrize(
     "call, words",
     [
-        (lambda: an.angular_momentum(0.0, -1e-4, ALPHA, H0), ["characteristic_acceleration", "(0, inf)"]),
+        (lambda: an.angular_momentum(0.0, -1e-4, ALPHA, H0), ["characteristic_acceleration", "(0, 1) m/s^2"]),
         (lambda: an.angular_momentum(0.0, 0.0, ALPHA, H0), ["characteristic_acceleration"]),
         (lambda: an.radius_from_angular_momentum(H0, AC, np.radians(31)), ["pitch_angle", "30"]),
         (lambda: an.polar_angle(H0, AC, 0.0, H0), ["pitch_angle", "nonzero", "tan"]),
