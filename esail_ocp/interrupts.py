@@ -26,7 +26,7 @@ from contextlib import contextmanager
 
 __all__ = [
     "EXIT_INTERRUPTED", "EXIT_TERMINATED", "Terminated", "exit_code", "init_pool_worker", "interrupts_reraised",
-    "sigterm_raises",
+    "raise_if_interrupted", "signals_recorded", "sigterm_raises",
 ]
 
 EXIT_INTERRUPTED = 130
@@ -40,6 +40,57 @@ _PR_SET_PDEATHSIG = 1
 
 class Terminated(KeyboardInterrupt):
     """Raised by the SIGTERM handler of :func:`sigterm_raises`."""
+
+
+_pending: list[int] = []
+"""Signals seen by a recording handler and not yet raised by :func:`raise_if_interrupted`."""
+
+
+def raise_if_interrupted() -> None:
+    """Raise the KeyboardInterrupt (or :class:`Terminated`) of a signal something swallowed.
+
+    A Ctrl-C that lands while CasADi's SWIG layer converts arguments becomes a
+    ``NotImplementedError: Wrong number or type of arguments``; inside CVODES a
+    ``RuntimeError``; code that catches Exception around a solve then takes it for a
+    failure of the case.  Such code calls this first, so that the interrupt wins.
+    Signals are recorded while :func:`signals_recorded` (the ``esail-ocp`` command) or
+    :func:`interrupts_reraised` (each Ipopt solve and propagation) is active.
+    """
+    if _pending:
+        signum = _pending[0]
+        _pending.clear()
+        if signum == signal.SIGTERM:
+            raise Terminated("terminated by SIGTERM")
+        raise KeyboardInterrupt
+
+
+def _recording(handler):
+    def wrapper(signum, frame):
+        if not _pending:
+            _pending.append(signum)
+        handler(signum, frame)
+
+    wrapper.recorded = handler
+    return wrapper
+
+
+@contextmanager
+def signals_recorded() -> Iterator[None]:
+    """While active (main thread only), SIGINT and SIGTERM are also recorded for :func:`raise_if_interrupted`."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    previous = {}
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        handler = signal.getsignal(signum)
+        if callable(handler):
+            previous[signum] = handler
+            signal.signal(signum, _recording(handler))
+    try:
+        yield
+    finally:
+        for signum, handler in previous.items():
+            signal.signal(signum, handler)
 
 
 def _raise_terminated(signum, frame) -> None:
@@ -65,8 +116,8 @@ def exit_code(exc: KeyboardInterrupt) -> int:
 
 
 def signal_name(exc: KeyboardInterrupt) -> str:
-    """``'SIGTERM'`` or ``'SIGINT'``, for the one-line message."""
-    return "SIGTERM" if isinstance(exc, Terminated) else "SIGINT"
+    """``'terminated (SIGTERM)'`` or ``'interrupted (SIGINT)'``, for the one-line message."""
+    return "terminated (SIGTERM)" if isinstance(exc, Terminated) else "interrupted (SIGINT)"
 
 
 def init_pool_worker(parent_pid: int | None = None) -> None:
@@ -104,6 +155,7 @@ def interrupts_reraised() -> Iterator[None]:
     if threading.current_thread() is not threading.main_thread():
         yield
         return
+    raise_if_interrupted()  # one swallowed elsewhere since: stop before starting more work
     caught: list[tuple[int, object]] = []
     previous: dict[int, object] = {}
     for signum in (signal.SIGINT, signal.SIGTERM):
@@ -113,6 +165,8 @@ def interrupts_reraised() -> Iterator[None]:
 
         def wrapper(number, frame, _handler=handler):
             caught.append((number, _handler))
+            if not _pending:
+                _pending.append(number)
             _handler(number, frame)
 
         previous[signum] = handler
@@ -121,6 +175,9 @@ def interrupts_reraised() -> Iterator[None]:
     sys.stderr = _WithoutInterruptWarning(stderr, caught)
     try:
         yield
+    except KeyboardInterrupt:  # raised, so no longer pending
+        _pending.clear()
+        raise
     except Exception:  # whatever CasADi made of the interrupt, the interrupt is what is reported
         if not caught:
             raise
@@ -130,6 +187,7 @@ def interrupts_reraised() -> Iterator[None]:
             signal.signal(signum, handler)
     if caught:
         number, handler = caught[0]
+        _pending.clear()
         handler(number, None)
         raise KeyboardInterrupt  # a handler that returned: still never report the solve as a failure
 

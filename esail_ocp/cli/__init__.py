@@ -41,17 +41,17 @@ def main(argv: list[str] | None = None) -> int:
     3 an executor or internal failure, 130 interrupted (SIGINT), 143 terminated (SIGTERM); every
     non-zero status comes with one line on stderr that names the option or file.
     """
-    from esail_ocp.interrupts import exit_code, signal_name, sigterm_raises
+    from esail_ocp.interrupts import exit_code, signal_name, signals_recorded, sigterm_raises
 
     argv = sys.argv[1:] if argv is None else list(argv)
     command = argv[0] if argv and argv[0] in _COMMANDS else None
     prog = "esail-ocp" + (f" {command}" if command else "")
-    with sigterm_raises():
+    with sigterm_raises(), signals_recorded():
         try:
             args = build_parser().parse_args(argv)
             return int(args._handler(args) or 0)
         except KeyboardInterrupt as exc:
-            print(f"{prog}: interrupted ({signal_name(exc)}); nothing was written for the unfinished work",
+            print(f"{prog}: {signal_name(exc)}; nothing was written for the unfinished work",
                   file=sys.stderr)
             return exit_code(exc)
         except MemoryError:

@@ -18,6 +18,7 @@ import sys
 
 from esail_ocp.cli.checks import check_output_dir, load_initial_guess
 from esail_ocp.constants import AU, MM_PER_S2
+from esail_ocp.interrupts import raise_if_interrupted
 
 __all__ = ["add_arguments", "main"]
 
@@ -86,10 +87,12 @@ def main(args: argparse.Namespace) -> int:
         return 2
     try:
         result = solve_min_time(problem, options, initial_guess=guess, progress=True)
+        raise_if_interrupted()  # a Ctrl-C the solver swallowed (a failed verification, say): nothing is written
     except (ValueError, TypeError) as exc:
         print(f"esail-ocp solve: error: {exc}", file=sys.stderr)
         return 2
     except RuntimeError as exc:  # CasADi/Ipopt refusing the numerical options (an unknown linear solver, ...)
+        raise_if_interrupted()
         last = str(exc).strip().splitlines()[-1] if str(exc).strip() else type(exc).__name__
         print(f"esail-ocp solve: error: the numerical options were refused: {last}", file=sys.stderr)
         return 2

@@ -225,7 +225,7 @@ def _run(args: argparse.Namespace, study, solver, out: Path, executor) -> int:
         print(f"esail-ocp study: {exc}", file=sys.stderr)
         return 3
     except KeyboardInterrupt as exc:
-        print(f"esail-ocp study: interrupted ({signal_name(exc)}); finished cases are stored in {out}, "
+        print(f"esail-ocp study: {signal_name(exc)}; finished cases are stored in {out}, "
               "run the same command to resume", file=sys.stderr)
         return exit_code(exc)
     except RuntimeError as exc:

@@ -13,6 +13,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any, ClassVar
 
+from esail_ocp.interrupts import raise_if_interrupted
 from esail_ocp.studies.definition import Case
 from esail_ocp.studies.records import case_record
 
@@ -73,7 +74,9 @@ def _solve_once(solve_case: SolveCase, study_name: str, case: Case, guess: Any, 
     try:
         result, error = solve_case(case.problem, guess), None
     except Exception as exc:
+        raise_if_interrupted()  # a Ctrl-C turned into an error by CasADi is no failure of the case
         result, error = None, f"{type(exc).__name__}: {exc}"
+    raise_if_interrupted()  # nor is a verification it broke: no record for an interrupted case
     wall = time.perf_counter() - start
     try:
         record = case_record(study_name, case, result, error, wall, source, solver.solver_id, solver.source_hash)
