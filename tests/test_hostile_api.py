@@ -6,6 +6,7 @@ must name the argument, and no call may take more than a few seconds.
 
 import math
 import time
+import tracemalloc
 
 import numpy as np
 import pytest
@@ -30,6 +31,7 @@ X0 = circular_state(AU)
 H0 = math.sqrt(MU_SUN * AU)
 NAN, INF = float("nan"), float("inf")
 TIME_LIMIT = 3.0  # [s] per call
+MEMORY_LIMIT = 50 * 2**20  # [bytes] of Python/numpy allocations per call
 
 BAD_CALLS = [
     # --- hangs before: NaN / inf output or switch times inside CVODES
@@ -110,10 +112,17 @@ BAD_CALLS = [
 
 @pytest.mark.parametrize("call, error, words", BAD_CALLS, ids=[f"bad{k}" for k in range(len(BAD_CALLS))])
 def test_bad_call_raises_naming_the_argument_promptly(call, error, words):
+    tracemalloc.start()
     tic = time.perf_counter()
-    with pytest.raises(error) as info:
-        call()
-    assert time.perf_counter() - tic < TIME_LIMIT
+    try:
+        with pytest.raises(error) as info:
+            call()
+        elapsed = time.perf_counter() - tic
+        peak = tracemalloc.get_traced_memory()[1]
+    finally:
+        tracemalloc.stop()
+    assert elapsed < TIME_LIMIT
+    assert peak < MEMORY_LIMIT
     message = str(info.value)
     for word in words:
         assert word in message, f"{word!r} not in {message!r}"

@@ -34,6 +34,17 @@ SCHEDULER_CONNECT_TIMEOUT = 3.0
 
 _SCHEDULER_PROTOCOLS = ("tcp", "tls", "ws", "wss")
 
+IPOPT_LINEAR_SOLVERS = ("mumps", "ma27", "ma57", "ma77", "ma86", "ma97", "pardiso", "pardisomkl", "spral", "wsmp",
+                        "custom")
+"""Values Ipopt 3.14 accepts for ``linear_solver`` (any other makes CasADi raise when the NLP is built)."""
+
+
+def check_linear_solver(value: Any, option: str = "--collocation linear_solver") -> str:
+    """One of :data:`IPOPT_LINEAR_SOLVERS` (whether its library is installed shows only at the solve)."""
+    if value not in IPOPT_LINEAR_SOLVERS:
+        raise ValueError(f"{option}={value!r}: Ipopt knows {', '.join(IPOPT_LINEAR_SOLVERS)}")
+    return value
+
 
 def check_output_dir(path: str | os.PathLike, option: str = "--out") -> Path:
     """Create ``path`` if needed and make sure a file can be written in it; the folder as a Path."""

@@ -30,6 +30,7 @@ import numpy as np
 
 from esail_ocp.cli.checks import (
     check_grid_size,
+    check_linear_solver,
     check_output_dir,
     connect_scheduler,
     check_study_size,
@@ -100,6 +101,8 @@ def _collocation_overrides(items: list[str]) -> dict[str, Any]:
                     value = float(text)
                 except ValueError:
                     value = text
+        if key.strip() == "linear_solver":
+            check_linear_solver(value)
         out[key.strip()] = value
     return out
 

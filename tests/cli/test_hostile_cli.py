@@ -10,6 +10,7 @@ import socket
 import subprocess
 import sys
 import time
+import tracemalloc
 
 import pytest
 
@@ -17,6 +18,7 @@ from esail_ocp.cli import main
 from esail_ocp.cli.checks import MAX_AXIS_POINTS
 
 TIME_LIMIT = 5.0  # [s] per command
+MEMORY_LIMIT = 200 * 2**20  # [bytes] of Python/numpy allocations per command (the first imports included)
 
 
 @pytest.fixture()
@@ -74,6 +76,8 @@ BAD = [
     (["study", "ac-sweep", "--out", "{tmp}/s", "--collocation", "foo=1"], 2, ["--collocation", "foo"]),
     (["study", "ac-sweep", "--out", "{tmp}/s", "--collocation", "intervals"], 2, ["--collocation", "KEY=VALUE"]),
     (["study", "ac-sweep", "--out", "{tmp}/s", "--collocation", "intervals=-3"], 2, ["intervals"]),
+    (["study", "ac-sweep", "--out", "{tmp}/s", "--collocation", "linear_solver=foo"], 2,
+     ["--collocation linear_solver='foo'", "mumps"]),
     (["study", "ac-sweep", "--out", "{tmp}/s", "--ac", f"0.1:1:{10**9}"], 2, ["--ac", "MAX_AXIS_POINTS"]),
     (["study", "ac-sweep", "--out", "{tmp}/s", "--ac", "0.1:1:x"], 2, ["--ac", "LOW:HIGH:N"]),
     (["study", "ac-sweep", "--out", "{tmp}/s", "--ac", "0.1:1:0"], 2, ["--ac", "N must be"]),
@@ -105,12 +109,17 @@ BAD = [
 def test_bad_command_line_exits_with_one_named_line(argv, code, words, files, capsys):
     dead = _dead_port()
     argv = [a.format(tmp=files, dead=dead) for a in argv]
+    tracemalloc.start()
     tic = time.perf_counter()
     try:
         got = main(argv)
     except SystemExit as exc:  # argparse's own errors: usage and one error line, exit 2
         got = exc.code
-    elapsed = time.perf_counter() - tic
+    finally:
+        elapsed = time.perf_counter() - tic
+        peak = tracemalloc.get_traced_memory()[1]
+        tracemalloc.stop()
+    assert peak < MEMORY_LIMIT
     err = capsys.readouterr().err
     assert got == code, err
     assert elapsed < TIME_LIMIT
