@@ -29,7 +29,7 @@ from functools import cache
 import casadi as ca
 import numpy as np
 
-from esail_ocp.validation import check_finite
+from esail_ocp.validation import as_real_array, check_finite
 
 STATE_NAMES: tuple[str, ...] = ("r", "theta", "r_dot", "h")
 CONTROL_NAMES: tuple[str, ...] = ("u_r", "u_theta")
@@ -95,7 +95,7 @@ def controls_to_pitch(u) -> tuple[np.ndarray, np.ndarray]:
 
     Where the throttle is zero the pitch angle is undefined and returned as NaN.
     """
-    u = check_finite("u", u)
+    u = as_real_array("u", u)  # NaN passes through: an unconverged iterate is still unpacked
     if u.ndim == 0 or u.shape[-1] != N_CONTROLS:
         raise ValueError(f"u must have shape (..., 2): (u_r, u_theta) along the last axis; got shape {u.shape}")
     throttle = np.hypot(u[..., 0], u[..., 1])

@@ -24,6 +24,7 @@ from esail_ocp.constants import SUN_AU
 from esail_ocp.dynamics.model import N_CONTROLS, N_STATES, esail_ode, pitch_controls
 from esail_ocp.interrupts import interrupts_reraised
 from esail_ocp.validation import (
+    as_real_array,
     check_characteristic_acceleration,
     check_finite,
     check_propagation_span,
@@ -115,12 +116,13 @@ def circular_state(radius: float) -> np.ndarray:
 
 
 def to_canonical_state(state_si) -> np.ndarray:
-    """Convert SI states ``(..., 4)`` to canonical units."""
+    """Convert SI states ``(..., 4)`` to canonical units (NaN, a missing state, stays NaN)."""
     return _states(state_si, "state_si") / _STATE_SCALE
 
 
 def _states(value, name: str) -> np.ndarray:
-    arr = check_finite(name, value)
+    # shape and type are checked; NaN passes through, the marker of a missing state in a table
+    arr = as_real_array(name, value)
     if arr.ndim == 0 or arr.shape[-1] != N_STATES:
         raise ValueError(f"{name} must have shape (..., 4): (r, theta, r_dot, h) along the last axis; "
                          f"got shape {arr.shape}")
@@ -128,7 +130,7 @@ def _states(value, name: str) -> np.ndarray:
 
 
 def to_si_state(state_canonical) -> np.ndarray:
-    """Convert canonical states ``(..., 4)`` to SI units."""
+    """Convert canonical states ``(..., 4)`` to SI units (NaN, a missing state, stays NaN)."""
     return _states(state_canonical, "state_canonical") * _STATE_SCALE
 
 
@@ -249,6 +251,12 @@ def propagate_piecewise(
     return Trajectory(t=t_out, states=to_si_state(result))
 
 
+def _law(thrust_model):
+    from esail_ocp.dynamics.thrust import ThrustModel, thrust_model as build
+
+    return thrust_model if isinstance(thrust_model, ThrustModel) else build(thrust_model)
+
+
 def _pitch_angle(value) -> float:
     alpha = check_real_scalar("pitch_angle", value, "rad")
     if not abs(alpha) < np.pi / 2:
@@ -264,6 +272,7 @@ def propagate_constant_pitch(
     stop_radius: float | None = None,
     rtol: float = DEFAULT_TOLERANCE,
     atol: float = DEFAULT_TOLERANCE,
+    thrust_model=None,
 ) -> Trajectory:
     """Propagate Eqs. (2)-(4) with the sail at a constant pitch angle.
 
@@ -284,6 +293,10 @@ def propagate_constant_pitch(
         located to the integrator's accuracy by Newton iteration on r(t).
     rtol, atol : float
         CVODES tolerances in canonical units.
+    thrust_model : ThrustModel or str, optional
+        The thrust law (:mod:`esail_ocp.dynamics.thrust`) that turns the pitch into
+        the acceleration, e.g. ``"huo2018"`` (then ``pitch_angle`` is the sail pitch
+        alpha_n, in [-90, 90] deg); Eq. (1) by default.
 
     Returns
     -------
@@ -306,7 +319,7 @@ def propagate_constant_pitch(
     if stop_radius is not None:
         stop_radius = check_real_scalar("stop_radius", stop_radius, "m", 0.0, low_open=True)
     check_propagation_span(t[-1], x0[0], "t_eval")
-    u = pitch_controls(pitch_angle)
+    u = pitch_controls(pitch_angle) if thrust_model is None else _law(thrust_model).acceleration(pitch_angle)
     times = np.concatenate(([0.0], t)) if t[0] > 0.0 else t
     if times.size == 1:
         return Trajectory(t=t, states=np.atleast_2d(x0).copy())
@@ -366,8 +379,11 @@ def flyby_time(
     initial_radius: float = SUN_AU.length,
     rtol: float = DEFAULT_TOLERANCE,
     atol: float = DEFAULT_TOLERANCE,
+    thrust_model=None,
 ) -> float:
     """Numerical constant-pitch flight time from a circular orbit to ``target_radius`` [s].
+
+    ``thrust_model`` as in :func:`propagate_constant_pitch` (Eq. 1 by default).
 
     The first time the propagated radius reaches the target (the paper's flyby
     times).  The integration horizon is three times the analytic estimate of
@@ -386,12 +402,18 @@ def flyby_time(
     check_characteristic_acceleration(characteristic_acceleration)
     check_real_scalar("characteristic_acceleration", characteristic_acceleration, "m/s^2", 0.0, low_open=True)
     _pitch_angle(pitch_angle)
+    a_eff, alpha_eff = characteristic_acceleration, pitch_angle
+    if thrust_model is not None:  # the horizon of the equivalent Eq. (1) sail
+        from esail_ocp.dynamics.thrust import equivalent_constant_pitch
+
+        a_eff, alpha_eff = (float(v) for v in equivalent_constant_pitch(_law(thrust_model), pitch_angle,
+                                                                         characteristic_acceleration))
     try:
-        horizon = 3.0 * float(flight_time_to_radius(target_radius, characteristic_acceleration, pitch_angle,
-                                                    initial_radius, alpha_max=abs(pitch_angle)))
+        horizon = 3.0 * float(flight_time_to_radius(target_radius, a_eff, alpha_eff,
+                                                    initial_radius, alpha_max=abs(alpha_eff)))
     except ValueError:
         horizon = 100.0 * 365.25 * 86_400.0
     t = np.linspace(0.0, max(horizon, 0.05 * SUN_AU.time), 200)
     traj = propagate_constant_pitch(characteristic_acceleration, pitch_angle, t, circular_state(initial_radius),
-                                    stop_radius=target_radius, rtol=rtol, atol=atol)
+                                    stop_radius=target_radius, rtol=rtol, atol=atol, thrust_model=thrust_model)
     return float(traj.event_time)
