@@ -9,6 +9,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import os
+import signal
 import sys
 
 _COMMANDS = {
@@ -41,26 +42,45 @@ def main(argv: list[str] | None = None) -> int:
     3 an executor or internal failure, 130 interrupted (SIGINT), 143 terminated (SIGTERM); every
     non-zero status comes with one line on stderr that names the option or file.
     """
-    from esail_ocp.interrupts import exit_code, signal_name, signals_recorded, sigterm_raises
+    from esail_ocp.interrupts import signals_recorded, sigterm_raises
 
+    process = argv is None  # the console command, not a call from Python (a test, a notebook)
     argv = sys.argv[1:] if argv is None else list(argv)
     command = argv[0] if argv and argv[0] in _COMMANDS else None
     prog = "esail-ocp" + (f" {command}" if command else "")
     with sigterm_raises(), signals_recorded():
-        try:
-            args = build_parser().parse_args(argv)
-            return int(args._handler(args) or 0)
-        except KeyboardInterrupt as exc:
-            print(f"{prog}: {signal_name(exc)}; nothing was written for the unfinished work",
-                  file=sys.stderr)
-            return exit_code(exc)
-        except MemoryError:
-            print(f"{prog}: error: out of memory; reduce the problem or the mesh (see --intervals)",
-                  file=sys.stderr)
-            return 2
-        except Exception as exc:  # a bug, not an input error: one line, the traceback on request
-            if os.environ.get("ESAIL_OCP_TRACEBACK"):
-                raise
-            print(f"{prog}: internal error: {type(exc).__name__}: {exc} (set ESAIL_OCP_TRACEBACK=1 for the "
-                  "traceback)", file=sys.stderr)
-            return 3
+        code = _dispatch(argv, prog, process)
+    if process:
+        _ignore_signals()
+    return code
+
+
+def _ignore_signals() -> None:
+    """The run is over (or being reported): a late Ctrl-C must not turn it into a death by SIGINT."""
+    for signum in (signal.SIGINT, signal.SIGTERM):
+        signal.signal(signum, signal.SIG_IGN)
+
+
+def _dispatch(argv: list[str], prog: str, process: bool) -> int:
+    from esail_ocp.interrupts import exit_code, signal_name
+
+    try:
+        args = build_parser().parse_args(argv)
+        code = int(args._handler(args) or 0)
+        if process:
+            _ignore_signals()
+        return code
+    except KeyboardInterrupt as exc:
+        if process:
+            _ignore_signals()
+        print(f"{prog}: {signal_name(exc)}; nothing was written for the unfinished work", file=sys.stderr)
+        return exit_code(exc)
+    except MemoryError:
+        print(f"{prog}: error: out of memory; reduce the problem or the mesh (see --intervals)", file=sys.stderr)
+        return 2
+    except Exception as exc:  # a bug, not an input error: one line, the traceback on request
+        if os.environ.get("ESAIL_OCP_TRACEBACK"):
+            raise
+        print(f"{prog}: internal error: {type(exc).__name__}: {exc} (set ESAIL_OCP_TRACEBACK=1 for the "
+              "traceback)", file=sys.stderr)
+        return 3
