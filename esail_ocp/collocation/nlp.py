@@ -7,7 +7,10 @@ joined by state continuity, plus a Mayer objective and final constraints on
 ``(x_f, t_f)``.  :mod:`esail_ocp.mintime.solver` uses it for the E-sail, and the
 Bryson-Ho maximum-radius transfer test uses it unchanged.
 
-The NLP is built from SX expressions once per mesh and solved by Ipopt.
+The NLP is built from SX expressions once per structure (mesh degrees, phase
+functions, final constraints, Ipopt options) and kept in a per-process
+:class:`SolverCache`; the problem's numbers, the mesh breaks and all bounds
+are passed to Ipopt at solve time.
 Decision variables and constraints are unpacked by name (``Solution``), not
 by strides into the flat vector.
 
@@ -20,6 +23,8 @@ LGR defects and the costate estimate ``lambda_k = -nu_k / w_k``.
 
 from __future__ import annotations
 
+import time
+from collections import OrderedDict
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 
@@ -29,7 +34,7 @@ import numpy as np
 from esail_ocp.collocation.transcription import Mesh
 from esail_ocp.interrupts import interrupts_reraised
 
-__all__ = ["Phase", "PhaseGuess", "PhaseSolution", "Solution", "MultiPhaseCollocation"]
+__all__ = ["Phase", "PhaseGuess", "PhaseSolution", "Solution", "MultiPhaseCollocation", "SolverCache", "SOLVER_CACHE"]
 
 
 @dataclass(frozen=True)
@@ -115,24 +120,218 @@ class Solution:
     final_costate: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
 
+class SolverCache:
+    """A bounded per-process LRU cache of built collocation NLPs (``casadi.nlpsol`` objects).
+
+    An entry is keyed by everything that fixes the structure of the NLP and
+    nothing else: per phase the mesh degrees (so the number of intervals and
+    of nodes) and the serialised ODE and path functions, the number of states
+    and parameters, the serialised final-constraint and objective functions,
+    and the Ipopt options.  Every number of the problem enters the NLP as the
+    parameter ``p`` (the ODE parameters, then the half widths of the mesh
+    intervals of each phase), and every bound (states, controls, path, phase
+    durations, the fixed initial state, the final constraints) is passed at
+    solve time, so neither is part of the key.
+
+    What invalidates an entry: nothing does in place -- a different key is a
+    different entry.  A changed mesh degree or interval count, a different
+    control set or number of phases, a final constraint of another form (e.g.
+    phased), a changed function expression (a number baked into a CasADi
+    function as a constant rather than passed in ``p`` changes its
+    serialisation, so it misses instead of answering wrongly) and any
+    different Ipopt option (CasADi fixes all nlpsol options at construction:
+    ``tol``, ``max_iter``, the warm-start ``mu_init``/``bound_push``/
+    ``bound_frac``) each build a new entry.  The least recently used entry is
+    dropped beyond ``maxsize``.
+
+    Attributes
+    ----------
+    hits, misses : int
+        Look-ups that found / built an entry since the last :meth:`clear`.
+    build_seconds : float
+        Time spent building (``casadi.nlpsol`` and the symbolic NLP) on misses.
+    """
+
+    def __init__(self, maxsize: int = 32) -> None:
+        self.maxsize = int(maxsize)
+        self._entries: OrderedDict = OrderedDict()
+        self.hits = self.misses = 0
+        self.build_seconds = 0.0
+
+    def get(self, key, build):
+        """The entry under ``key``, built by ``build()`` on a miss."""
+        entry = self._entries.get(key)
+        if entry is not None:
+            self.hits += 1
+            self._entries.move_to_end(key)
+            return entry
+        self.misses += 1
+        tic = time.perf_counter()
+        entry = build()
+        self.build_seconds += time.perf_counter() - tic
+        if self.maxsize > 0:
+            self._entries[key] = entry
+            while len(self._entries) > self.maxsize:
+                self._entries.popitem(last=False)
+        return entry
+
+    def __len__(self) -> int:
+        return len(self._entries)
+
+    def clear(self) -> None:
+        """Drop every entry and reset the counters."""
+        self._entries.clear()
+        self.hits = self.misses = 0
+        self.build_seconds = 0.0
+
+    def stats(self) -> dict[str, float]:
+        """``{"hits", "misses", "entries", "build_seconds"}``."""
+        return {"hits": self.hits, "misses": self.misses, "entries": len(self._entries),
+                "build_seconds": self.build_seconds}
+
+
+SOLVER_CACHE = SolverCache(32)
+"""The per-process cache every :class:`MultiPhaseCollocation` uses unless given another."""
+
+
+def _fingerprint(f: ca.Function | None) -> str | None:
+    return None if f is None else f.serialize()
+
+
+@dataclass(frozen=True)
+class _Built:
+    """A built NLP and the layout of its flat vectors (shared by every instance with the same structure)."""
+
+    solver: ca.Function
+    constraints: ca.Function
+    final_costate: ca.Function
+    w_index: tuple[dict[str, tuple[int, int]], ...]
+    g_defect: tuple[tuple[int, int], ...]
+    g_path: tuple[tuple[int, int] | None, ...]
+    g_final: tuple[int, int]
+    n_variables: int
+    n_constraints: int
+
+
+_SYM = ca.MX
+"""MX, not SX: MX differentiates each mapped phase function once, so an NLP builds in ~0.03 s instead of
+~0.13 s (Earth-Mars, 245 nodes); its Ipopt iterations cost ~30 % more (benchmarks/bench_mintime.py)."""
+_EXPAND: tuple[str, ...] = ()
+"""Derivatives to expand to SX ("jac", "hess"): as fast to evaluate as SX at half the SX build time, but the
+changed rounding sent one fragile case (a_c = 1 mm/s^2 to 2.5 AU) into Ipopt's restoration; off."""
+
+
+def _first(p: ca.SX, f: ca.Function) -> ca.SX:
+    """The leading entries of ``p`` that ``f``'s third input takes (a function may read only a prefix)."""
+    return p[: f.size1_in(2) * f.size2_in(2)]
+
+
+def _build(phases: Sequence[Phase], nx: int, n_p: int, n_q: int, final: ca.Function, objective: ca.Function,
+           opts: dict) -> _Built:
+    """The symbolic NLP: variables ``w``, parameters ``(p, q, half widths of every phase)``, constraints ``g``."""
+    p = _SYM.sym("p", n_p)
+    q = _SYM.sym("q", n_q)
+    w, g, params = [], [], [p, q]
+    w_index, g_defect, g_path = [], [], []
+    nw = ng = 0
+    t_start = _SYM(0.0)
+    x_prev_end = None
+    for k, ph in enumerate(phases):
+        n = ph.mesh.n_nodes
+        nv = ph.n_controls
+        # a later phase starts on the previous phase's end node (shared variables give
+        # state continuity and keep the LGR costate estimate valid at the phase start)
+        first = 0 if x_prev_end is None else 1
+        X_free = _SYM.sym(f"X{k}", nx, n - first)
+        X = X_free if x_prev_end is None else ca.horzcat(x_prev_end, X_free)
+        V = _SYM.sym(f"V{k}", nv, n - 1)
+        T = _SYM.sym(f"T{k}")
+        half = _SYM.sym(f"H{k}", 1, n - 1)
+        params.append(ca.vec(half))
+        idx = {}
+        for name, sym in (("X", X_free), ("V", V), ("T", T)):
+            idx[name] = (nw, nw + sym.numel())
+            nw += sym.numel()
+            w.append(ca.vec(sym))
+        w_index.append(idx)
+        d, _, _ = ph.mesh.collocation_matrices()
+        d_t = ca.sparsify(ca.DM(d.T))
+        f = ph.ode.map(n - 1)(X[:, :-1], V if nv else ca.DM.zeros(0, n - 1), _first(p, ph.ode))
+        defect = ca.mtimes(X, d_t) - T * (f * ca.repmat(half, nx, 1))
+        g_defect.append((ng, ng + defect.numel()))
+        g.append(ca.vec(defect))
+        ng += defect.numel()
+        if ph.path is not None:
+            gp = ph.path.map(n - 1)(X[:, :-1], V, _first(p, ph.path))
+            g_path.append((ng, ng + gp.numel()))
+            g.append(ca.vec(gp))
+            ng += gp.numel()
+        else:
+            g_path.append(None)
+        x_prev_end = X[:, -1]
+        t_start = t_start + T
+
+    with_q = final.n_in() == 3
+    g_final = final(x_prev_end, t_start, q) if with_q else final(x_prev_end, t_start)
+    # lambda(t_f) = (d g_f / d x_f)^T nu_f  (transversality, Mayer objective free of x_f)
+    nu_f = _SYM.sym("nu_f", g_final.numel())
+    xf, tf = _SYM.sym("xf", nx), _SYM.sym("tf")
+    dg_dx = ca.Function("dg_dx", [xf, tf, q], [ca.jacobian(final(xf, tf, q) if with_q else final(xf, tf), xf)])
+    x_all, p_all = ca.vertcat(*w), ca.vertcat(*params)
+    final_costate = ca.Function("final_costate", [x_all, p_all, nu_f],
+                                [ca.mtimes(dg_dx(x_prev_end, t_start, q).T, nu_f)])
+    g_fin = (ng, ng + g_final.numel())
+    g.append(g_final)
+    ng += g_final.numel()
+    J = objective(x_prev_end, t_start, q) if objective.n_in() == 3 else objective(x_prev_end, t_start)
+    nlp = {"x": x_all, "p": p_all, "f": J, "g": ca.vertcat(*g)}
+    if _SYM is ca.MX:
+        # MX differentiates each mapped phase function once (cheap to build); expanding the derivatives
+        # to SX makes them as fast to evaluate as an all-SX NLP, at a third of its construction time
+        lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", ng)
+        if "jac" in _EXPAND:
+            jac_g = ca.Function("nlp_jac_g", [x_all, p_all], [nlp["g"], ca.jacobian(nlp["g"], x_all)],
+                                ["x", "p"], ["g", "jac_g_x"]).expand()
+            opts = dict(opts, jac_g=jac_g)
+        if "hess" in _EXPAND:
+            hess = ca.triu(ca.hessian(lam_f * J + ca.dot(lam_g, nlp["g"]), x_all)[0])
+            hess_lag = ca.Function("nlp_hess_l", [x_all, p_all, lam_f, lam_g], [hess],
+                                   ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"]).expand()
+            opts = dict(opts, hess_lag=hess_lag)
+    solver = ca.nlpsol("lgr_collocation", "ipopt", nlp, opts)
+    return _Built(solver, ca.Function("g", [x_all, p_all], [nlp["g"]]), final_costate, tuple(w_index),
+                  tuple(g_defect), tuple(g_path), g_fin, nw, ng)
+
+
 class MultiPhaseCollocation:
     """LGR collocation NLP of phases linked by state continuity.
+
+    The NLP is parametric: its structure (built once and kept in
+    :data:`SOLVER_CACHE`, see :class:`SolverCache`) depends only on the phase
+    meshes' degrees, the phase functions, the final-constraint and objective
+    functions and the Ipopt options; ``parameters``, the mesh breaks and every
+    bound are numbers passed to Ipopt at solve time.
 
     Parameters
     ----------
     phases : sequence of Phase
     parameters : sequence of float
-        Values of the ODE parameter ``p`` (fixed).
+        Values of the parameter ``p`` of the ODEs and path constraints (a function whose third input is
+        shorter reads the leading entries).
     initial_state : sequence of float
         State at t = 0 (fixed).
     state_lower, state_upper : sequence of float
         Box bounds of the states at every node.
     final : casadi.Function
-        ``(x_f, t_f) -> g_f`` with ``final_lower <= g_f <= final_upper``.
+        ``(x_f, t_f) -> g_f`` or ``(x_f, t_f, q) -> g_f`` with ``final_lower <= g_f <= final_upper``.
     objective : casadi.Function
-        ``(x_f, t_f) -> J`` minimised (Mayer form).
+        ``(x_f, t_f) -> J`` or ``(x_f, t_f, q) -> J`` minimised (Mayer form).
+    final_parameters : sequence of float
+        Values of ``q`` (e.g. the target orbit), passed at solve time like ``parameters``.
     ipopt_options : dict
         Options passed to Ipopt (``ipopt.`` prefix added).
+    cache : SolverCache, optional
+        Where built NLPs are kept; :data:`SOLVER_CACHE` by default, ``SolverCache(0)`` builds every time.
     """
 
     def __init__(
@@ -147,93 +346,58 @@ class MultiPhaseCollocation:
         final_upper: Sequence[float],
         objective: ca.Function,
         ipopt_options: dict | None = None,
+        cache: SolverCache | None = None,
+        final_parameters: Sequence[float] = (),
     ) -> None:
         self.phases = tuple(phases)
         self.nx = int(self.phases[0].ode.size1_in(0))
-        p = ca.DM(np.asarray(parameters, dtype=float))
-        x_init = np.asarray(initial_state, dtype=float)
-        xl, xu = np.asarray(state_lower, dtype=float), np.asarray(state_upper, dtype=float)
-        w, lbw, ubw, g, lbg, ubg = [], [], [], [], [], []
-        self._w_index: list[dict[str, tuple[int, int]]] = []
-        self._g_defect: list[tuple[int, int]] = []
-        self._weights: list[np.ndarray] = []
-        nw = ng = 0
-        t_start = ca.SX(0.0)
-        x_prev_end = None
-
-        for k, ph in enumerate(self.phases):
-            n = ph.mesh.n_nodes
-            nv = ph.n_controls
-            # a later phase starts on the previous phase's end node (shared variables give
-            # state continuity and keep the LGR costate estimate valid at the phase start)
-            first = 0 if x_prev_end is None else 1
-            X_free = ca.SX.sym(f"X{k}", self.nx, n - first)
-            X = X_free if x_prev_end is None else ca.horzcat(x_prev_end, X_free)
-            V = ca.SX.sym(f"V{k}", nv, n - 1)
-            T = ca.SX.sym(f"T{k}")
-            idx = {}
-            m = n - first
-            for name, sym, lo, hi in (
-                ("X", X_free, np.tile(xl[:, None], (1, m)), np.tile(xu[:, None], (1, m))),
-                ("V", V, np.tile(np.reshape(ph.control_lower, (nv, 1)), (1, n - 1)),
-                 np.tile(np.reshape(ph.control_upper, (nv, 1)), (1, n - 1))),
-                ("T", T, np.array([[ph.duration_lower]]), np.array([[ph.duration_upper]])),
-            ):
-                if name == "X" and k == 0:
-                    lo = lo.copy()
-                    hi = hi.copy()
-                    lo[:, 0] = hi[:, 0] = x_init
-                size = sym.numel()
-                idx[name] = (nw, nw + size)
-                nw += size
-                w.append(ca.vec(sym))
-                lbw.append(np.asarray(lo, dtype=float).ravel(order="F"))
-                ubw.append(np.asarray(hi, dtype=float).ravel(order="F"))
-            self._w_index.append(idx)
-
-            d, half, weights = ph.mesh.collocation_matrices()
-            self._weights.append(weights)
-            d_t = ca.sparsify(ca.DM(d.T))
-            f = ph.ode.map(n - 1)(X[:, :-1], V if nv else ca.DM.zeros(0, n - 1), p)
-            defect = ca.mtimes(X, d_t) - T * ca.mtimes(f, ca.diag(ca.DM(half)))
-            self._g_defect.append((ng, ng + defect.numel()))
-            g.append(ca.vec(defect))
-            lbg.append(np.zeros(defect.numel()))
-            ubg.append(np.zeros(defect.numel()))
-            ng += defect.numel()
-            if ph.path is not None:
-                gp = ph.path.map(n - 1)(X[:, :-1], V, p)
-                m = gp.size1()
-                g.append(ca.vec(gp))
-                lbg.append(np.tile(np.asarray(ph.path_lower, dtype=float), n - 1))
-                ubg.append(np.tile(np.asarray(ph.path_upper, dtype=float), n - 1))
-                ng += m * (n - 1)
-            x_prev_end = X[:, -1]
-            t_start = t_start + T
-
-        g_final = final(x_prev_end, t_start)
-        # lambda(t_f) = (d g_f / d x_f)^T nu_f  (transversality, Mayer objective free of x_f)
-        nu_f = ca.SX.sym("nu_f", g_final.numel())
-        self._final_costate = ca.Function(
-            "final_costate", [ca.vertcat(*w), nu_f], [ca.mtimes(ca.jacobian(g_final, x_prev_end).T, nu_f)]
-        )
-        self._g_final = (ng, ng + g_final.numel())
-        g.append(g_final)
-        lbg.append(np.asarray(final_lower, dtype=float).ravel())
-        ubg.append(np.asarray(final_upper, dtype=float).ravel())
-
-        nlp = {"x": ca.vertcat(*w), "f": objective(x_prev_end, t_start), "g": ca.vertcat(*g)}
+        p = np.atleast_1d(np.asarray(parameters, dtype=float)).ravel()
+        q = np.atleast_1d(np.asarray(final_parameters, dtype=float)).ravel()
         opts = {"print_time": False, "ipopt.print_level": 0, "ipopt.sb": "yes"}
         opts.update({f"ipopt.{key}": value for key, value in (ipopt_options or {}).items()})
-        self._solver = ca.nlpsol("lgr_collocation", "ipopt", nlp, opts)
-        self.constraint_function = ca.Function("g", [nlp["x"]], [nlp["g"]])
-        self._lbw, self._ubw = np.concatenate(lbw), np.concatenate(ubw)
-        self._lbg, self._ubg = np.concatenate(lbg), np.concatenate(ubg)
-        self.n_variables, self.n_constraints = nw, int(self._lbg.size)
+        key = (
+            self.nx, p.size, q.size,
+            tuple((ph.mesh.degrees, _fingerprint(ph.ode), _fingerprint(ph.path)) for ph in self.phases),
+            _fingerprint(final), _fingerprint(objective), tuple(sorted((k, repr(v)) for k, v in opts.items())),
+        )
+        cache = SOLVER_CACHE if cache is None else cache
+        self._built = cache.get(key, lambda: _build(self.phases, self.nx, p.size, q.size, final, objective, opts))
+        b = self._built
+        self.n_variables, self.n_constraints = b.n_variables, b.n_constraints
+
+        x_init = np.asarray(initial_state, dtype=float)
+        xl, xu = np.asarray(state_lower, dtype=float), np.asarray(state_upper, dtype=float)
+        lbw, ubw = np.empty(b.n_variables), np.empty(b.n_variables)
+        lbg, ubg = np.zeros(b.n_constraints), np.zeros(b.n_constraints)
+        halves, self._weights = [p, q], []
+        for k, (ph, idx, gp) in enumerate(zip(self.phases, b.w_index, b.g_path)):
+            n, nv = ph.mesh.n_nodes, ph.n_controls
+            m = n - (0 if k == 0 else 1)
+            lo, hi = np.tile(xl[:, None], (1, m)), np.tile(xu[:, None], (1, m))
+            if k == 0:
+                lo[:, 0] = hi[:, 0] = x_init
+            lbw[slice(*idx["X"])], ubw[slice(*idx["X"])] = lo.ravel(order="F"), hi.ravel(order="F")
+            lbw[slice(*idx["V"])] = np.tile(np.asarray(ph.control_lower, dtype=float), n - 1)
+            ubw[slice(*idx["V"])] = np.tile(np.asarray(ph.control_upper, dtype=float), n - 1)
+            lbw[slice(*idx["T"])], ubw[slice(*idx["T"])] = ph.duration_lower, ph.duration_upper
+            if gp is not None:
+                lbg[slice(*gp)] = np.tile(np.asarray(ph.path_lower, dtype=float), n - 1)
+                ubg[slice(*gp)] = np.tile(np.asarray(ph.path_upper, dtype=float), n - 1)
+            _, half, weights = ph.mesh.collocation_matrices()
+            halves.append(half)
+            self._weights.append(weights)
+        lbg[slice(*b.g_final)] = np.asarray(final_lower, dtype=float).ravel()
+        ubg[slice(*b.g_final)] = np.asarray(final_upper, dtype=float).ravel()
+        self._lbw, self._ubw, self._lbg, self._ubg = lbw, ubw, lbg, ubg
+        self._p = np.concatenate(halves)
+
+    def constraints(self, w: np.ndarray) -> np.ndarray:
+        """The constraint vector ``g(w)`` at the parameters of this instance."""
+        return np.asarray(self._built.constraints(w, self._p)).ravel()
 
     def _pack(self, guesses: Sequence[PhaseGuess]) -> np.ndarray:
         w0 = np.zeros(self.n_variables)
-        for k, (idx, gs, ph) in enumerate(zip(self._w_index, guesses, self.phases)):
+        for k, (idx, gs, ph) in enumerate(zip(self._built.w_index, guesses, self.phases)):
             n = ph.mesh.n_nodes
             x = np.asarray(gs.states, dtype=float).reshape(n, self.nx)
             w0[slice(*idx["X"])] = (x if k == 0 else x[1:]).ravel()
@@ -246,17 +410,18 @@ class MultiPhaseCollocation:
     def solve(self, guesses: Sequence[PhaseGuess]) -> Solution:
         """Solve from one :class:`PhaseGuess` per phase; never raises on an Ipopt failure."""
         x0 = self._pack(guesses)
+        b = self._built
         try:
             with interrupts_reraised():
-                out = self._solver(x0=x0, lbx=self._lbw, ubx=self._ubw, lbg=self._lbg, ubg=self._ubg)
-            stats = self._solver.stats()
+                out = b.solver(x0=x0, p=self._p, lbx=self._lbw, ubx=self._ubw, lbg=self._lbg, ubg=self._ubg)
+            stats = b.solver.stats()
         except RuntimeError as exc:  # evaluation errors (NaN in the model) surface here
             return Solution(False, f"CasADi/Ipopt error: {exc}", 0, float("nan"), ())
         w = np.asarray(out["x"]).ravel()
         lam = np.asarray(out["lam_g"]).ravel()
         phases = []
         start = 0.0
-        for idx, (g0, g1), weights, ph in zip(self._w_index, self._g_defect, self._weights, self.phases):
+        for idx, (g0, g1), weights, ph in zip(b.w_index, b.g_defect, self._weights, self.phases):
             n, nv = ph.mesh.n_nodes, ph.n_controls
             states = w[slice(*idx["X"])].reshape(-1, self.nx)
             if phases:
@@ -269,6 +434,7 @@ class MultiPhaseCollocation:
             )
             start += duration
         status = str(stats.get("return_status", "unknown"))
+        nu_f = lam[slice(*b.g_final)]
         return Solution(
             # only a full convergence counts: "Solved_To_Acceptable_Level" is not presented as an optimum
             success=bool(stats.get("success", False)) and status == "Solve_Succeeded",
@@ -276,6 +442,6 @@ class MultiPhaseCollocation:
             iterations=int(stats.get("iter_count", 0)),
             objective=float(out["f"]),
             phases=tuple(phases),
-            final_multipliers=lam[slice(*self._g_final)],
-            final_costate=np.asarray(self._final_costate(w, lam[slice(*self._g_final)])).ravel(),
+            final_multipliers=nu_f,
+            final_costate=np.asarray(b.final_costate(w, self._p, nu_f)).ravel(),
         )

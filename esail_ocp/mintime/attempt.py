@@ -79,15 +79,25 @@ def duration_bounds(problem: Transfer, options: Collocation, durations: Sequence
     return [(max(0.0, d - s) / SUN_AU.time, (d + s) / SUN_AU.time) for d, s in zip(durations, spread)]
 
 
-def _final_constraint(problem: Transfer, phase_turns: int | None) -> tuple[ca.Function, int]:
-    """Target circle at t_f (r, r_dot = 0, circular h) and, phased, the body's polar angle plus 2 pi k."""
+def _final_constraint(phased: bool) -> ca.Function:
+    """Target circle at t_f (r, r_dot = 0, circular h) and, phased, the body's polar angle plus 2 pi k.
+
+    ``(x_f, t_f, q) -> g_f`` with ``q = (r_f, target angle at t = 0 + 2 pi k)`` (:func:`_final_parameters`),
+    so one function (and one cached NLP) serves every target.
+    """
     xf = ca.SX.sym("xf", N_STATES)
     tf = ca.SX.sym("tf")
-    rf = problem.target_radius / SUN_AU.length
-    g = [xf[0] - rf, xf[2], xf[3] - math.sqrt(rf)]
-    if problem.phased:
-        g.append(xf[1] - rf**-1.5 * tf - problem.target_phase - 2.0 * math.pi * phase_turns)
-    return ca.Function("final", [xf, tf], [ca.vertcat(*g)]), len(g)
+    q = ca.SX.sym("q", 2)
+    g = [xf[0] - q[0], xf[2], xf[3] - ca.sqrt(q[0])]
+    if phased:
+        g.append(xf[1] - q[0] ** -1.5 * tf - q[1])
+    return ca.Function("final_phased" if phased else "final", [xf, tf, q], [ca.vertcat(*g)])
+
+
+def _final_parameters(problem: Transfer, phase_turns: int | None) -> np.ndarray:
+    """``q`` of :func:`_final_constraint`: canonical r_f and the target's polar angle at departure + 2 pi k."""
+    angle = problem.target_phase + 2.0 * math.pi * phase_turns if problem.phased else 0.0
+    return np.array([problem.target_radius / SUN_AU.length, angle])
 
 
 def solve_phases(problem: Transfer, options: Collocation, kinds: Sequence[str], meshes: Sequence[Mesh],
@@ -101,25 +111,26 @@ def solve_phases(problem: Transfer, options: Collocation, kinds: Sequence[str], 
     ``options.max_iterations``).
     """
     tic = time.perf_counter()
-    a_c = problem.characteristic_acceleration / SUN_AU.acceleration
     sets = [control_set(k) for k in kinds]
+    params = sets[0].parameters(problem)  # the phases of one NLP share the first set's parameter vector
     bounds = duration_bounds(problem, options, durations, thrust_time_eq5)
-    final, n_final = _final_constraint(problem, phase_turns)
+    final, n_final = _final_constraint(problem.phased), 4 if problem.phased else 3
     tf = ca.SX.sym("tf")
     objective = ca.Function("J", [ca.SX.sym("xf", N_STATES), tf], [tf])
     x0 = np.array([problem.initial_radius / SUN_AU.length, 0.0, 0.0,
                    math.sqrt(problem.initial_radius / SUN_AU.length)])
     cap = options.heuristics.warm_max_iter if max_iter is None else max_iter
     ocp = MultiPhaseCollocation(
-        [c.phase(problem, m, b) for c, m, b in zip(sets, meshes, bounds)], [a_c], x0, _STATE_LOWER, _STATE_UPPER,
+        [c.phase(problem, m, b) for c, m, b in zip(sets, meshes, bounds)], params, x0, _STATE_LOWER, _STATE_UPPER,
         final, np.zeros(n_final), np.zeros(n_final), objective,
         {"tol": options.ipopt_tol, "linear_solver": options.linear_solver,
          "max_iter": min(options.max_iterations, cap) if len(kinds) > 1 else options.max_iterations,
          "print_level": 5 if options.verbose else 0, **(_WARM if warm else {})},
+        final_parameters=_final_parameters(problem, phase_turns),
     )
     sol = ocp.solve([c.phase_guess(guess, s, d, m) for c, s, d, m in zip(sets, starts, durations, meshes)])
     errors = tuple(
-        interval_errors(ph.mesh, ph.states, ph.controls, ph.duration, c.rhs(a_c)) for ph, c in zip(sol.phases, sets)
+        interval_errors(ph.mesh, ph.states, ph.controls, ph.duration, c.rhs(params)) for ph, c in zip(sol.phases, sets)
     ) if sol.phases else ()
     hit = _at_bound(sol, bounds, options.heuristics.bound_tolerance)
     return Attempt(sol, tuple(kinds), errors, time.perf_counter() - tic, hit)
