@@ -2,6 +2,7 @@
 
     python benchmarks/bench_mintime.py            # timings, control forms, convergence
     python benchmarks/bench_mintime.py --quick    # timings only
+    python benchmarks/bench_mintime.py --profile  # only where the time goes (fresh processes)
 
 Reports, for Earth-Mars (a_c = 0.1 mm/s^2, alpha_max = 30 deg):
 
@@ -67,6 +68,53 @@ def pipeline(repeat: int) -> None:
           "the verification and the result assembly")
 
 
+_PROFILE = r"""
+import sys, time
+t0 = time.perf_counter()
+import casadi as ca
+import esail_ocp.collocation.nlp as nlp
+import esail_ocp.mintime.solution as solution
+from esail_ocp.problems import get_problem
+from esail_ocp.mintime.solver import solve_min_time
+if sys.argv[1] == "before":  # the formulation before issue 9: SX, every NLP built
+    nlp._SYM, nlp.SOLVER_CACHE.maxsize = ca.SX, 0
+spent = [0.0]
+verify = solution.verify_controls
+def timed(*a, **k):
+    tic = time.perf_counter()
+    try:
+        return verify(*a, **k)
+    finally:
+        spent[0] += time.perf_counter() - tic
+solution.verify_controls = timed
+problem = get_problem("earth-mars")
+imports = time.perf_counter() - t0
+for label in ("cold", "second"):
+    c = nlp.SOLVER_CACHE
+    b0, s0, h0, m0, spent[0] = c.build_seconds, c.solve_seconds, c.hits, c.misses, 0.0
+    tic = time.perf_counter()
+    r = solve_min_time(problem)
+    wall = time.perf_counter() - tic
+    build, ipopt = c.build_seconds - b0, c.solve_seconds - s0
+    print(f"{sys.argv[1]:>6s} {label:>6s} {wall:7.3f} {build:9.3f} {ipopt:7.3f} {spent[0]:7.3f} "
+          f"{wall - build - ipopt - spent[0]:6.3f} {c.hits - h0:3d}/{c.misses - m0:<3d} {r.iterations:5d} "
+          f"{r.flight_time / 86400:.9f} {r.verification.ok} (imports {imports:.2f} s)", flush=True)
+"""
+
+
+def profile(repeat: int) -> None:
+    """Earth-Mars cold in a fresh process, then again in the same process: where the time goes."""
+    import subprocess
+
+    print(f"\n== where the time goes: Earth-Mars, fresh process each ({repeat} runs per formulation) ==")
+    print("before = SX NLPs, none kept (the formulation before issue 9); after = MX NLPs, parametric, cached")
+    print(f"{'':>6s} {'solve':>6s} {'wall[s]':>7s} {'build[s]':>9s} {'Ipopt':>7s} {'verify':>7s} {'rest':>6s} "
+          f"{'hit/miss':>8s} {'it':>5s} {'t_f [d]':>14s} verified")
+    for _ in range(repeat):
+        for which in ("before", "after"):
+            subprocess.run([sys.executable, "-c", _PROFILE, which], check=True)
+
+
 def control_forms() -> None:
     print("\n== control parametrisation, Earth-Mars, single mesh of N x 4 LGR (analytic guess) ==")
     print(f"{'N':>4s} {'sector t_f [d]':>15s} {'it':>5s} {'pitch/throttle t_f [d]':>23s} {'it':>5s}")
@@ -95,7 +143,11 @@ def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--profile", action="store_true", help="only the fresh-process profile")
     args = parser.parse_args()
+    profile(args.repeat)
+    if args.profile:
+        return 0
     pipeline(args.repeat)
     if not args.quick:
         control_forms()

@@ -150,13 +150,15 @@ class SolverCache:
         Look-ups that found / built an entry since the last :meth:`clear`.
     build_seconds : float
         Time spent building (``casadi.nlpsol`` and the symbolic NLP) on misses.
+    solve_seconds : float
+        Time spent inside Ipopt by the solvers of this cache.
     """
 
     def __init__(self, maxsize: int = 32) -> None:
         self.maxsize = int(maxsize)
         self._entries: OrderedDict = OrderedDict()
         self.hits = self.misses = 0
-        self.build_seconds = 0.0
+        self.build_seconds = self.solve_seconds = 0.0
 
     def get(self, key, build):
         """The entry under ``key``, built by ``build()`` on a miss."""
@@ -182,12 +184,12 @@ class SolverCache:
         """Drop every entry and reset the counters."""
         self._entries.clear()
         self.hits = self.misses = 0
-        self.build_seconds = 0.0
+        self.build_seconds = self.solve_seconds = 0.0
 
     def stats(self) -> dict[str, float]:
-        """``{"hits", "misses", "entries", "build_seconds"}``."""
+        """``{"hits", "misses", "entries", "build_seconds", "solve_seconds"}``."""
         return {"hits": self.hits, "misses": self.misses, "entries": len(self._entries),
-                "build_seconds": self.build_seconds}
+                "build_seconds": self.build_seconds, "solve_seconds": self.solve_seconds}
 
 
 SOLVER_CACHE = SolverCache(32)
@@ -361,6 +363,7 @@ class MultiPhaseCollocation:
             _fingerprint(final), _fingerprint(objective), tuple(sorted((k, repr(v)) for k, v in opts.items())),
         )
         cache = SOLVER_CACHE if cache is None else cache
+        self._cache = cache
         self._built = cache.get(key, lambda: _build(self.phases, self.nx, p.size, q.size, final, objective, opts))
         b = self._built
         self.n_variables, self.n_constraints = b.n_variables, b.n_constraints
@@ -411,12 +414,15 @@ class MultiPhaseCollocation:
         """Solve from one :class:`PhaseGuess` per phase; never raises on an Ipopt failure."""
         x0 = self._pack(guesses)
         b = self._built
+        tic = time.perf_counter()
         try:
             with interrupts_reraised():
                 out = b.solver(x0=x0, p=self._p, lbx=self._lbw, ubx=self._ubw, lbg=self._lbg, ubg=self._ubg)
             stats = b.solver.stats()
         except RuntimeError as exc:  # evaluation errors (NaN in the model) surface here
             return Solution(False, f"CasADi/Ipopt error: {exc}", 0, float("nan"), ())
+        finally:
+            self._cache.solve_seconds += time.perf_counter() - tic
         w = np.asarray(out["x"]).ravel()
         lam = np.asarray(out["lam_g"]).ravel()
         phases = []

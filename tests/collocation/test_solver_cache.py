@@ -44,5 +44,5 @@ def test_the_cache_is_bounded_and_keyed_by_structure():
     _tf(EARTH_MARS.with_overrides(target_phase=0.5), cache)  # a phased final constraint: another structure
     assert cache.misses == 2 and len(cache) == 1
     cache.clear()
-    assert cache.stats() == {"hits": 0, "misses": 0, "entries": 0, "build_seconds": 0.0}
+    assert cache.stats() == {"hits": 0, "misses": 0, "entries": 0, "build_seconds": 0.0, "solve_seconds": 0.0}
     assert SOLVER_CACHE.maxsize == 32
