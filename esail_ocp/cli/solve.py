@@ -32,6 +32,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--target-phase", type=float, metavar="DEG",
                         help="target body's polar angle at departure [deg] (phased rendezvous)")
     parser.add_argument("--no-coasting", action="store_true", help="thrust all the time (throttle fixed to 1)")
+    parser.add_argument("--thrust-model", metavar="NAME",
+                        help="thrust law: ideal (Eq. 1, the default) or huo2018 (Huo, Mengali & Quarta 2018)")
     parser.add_argument("--intervals", type=int, help="mesh intervals of the first mesh")
     parser.add_argument("--degree", type=int, help="LGR points per interval")
     parser.add_argument("--phase-intervals", type=int, help="mesh intervals of the multi-phase re-solve")
@@ -60,6 +62,8 @@ def _build(args: argparse.Namespace):
         changes["target_phase"] = math.radians(args.target_phase)
     if args.no_coasting:
         changes["coasting"] = False
+    if getattr(args, "thrust_model", None) is not None:
+        changes["thrust_model"] = args.thrust_model
     if changes:
         problem = problem.with_overrides(**changes)
     numerics = {
@@ -98,6 +102,8 @@ def main(args: argparse.Namespace) -> int:
         return 2
     print(result.summary())
     stem = problem.name if not _overridden(args) else _stem(problem)
+    if problem.thrust_model != "ideal":
+        stem = f"{stem}_{problem.thrust_model}"
     try:
         path = result.save(out / f"{stem}.json")
         (out / f"{stem}_record.json").write_text(json.dumps(result.to_record(), indent=1, default=float))

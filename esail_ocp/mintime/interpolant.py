@@ -58,7 +58,8 @@ class ControlInterpolant:
                 degrees.append(int(deg))
                 sets.append(kind)
                 v = np.full((deg, N_CONTROLS), np.nan)
-                v[:, :ph.controls.shape[1]] = ph.controls[off:off + deg]
+                # at most two decision controls are kept: a set with more (huo-hull: u, tau) has u first
+                v[:, :min(ph.controls.shape[1], N_CONTROLS)] = ph.controls[off:off + deg, :N_CONTROLS]
                 values.append(v)
         return cls(np.array(bounds, dtype=float).reshape(-1, 2), tuple(degrees), tuple(sets),
                    np.vstack(values) if values else np.zeros((0, N_CONTROLS)))

@@ -17,6 +17,7 @@ import casadi as ca
 import numpy as np
 
 from esail_ocp.collocation.nlp import Solution
+from esail_ocp.dynamics.thrust import ThrustModel
 from esail_ocp.mintime.problem import Heuristics
 
 __all__ = ["node_costates", "switching_function", "hamiltonian", "sign_violations"]
@@ -38,7 +39,7 @@ def node_costates(solution: Solution) -> np.ndarray:
 
 
 def switching_function(states_canonical: np.ndarray, costates: np.ndarray, a_c: float,
-                       alpha_max: float) -> tuple[np.ndarray, np.ndarray]:
+                       alpha_max: float, thrust: ThrustModel | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Switching function and the pitch angle the costates ask for.
 
     With ``H = lambda . f`` minimised by the control, the control enters
@@ -58,13 +59,18 @@ def switching_function(states_canonical: np.ndarray, costates: np.ndarray, a_c: 
         Characteristic acceleration, canonical.
     alpha_max : float
         [rad].
+    thrust : ThrustModel, optional
+        The thrust law (``Transfer.thrust``); Eq. (1) with ``alpha_max`` by default.  Under
+        ``huo2018`` the maximum of ``q . u`` over the disk of centre (3/4, 0), radius 1/4 is
+        ``3 q_r / 4 + |q| / 4``, at sail pitch ``atan2(q_t, q_r) / 2``
+        (:meth:`esail_ocp.dynamics.thrust.ThrustModel.switching`).
 
     Returns
     -------
     S : (n,) ndarray
         Switching function (canonical): thrust where S > 0, coast where S < 0.
     alpha_star : (n,) ndarray
-        Pitch angle [rad] that minimises H on a thrust arc.
+        Sail pitch angle [rad] that minimises H on a thrust arc.
 
     References
     ----------
@@ -73,6 +79,9 @@ def switching_function(states_canonical: np.ndarray, costates: np.ndarray, a_c: 
     x = np.asarray(states_canonical, dtype=float)
     lam = np.asarray(costates, dtype=float)
     q_r, q_t = -lam[:, 2] / x[:, 0], -lam[:, 3]
+    if thrust is not None:
+        s, alpha_star = thrust.switching(q_r, q_t)
+        return a_c * s, alpha_star
     alpha_star = np.clip(np.arctan2(q_t, q_r), -alpha_max, alpha_max)
     s = a_c * (q_r * np.cos(alpha_star) + q_t * np.sin(alpha_star))
     return s, alpha_star

@@ -23,6 +23,7 @@ from dataclasses import asdict, dataclass, replace
 from typing import Any
 
 from esail_ocp.constants import ALPHA_MAX_DEFAULT, AU, MM_PER_S2
+from esail_ocp.dynamics.thrust import THRUST_MODELS, ThrustModel
 
 __all__ = ["Transfer", "Collocation", "Heuristics", "CONTROL_FORMS"]
 
@@ -79,6 +80,11 @@ class Transfer:
         Polar angle [rad] of the target body at departure, measured like theta.
         ``None`` asks only for the target orbit (the paper's problem); a value
         asks to meet the body on its circular orbit (phased rendezvous).
+    thrust_model : str
+        The thrust law, a key of :data:`esail_ocp.dynamics.thrust.THRUST_MODELS`:
+        ``"ideal"`` (Eq. 1 with ``alpha_max``, the default) or ``"huo2018"``
+        (Huo, Mengali & Quarta 2018, sail pitch and tether voltage; it takes no
+        parameter, so ``alpha_max`` must keep its default under it).
 
     Raises
     ------
@@ -97,6 +103,7 @@ class Transfer:
     alpha_max: float = ALPHA_MAX_DEFAULT
     coasting: bool = True
     target_phase: float | None = None
+    thrust_model: str = "ideal"
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
@@ -129,6 +136,18 @@ class Transfer:
             raise ValueError(f"coasting must be True or False, got {self.coasting!r}")
         if self.target_phase is not None:
             set_("target_phase", _finite("target_phase", self.target_phase))
+        if self.thrust_model not in THRUST_MODELS:
+            raise ValueError(f"thrust_model must be one of {tuple(THRUST_MODELS)}, got {self.thrust_model!r}")
+        if "alpha_max" not in THRUST_MODELS[self.thrust_model].parameters and alpha != ALPHA_MAX_DEFAULT:
+            raise ValueError(f"alpha_max is a parameter of the 'ideal' thrust model; thrust_model "
+                             f"{self.thrust_model!r} does not take it (its cone angle is set by the geometry): "
+                             f"leave alpha_max at its default, got {math.degrees(alpha):.6g} deg")
+
+    @property
+    def thrust(self) -> ThrustModel:
+        """The thrust law object of ``thrust_model`` with this transfer's parameters."""
+        cls = THRUST_MODELS[self.thrust_model]
+        return cls(**{k: getattr(self, k) for k in cls.parameters})
 
     @property
     def raising(self) -> bool:

@@ -127,9 +127,15 @@ def constant_pitch_comparison(problem: Any) -> dict[str, Any]:
     (Mars: 1521 days analytic, 1603 days numerical).
     """
     pitch = _direction(problem) * problem.alpha_max
-    analytic, numerical, note = _constant_pitch(
-        problem.characteristic_acceleration, pitch, problem.initial_radius, problem.target_radius, problem.alpha_max
-    )
+    a_c, cone, limit = problem.characteristic_acceleration, pitch, problem.alpha_max
+    law = getattr(problem, "thrust", None)
+    if law is not None and law.name != "ideal":  # the Eq. (1) sail equivalent to the law's best constant pitch
+        from esail_ocp.dynamics.thrust import equivalent_constant_pitch
+
+        pitch = _direction(problem) * law.best_pitch
+        a_c, cone = (float(v) for v in equivalent_constant_pitch(law, pitch, a_c))
+        limit = abs(cone)
+    analytic, numerical, note = _constant_pitch(a_c, cone, problem.initial_radius, problem.target_radius, limit)
     return {
         "pitch_angle_deg": math.degrees(pitch),
         "t_constant_pitch_analytic_days": analytic / DAY,

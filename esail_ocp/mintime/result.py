@@ -16,7 +16,6 @@ from typing import Any
 import numpy as np
 
 from esail_ocp.constants import AU, DAY, MM_PER_S2
-from esail_ocp.mintime.controls import pitch_throttle
 from esail_ocp.mintime.interpolant import ControlInterpolant
 from esail_ocp.mintime.pmp import sign_violations
 from esail_ocp.mintime.problem import Collocation, Transfer
@@ -220,7 +219,7 @@ class MinTimeResult:
             For a time outside ``[0, t_f]`` or a result without control polynomials (failed, or an old file).
         """
         times = self._times(times)
-        pitch, throttle = pitch_throttle(self.control_interpolant(times))
+        pitch, throttle = self.problem.thrust.pitch_throttle(self.control_interpolant(times))
         return np.column_stack([pitch, throttle])
 
     def simulate(self, times: float | np.ndarray) -> np.ndarray:

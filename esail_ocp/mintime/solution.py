@@ -21,7 +21,6 @@ import numpy as np
 from esail_ocp.constants import SUN_AU
 from esail_ocp.dynamics.model import esail_ode
 from esail_ocp.mintime.attempt import Attempt, node_data
-from esail_ocp.mintime.controls import pitch_throttle
 from esail_ocp.mintime.guess import eq5_thrust_time
 from esail_ocp.mintime.interpolant import ControlInterpolant
 from esail_ocp.mintime.pmp import hamiltonian, switching_function
@@ -49,10 +48,10 @@ def assemble(problem: Transfer, options: Collocation, att: Attempt, stages: Sequ
         return _no_solution(problem, options, sol.status, message, t5, iterations, tic, stages)
     a_c = problem.characteristic_acceleration / SUN_AU.acceleration
     t, x, u, lam, _ = node_data(att)
-    pitch, throttle = pitch_throttle(u)
+    pitch, throttle = problem.thrust.pitch_throttle(u)
     arcs = arcs_of(att, options.heuristics)
     flight_time = float(t[-1])
-    s_fun, _ = switching_function(x, lam, a_c, problem.alpha_max)
+    s_fun, _ = switching_function(x, lam, a_c, problem.alpha_max, thrust=problem.thrust)
     ham = hamiltonian(x, lam, u, a_c, esail_ode())
     control_at = ControlInterpolant.from_attempt(att)
     nan = float("nan")

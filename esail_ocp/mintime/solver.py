@@ -281,8 +281,8 @@ def _violations(ctx: SolveContext, att: Attempt) -> int:
     """Nodes where the switching function of the attempt's own costates contradicts its throttle."""
     _, x, u, lam, _ = node_data(att)
     a_c = ctx.problem.characteristic_acceleration / SUN_AU.acceleration
-    s_fun, _ = switching_function(x, lam, a_c, ctx.problem.alpha_max)
-    return sign_violations(s_fun, np.hypot(u[:, 0], u[:, 1]), ctx.heuristics)
+    s_fun, _ = switching_function(x, lam, a_c, ctx.problem.alpha_max, thrust=ctx.problem.thrust)
+    return sign_violations(s_fun, ctx.problem.thrust.pitch_throttle(u)[1], ctx.heuristics)
 
 
 # --------------------------------------------------------------------------- one structure, re-solved

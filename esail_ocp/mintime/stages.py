@@ -13,6 +13,7 @@ from dataclasses import dataclass
 from esail_ocp.collocation.transcription import Mesh
 from esail_ocp.constants import DAY, SUN_AU
 from esail_ocp.mintime.attempt import Attempt, solve_phases
+from esail_ocp.mintime.controls_huo import phase_kinds
 from esail_ocp.mintime.guess import GuessLike, InitialGuess
 from esail_ocp.mintime.problem import Collocation, Heuristics, Transfer
 from esail_ocp.mintime.result import Stage
@@ -119,7 +120,9 @@ class SolveContext:
 
     def solve(self, kinds: Sequence[str], meshes: Sequence[Mesh], guess: GuessLike, starts: Sequence[float],
               durations: Sequence[float], warm: bool, max_iter: int | None = None) -> Attempt:
-        """One Ipopt solve of this problem (:func:`esail_ocp.mintime.attempt.solve_phases`)."""
+        """One Ipopt solve of this problem (:func:`esail_ocp.mintime.attempt.solve_phases`), the control sets of
+        ``kinds`` taken under the problem's thrust law (:func:`esail_ocp.mintime.controls_huo.phase_kinds`)."""
+        kinds = phase_kinds(self.problem, kinds)
         return solve_phases(self.problem, self.options, kinds, meshes, guess, starts, durations, self.turns,
                             self.thrust_time_eq5, warm, max_iter)
 

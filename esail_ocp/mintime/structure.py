@@ -27,7 +27,7 @@ import numpy as np
 from esail_ocp.collocation.transcription import Mesh
 from esail_ocp.constants import SUN_AU
 from esail_ocp.mintime.attempt import Attempt, node_data
-from esail_ocp.mintime.controls import control_set, pitch_throttle
+from esail_ocp.mintime.controls import control_set
 from esail_ocp.mintime.pmp import switching_function
 from esail_ocp.mintime.problem import Heuristics, Transfer
 
@@ -164,7 +164,7 @@ def arcs_of(att: Attempt, heuristics: Heuristics | None = None) -> tuple[Arc, ..
     t, _, u, _, _ = node_data(att)
     sets = [control_set(k) for k in att.kinds]
     if len(sets) == 1 and sets[0].arc_kind is None:
-        pitch, throttle = pitch_throttle(u)
+        pitch, throttle = sets[0].pitch_throttle(u)
         return detect_arcs(t, throttle, pitch, h.throttle_on)
     arcs = []
     for ph, cs in zip(att.solution.phases, sets):
@@ -174,7 +174,7 @@ def arcs_of(att: Attempt, heuristics: Heuristics | None = None) -> tuple[Arc, ..
         if cs.arc_kind == COAST:
             arcs.append(Arc(COAST, lo, hi))
             continue
-        p, eta = pitch_throttle(cs.model_controls(ph.controls))
+        p, eta = cs.pitch_throttle(cs.model_controls(ph.controls))
         finite = p[np.isfinite(p)]
         if finite.size:
             arcs.append(Arc(THRUST, lo, hi, float(finite.mean()), float(finite.min()), float(finite.max()),
@@ -237,7 +237,7 @@ def missing_arcs(att: Attempt, problem: Transfer, heuristics: Heuristics | None 
     h = Heuristics() if heuristics is None else heuristics
     t, x, _, lam, _ = node_data(att)
     a_c = problem.characteristic_acceleration / SUN_AU.acceleration
-    s_fun, alpha_star = switching_function(x, lam, a_c, problem.alpha_max)
+    s_fun, alpha_star = switching_function(x, lam, a_c, problem.alpha_max, thrust=problem.thrust)
     s_rel = s_fun / np.max(np.abs(s_fun))
     out: list[Arc] = []
     changed = False

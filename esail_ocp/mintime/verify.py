@@ -27,6 +27,7 @@ from esail_ocp.dynamics.model import N_STATES, esail_ode
 from esail_ocp.dynamics.propagate import circular_state, propagate_piecewise, to_canonical_state, to_si_state
 
 if TYPE_CHECKING:
+    from esail_ocp.dynamics.thrust import ThrustModel
     from esail_ocp.mintime.problem import Transfer
     from esail_ocp.mintime.structure import Arc
 
@@ -66,7 +67,7 @@ class Verification:
 
 def piecewise_controls(t: np.ndarray, controls: np.ndarray, arcs: Sequence[Arc],
                        control_at: Callable[[np.ndarray], np.ndarray] | None = None,
-                       substeps: int = 16) -> tuple[np.ndarray, np.ndarray]:
+                       substeps: int = 16, thrust: ThrustModel | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Piecewise-constant version of a collocation control history.
 
     A coast arc (throttle below 1e-6 at its nodes) is one piece with ``u = 0``; a thrust arc whose pitch angle is
@@ -74,7 +75,8 @@ def piecewise_controls(t: np.ndarray, controls: np.ndarray, arcs: Sequence[Arc],
     otherwise each node-to-node step of the arc is split into ``substeps``
     pieces holding ``control_at`` (the collocation control polynomial) at the
     piece midpoint, or, without ``control_at``, one piece holding the control
-    of its left node.
+    of its left node.  ``thrust`` (``Transfer.thrust``) turns a constant pitch
+    into ``u``; Eq. (1), ``(cos alpha, sin alpha)``, by default.
 
     Returns
     -------
@@ -98,7 +100,12 @@ def piecewise_controls(t: np.ndarray, controls: np.ndarray, arcs: Sequence[Arc],
             inside = (t > arc.start) & (t < arc.end)  # a boundary node carries its neighbour's control
             constant = not np.any(np.hypot(controls[inside, 0], controls[inside, 1]) > 1e-6)
         if constant:
-            u = np.zeros(2) if arc.kind == "coast" else np.array([np.cos(arc.pitch_angle), np.sin(arc.pitch_angle)])
+            if arc.kind == "coast":
+                u = np.zeros(2)
+            elif thrust is None:
+                u = np.array([np.cos(arc.pitch_angle), np.sin(arc.pitch_angle)])
+            else:  # the law's acceleration at that pitch (Eq. 1: the same cos, sin)
+                u = thrust.acceleration(arc.pitch_angle)
             times.append(arc.end)
             pieces.append(u)
             continue
@@ -184,7 +191,7 @@ def reintegrate(
     times = np.zeros(0) if times is None else np.atleast_1d(np.asarray(times, dtype=float))
     states = np.tile(x, (times.size, 1))  # a time at the start of the first piece is the initial state
     if control_at is None or control_breaks is None:
-        switch, u = piecewise_controls(t, controls, arcs)
+        switch, u = piecewise_controls(t, controls, arcs, thrust=problem.thrust)
         switch[-1] = flight_time
         final = propagate_piecewise(a_c, switch, u, x, rtol=1e-12, atol=1e-12).final_state
         later = times > switch[0]
@@ -193,7 +200,7 @@ def reintegrate(
         return final, states, len(u)
     breaks = np.asarray(control_breaks, dtype=float)
     pieces = 0
-    for lo, hi, u in _pieces(t, controls, arcs, breaks):
+    for lo, hi, u in _pieces(t, controls, arcs, breaks, problem.thrust):
         inside = (times > lo) & (times < hi)
         if u is not None:
             if np.any(inside):
@@ -209,13 +216,13 @@ def reintegrate(
     return x, states, pieces
 
 
-def _pieces(t, controls, arcs, breaks):
+def _pieces(t, controls, arcs, breaks, thrust=None):
     """(start, end, u) of each integration piece: ``u`` for a constant-control arc, None for an interval of the
     control polynomial."""
     for arc in arcs:
         if arc.end <= arc.start:
             continue
-        sub_t, sub_u = piecewise_controls(t, controls, (arc,))
+        sub_t, sub_u = piecewise_controls(t, controls, (arc,), thrust=thrust)
         if len(sub_u) == 1:  # coast, or constant pitch at full throttle
             yield arc.start, arc.end, sub_u
             continue

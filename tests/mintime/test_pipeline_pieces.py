@@ -59,14 +59,14 @@ def test_collocation_takes_heuristics_as_a_dictionary_and_round_trips():
 # ------------------------------------------------------------------ control sets
 def test_control_set_registry_is_the_one_vocabulary():
     assert set(CONTROL_FORMS) <= set(CONTROL_SETS)
-    assert set(CONTROL_SETS) == {"sector", "pitch", "thrust", "coast"}
+    assert set(CONTROL_SETS) == {"sector", "pitch", "thrust", "coast", "huo-hull", "huo-pitch", "huo-thrust"}
     for name, cls in CONTROL_SETS.items():
         assert issubclass(cls, ControlSet) and cls.name == name and control_set(name).name == name
     with pytest.raises(ValueError, match="control set"):
         control_set("free")
 
 
-@pytest.mark.parametrize("name", list(CONTROL_SETS))
+@pytest.mark.parametrize("name", ["sector", "pitch", "thrust", "coast"])  # huo2018's: tests/mintime/test_huo2018.py
 def test_control_sets_map_guesses_and_controls_consistently(name):
     cs = control_set(name)
     u = np.array([[math.cos(0.3), math.sin(0.3)], [0.5 * math.cos(-0.2), 0.5 * math.sin(-0.2)]])
