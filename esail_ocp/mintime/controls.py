@@ -37,8 +37,11 @@ from esail_ocp.dynamics.model import N_CONTROLS, N_STATES, controls_to_pitch, es
 from esail_ocp.mintime.guess import GuessLike
 from esail_ocp.mintime.problem import Transfer
 
-__all__ = ["ControlSet", "Sector", "PitchThrottle", "FullThrust", "Coast", "CONTROL_SETS", "control_set",
+__all__ = ["P_A_C", "P_TAN_ALPHA", "ControlSet", "Sector", "PitchThrottle", "FullThrust", "Coast", "CONTROL_SETS", "control_set",
            "pitch_throttle"]
+
+P_A_C, P_TAN_ALPHA = 0, 1
+"""Indices in the NLP parameter vector ``p`` (:meth:`ControlSet.parameters`): canonical a_c, tan(alpha_max)."""
 
 
 class ControlSet:
@@ -50,6 +53,17 @@ class ControlSet:
     inverse, for a guess) and :meth:`phase` (the bounds and path constraints);
     then add the class to :data:`CONTROL_SETS` under its name.  :meth:`ode`,
     :meth:`rhs` and :meth:`phase_guess` follow from these.
+
+    Every number of the problem enters the NLP as its parameter ``p`` (so a
+    built NLP is reused across problems, :class:`esail_ocp.collocation.nlp.SolverCache`):
+    :meth:`parameters` gives its values, ``(a_c, tan(alpha_max))`` canonical by
+    default; a thrust model with constants of its own raises
+    :attr:`n_parameters` and appends them (the phases of one NLP share the
+    parameter vector of its first phase's set).  The functions of
+    :meth:`phase` read ``p`` rather than baking the numbers in as constants
+    (a baked-in number is still correct, but that NLP is rebuilt for every
+    problem); bounds (control bounds, duration bounds) are numbers of the
+    phase, passed at solve time.
     """
 
     name: ClassVar[str] = ""
@@ -59,6 +73,12 @@ class ControlSet:
     arc_kind: ClassVar[str | None] = None
     """The arc a phase of this set is (``"thrust"`` or ``"coast"``), or None when its throttle is free and the
     arcs are detected from it (:func:`esail_ocp.mintime.structure.arcs_of`)."""
+    n_parameters: ClassVar[int] = 2
+    """Length of the NLP parameter vector ``p`` of :meth:`parameters` that :meth:`ode` and the path take."""
+
+    def parameters(self, problem: Transfer) -> np.ndarray:
+        """Values of ``p`` for ``problem``: ``(a_c, tan(alpha_max))``, a_c canonical (index :data:`P_A_C`)."""
+        return np.array([problem.characteristic_acceleration / SUN_AU.acceleration, math.tan(problem.alpha_max)])
 
     def model_controls(self, v: ca.SX | ca.DM | np.ndarray) -> ca.SX | ca.DM | np.ndarray:
         """Model control ``u = throttle (cos alpha, sin alpha)`` of the decision controls ``v``.
@@ -81,20 +101,23 @@ class ControlSet:
         raise NotImplementedError
 
     def ode(self) -> ca.Function:
-        """``(x, v, a_c) -> x_dot`` (Eqs. 2-4) for the decision controls ``v``."""
+        """``(x, v, p) -> x_dot`` (Eqs. 2-4) for the decision controls ``v`` and the parameters ``p``."""
         x = ca.SX.sym("x", N_STATES)
-        a_c = ca.SX.sym("a_c")
+        p = ca.SX.sym("p", self.n_parameters)
         v = ca.SX.sym("v", self.n_controls)
         label = "".join(c if c.isalnum() else "_" for c in self.name)  # CasADi names: letters, digits, '_'
-        return ca.Function(f"esail_{label}", [x, v, a_c], [esail_ode()(x, self.model_controls(v), a_c)])
+        return ca.Function(f"esail_{label}", [x, v, p], [esail_ode()(x, self.model_controls(v), p[P_A_C])])
 
-    def rhs(self, a_c: float) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
-        """Vectorised ``f(x (n, 4), v (n, n_controls)) -> (n, 4)`` at the canonical ``a_c``."""
+    def rhs(self, parameters: float | np.ndarray) -> Callable[[np.ndarray, np.ndarray], np.ndarray]:
+        """Vectorised ``f(x (n, 4), v (n, n_controls)) -> (n, 4)`` at the parameters ``p`` of :meth:`parameters`
+        (a float is the canonical a_c; the other entries are not read by the ODE of the built-in sets)."""
         ode = self.ode()
+        p = np.atleast_1d(np.asarray(parameters, dtype=float))
+        p = np.concatenate([p, np.zeros(self.n_parameters - p.size)]) if p.size < self.n_parameters else p
 
         def rhs(x: np.ndarray, v: np.ndarray) -> np.ndarray:
             f = ode.map(x.shape[0])
-            return np.asarray(f(x.T, v.T if v.shape[1] else ca.DM.zeros(0, x.shape[0]), a_c)).T
+            return np.asarray(f(x.T, v.T if v.shape[1] else ca.DM.zeros(0, x.shape[0]), p)).T
 
         return rhs
 
@@ -138,20 +161,21 @@ class Sector(ControlSet):
         eta_lower = 0.0 if problem.coasting else 1.0
         s = math.sin(a)
         return Phase(
-            self.ode(), mesh, (0.0, -s), (1.0, s), _sector_path(a),
+            self.ode(), mesh, (0.0, -s), (1.0, s), _sector_path(self.n_parameters),
             (eta_lower**2 if not problem.coasting else -np.inf, -np.inf, -np.inf), (1.0, 0.0, 0.0),
             duration_lower=bounds[0], duration_upper=bounds[1],
         )
 
 
-def _sector_path(alpha_max: float) -> ca.Function:
-    """(|u|^2, u_theta - u_r tan(alpha_max), -u_theta - u_r tan(alpha_max)): the convex sector."""
+def _sector_path(n_parameters: int) -> ca.Function:
+    """(|u|^2, u_theta - u_r tan(alpha_max), -u_theta - u_r tan(alpha_max)): the convex sector; tan(alpha_max)
+    is ``p[P_TAN_ALPHA]``."""
     x = ca.SX.sym("x", N_STATES)
     v = ca.SX.sym("v", N_CONTROLS)
-    a_c = ca.SX.sym("a_c")
-    tan_a = math.tan(alpha_max)
+    p = ca.SX.sym("p", n_parameters)
+    tan_a = p[P_TAN_ALPHA]
     g = ca.vertcat(v[0] ** 2 + v[1] ** 2, v[1] - tan_a * v[0], -v[1] - tan_a * v[0])
-    return ca.Function("sector", [x, v, a_c], [g])
+    return ca.Function("sector", [x, v, p], [g])
 
 
 class PitchThrottle(ControlSet):
