@@ -99,12 +99,14 @@ def _table(folder: Path) -> list[dict[str, str]]:
 def run_study(tries: int) -> bool:
     with tempfile.TemporaryDirectory() as tmp:
         ref = Path(tmp) / "reference"
+        tic = time.monotonic()
         subprocess.run(_cli(*STUDY, "--serial", "--out", str(ref)), check=True, capture_output=True)
+        duration = time.monotonic() - tic
         reference = _table(ref)
         passed = 0
         for k in range(tries):
             folder = Path(tmp) / f"try{k}"
-            delay = 1.5 + 0.7 * k
+            delay = duration * (0.05 + 0.85 * k / max(tries - 1, 1))  # spread over the whole run
             code, response, err = _signal_run(_cli(*STUDY, "--serial", "--out", str(folder)), delay, signal.SIGINT)
             ok, last = _verdict(code, response, err, 130)
             stored = len(list((folder / "cases").glob("*.json"))) if (folder / "cases").exists() else 0
