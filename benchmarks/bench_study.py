@@ -26,15 +26,25 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+import esail_ocp.collocation.nlp as nlp  # noqa: E402
 from esail_ocp.constants import MM_PER_S2  # noqa: E402
 from esail_ocp.studies.run import Study, run_study  # noqa: E402
 
 
 def bench(study: Study, workers: int, label: str) -> dict:
+    cache = nlp.SOLVER_CACHE
+    before = cache.stats()
     with tempfile.TemporaryDirectory() as tmp:
         start = time.perf_counter()
         result = run_study(study, tmp, workers=workers, resume=False, progress=False, plots=False)
         wall = time.perf_counter() - start
+    after = cache.stats()
+    if workers == 1:  # solved in this process: its solver cache saw every NLP
+        build, ipopt = (after[k] - before[k] for k in ("build_seconds", "solve_seconds"))
+        hits, misses = (after[k] - before[k] for k in ("hits", "misses"))
+        print(f"  {label}, 1 worker: {wall:.2f} s wall = NLP construction {build:.2f} s + Ipopt {ipopt:.2f} s + "
+              f"verification and the rest {wall - build - ipopt:.2f} s; solver cache {hits} hits / {misses} misses",
+              flush=True)
     records = result.records
     warm = [r for r in records if r["chain_position"] > 0]
     cold = [r for r in records if r["chain_position"] == 0]
@@ -64,6 +74,8 @@ def main(argv: list[str] | None = None) -> int:
     rows = [bench(study, w, "continuation") for w in args.workers]
     if args.cold:
         rows.append(bench(study.with_overrides(chain_length=1), max(args.workers), "all cold"))
+        if max(args.workers) > 1:
+            rows.append(bench(study.with_overrides(chain_length=1), 1, "all cold"))
     base = rows[0]["wall"]
     print(f"{'run':>13s} {'workers':>7s} {'wall [s]':>9s} {'speed-up':>8s} {'ok':>6s} {'sum case [s]':>12s} "
           f"{'Ipopt it':>8s} {'it/cold':>7s} {'it/warm':>7s}")

@@ -284,7 +284,9 @@ class _StudyRun:
         solved_now = 0
         last_summary = time.monotonic()
         try:
-            for k in range(len(self.chains)):
+            # longest open chain first, so that the last chain to finish is not also the last to start
+            pending = [sum(c.case_id not in self.records for c in chain) for chain in self.chains]
+            for k in sorted(range(len(self.chains)), key=lambda k: -pending[k]):
                 self._submit_next(pool, k)
             while self.in_flight:
                 finished, _ = cf.wait(list(self.in_flight), return_when=cf.FIRST_COMPLETED)
