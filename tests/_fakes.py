@@ -148,3 +148,19 @@ def band_solve(problem, warm_start):
 
 
 band_solve.result_type = FakeResult
+
+BAD_AC = 0.28 * MM_PER_S2
+"""monotone_bad_solve: here a solve not started from a smaller a_c ends 300 days above the optimum."""
+
+
+def monotone_bad_solve(problem, warm_start):
+    """band_solve with one injected bad local optimum, escaped only from a weaker neighbour's solution."""
+    result = band_solve(problem, warm_start)
+    a_c = problem.characteristic_acceleration
+    from_weaker = warm_start is not None and warm_start.problem.characteristic_acceleration < a_c
+    if math.isclose(a_c, BAD_AC) and not from_weaker:
+        return replace(result, flight_time=result.flight_time + 300 * DAY)
+    return result
+
+
+monotone_bad_solve.result_type = FakeResult

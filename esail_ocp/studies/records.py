@@ -35,6 +35,8 @@ CASE_COLUMNS: dict[str, str] = {
     "solver_source_hash": "sha256 of the case solver's source (esail_ocp.studies.provenance); a stored "
                           "record with another hash is stale",
     "refinement_round": "0 for a case of the study's grid, k for one added by the k-th round of Study.refine",
+    "t_f_before_repair_days": "t_f of the first solve [days] where it grew with a_c against a neighbour and the "
+                              "case was solved again from that neighbour (esail_ocp.studies.bands)",
 }
 """The study's columns of a case record, with a one-line description each."""
 
@@ -57,8 +59,8 @@ RECORD_COLUMNS: tuple[str, ...] = (
     "iterations", "wall_time_s", "solver",
     # provenance
     "package_version", "solver_source_hash",
-    # adaptive refinement (esail_ocp.studies.refine)
-    "refinement_round",
+    # adaptive refinement (esail_ocp.studies.refine) and monotonicity repair (esail_ocp.studies.bands)
+    "refinement_round", "t_f_before_repair_days",
 )
 """Columns of the summary table, in order; also the keys of every case record.
 

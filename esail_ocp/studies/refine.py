@@ -71,6 +71,10 @@ class Refinement:
         Relative jump of the secant slope of t_f that counts as a kink.
     max_rounds : int
         Bisection rounds at most (each halves every disagreeing pair).
+    repair_monotone : bool
+        For the a_c axis: after the rounds, re-solve every case whose t_f
+        grows with a_c against its neighbour from that neighbour's solution
+        (:func:`esail_ocp.studies.bands.monotonicity_violations`).
     """
 
     axis: str = "characteristic_acceleration"
@@ -79,6 +83,7 @@ class Refinement:
     ratio_tolerance: float = 1e-4
     slope_tolerance: float = 0.5
     max_rounds: int = 12
+    repair_monotone: bool = True
 
     def __post_init__(self) -> None:
         if self.axis not in AXIS_COLUMNS:
@@ -94,6 +99,8 @@ class Refinement:
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not (math.isfinite(value)
                                                                                      and value > 0.0):
                 raise ValueError(f"refine.{name} must be a finite number > 0, got {value!r}")
+        if not isinstance(self.repair_monotone, bool):
+            raise ValueError(f"refine.repair_monotone must be True or False, got {self.repair_monotone!r}")
         if isinstance(self.max_rounds, bool) or not isinstance(self.max_rounds, int) or not 1 <= self.max_rounds <= 60:
             raise ValueError(f"refine.max_rounds must be an integer in [1, 60], got {self.max_rounds!r}")
 

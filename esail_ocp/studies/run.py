@@ -76,6 +76,8 @@ class StudyResult:
     """Stored records found on resume from another solver source (or from before the hash was recorded)."""
     resume_stale: bool = True
     """Whether those were kept (True) or solved again (False)."""
+    repaired: int = 0
+    """Cases whose t_f grew with a_c and that a re-solve from their neighbour improved (Study.refine)."""
 
     @property
     def summary_path(self) -> Path:
@@ -182,16 +184,23 @@ def run_study(
         known = store.load_records() if resume else {}
         stale = run.reuse(known, retry_failed, resume_stale)
         solved_now = run.solve_pending(executor, workers)
+        repaired = 0
         if study.refine is not None:
             solved_now += run.refine(executor, workers, known, retry_failed, resume_stale)
+            if study.refine.repair_monotone and study.refine.axis == "characteristic_acceleration":
+                repaired = run.repair_monotone(executor, workers)
         records = tuple(run.ordered())
         figures: tuple[Path, ...] = ()
         if plots and records:
             from esail_ocp.studies.plot import write_study_figures
 
             figures = tuple(write_study_figures(list(records), store.directory))
+        if study.refine is not None and study.refine.axis == "characteristic_acceleration" and records:
+            from esail_ocp.studies.bands import write_band_table
+
+            figures += tuple(write_band_table(records, study.refine, store.directory))
     return StudyResult(study=study, directory=store.directory, records=records, solved_now=solved_now,
-                       figures=figures, stale=stale, resume_stale=resume_stale)
+                       figures=figures, stale=stale, resume_stale=resume_stale, repaired=repaired)
 
 
 class _StudyRun:
@@ -272,6 +281,46 @@ class _StudyRun:
                 break
             solved += self.solve_pending(executor, workers)
         return solved
+
+    def repair_monotone(self, executor: Any, workers: int | None, passes: int = 3) -> int:
+        """Re-solve each case whose t_f grows with a_c from its better neighbour; returns how many improved.
+
+        A sail can throttle down to fly a weaker sail's trajectory, so the
+        minimum t_f cannot grow with a_c: a case that does stopped in a worse
+        local optimum.  The re-solve is kept only if it is verified and
+        faster (its record then says ``t_f_before_repair_days``); passes
+        repeat while they improve something.  The pairs come from the records
+        in axis order, so the outcome does not depend on the executor.
+        """
+        from esail_ocp.studies.bands import monotonicity_violations
+
+        by_id = {c.case_id: c for c in self.cases}
+        repaired = 0
+        for _ in range(passes):
+            pairs = monotonicity_violations(self.ordered())
+            if not pairs:
+                break
+            pool, close = resolve_executor(executor, workers, len(pairs))
+            improved = 0
+            try:
+                futures = [(pool.submit(_run_case, self.solver, self.study.name, by_id[worse["case_id"]],
+                                        self.store.load_solution(better["case_id"]), better["case_id"],
+                                        self.provenance), worse) for better, worse in pairs]
+                for future, worse in futures:  # in submission order: the same on any executor
+                    record, solution = future.result()
+                    if record["status"] == "ok" and record["t_f_days"] < worse["t_f_days"] * (1.0 - 1e-9):
+                        record["t_f_before_repair_days"] = worse.get("t_f_before_repair_days") or worse["t_f_days"]
+                        record["refinement_round"] = worse.get("refinement_round", 0)
+                        self.store.write_record(record, solution)
+                        self.records[record["case_id"]] = record
+                        improved += 1
+            finally:
+                close()
+                self.store.write_summary(self.ordered())
+            repaired += improved
+            if not improved:
+                break
+        return repaired
 
     def solve_pending(self, executor: Any, workers: int | None) -> int:
         """Solve every case without a record, chains in parallel; returns how many were solved."""

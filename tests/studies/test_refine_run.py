@@ -45,3 +45,28 @@ def test_refine_must_name_a_given_axis():
         Study("x", "earth-mars", characteristic_acceleration=ac_values(0.1, 0.2), refine=Refinement(axis="alpha_max"))
     with pytest.raises(ValueError, match="refine must be"):
         Study("x", "earth-mars", characteristic_acceleration=ac_values(0.1, 0.2), refine="yes")
+
+
+def test_monotonicity_repair_finds_and_fixes_an_injected_bad_case(tmp_path):
+    from esail_ocp.studies.bands import monotonicity_violations
+    from tests._fakes import BAD_AC, monotone_bad_solve
+
+    study = Study("mono", "earth-mars", characteristic_acceleration=ac_values(0.1, 0.15, 0.2, 0.25, 0.28, 0.32),
+                  chain_length=6, refine=Refinement(width=1e-3 * MM_PER_S2))
+    plain = run_study(study.with_overrides(refine=Refinement(width=1e-3 * MM_PER_S2, repair_monotone=False)),
+                      tmp_path / "plain", solve_case=monotone_bad_solve, executor="serial", progress=False,
+                      plots=False)
+    (pair,) = monotonicity_violations(plain.records)
+    assert pair[1]["a_c_mm_s2"] == pytest.approx(BAD_AC / MM_PER_S2)
+    fixed = run_study(study, tmp_path / "fixed", solve_case=monotone_bad_solve, executor="serial", progress=False,
+                      plots=False)
+    assert fixed.repaired == 1 and monotonicity_violations(fixed.records) == []
+    (row,) = [r for r in read_summary(tmp_path / "fixed") if r["t_f_before_repair_days"] is not None]
+    assert row["t_f_before_repair_days"] - row["t_f_days"] == pytest.approx(300.0)
+
+
+def test_band_table_is_written_with_the_figures(tmp_path):
+    result = run_study(_study(), tmp_path, solve_case=band_solve, executor="serial", progress=False, plots=True)
+    table = (tmp_path / "eq5_bands.md").read_text()
+    assert "| earth-mars | 30.0 | 0.187" in table and "0.241" in table
+    assert tmp_path / "eq5_bands.csv" in result.figures

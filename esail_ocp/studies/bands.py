@@ -1,0 +1,129 @@
+"""Where Eq. (5) holds along a_c: the band table, and the monotonicity of t_f in a_c.
+
+:func:`write_band_table` turns the records of a refined study
+(:class:`esail_ocp.studies.refine.Refinement`) into a table (Markdown and CSV)
+of every interval of the axis where the thrust time leaves Eq. (5), each edge
+bracketed by two verified cases.
+
+:func:`monotonicity_violations` finds the pairs of neighbours along a_c whose
+t_f grows with a_c.  A sail can always throttle down to fly a weaker sail's
+trajectory, so the minimum t_f cannot increase with a_c: such a pair means
+that the case with the larger a_c stopped in a worse local optimum (it is then
+re-solved from its better neighbour, :meth:`esail_ocp.studies.run.run_study`).
+
+References
+----------
+Quarta & Mengali, Eq. (5) and the minimum-time rendezvous paragraph.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import os
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+from typing import Any
+
+from esail_ocp.studies.refine import Refinement, eq5_bands, lines
+from esail_ocp.studies.store import atomic_write_text
+
+__all__ = ["BAND_COLUMNS", "MONOTONE_TOLERANCE", "band_rows", "monotonicity_violations", "write_band_table"]
+
+MONOTONE_TOLERANCE = 1e-6
+"""Relative growth of t_f with a_c that counts as a violation: three orders above the solver's accuracy
+(t_f changes by ~1e-8 relative between the default and a much finer mesh) and far below the
+difference between two local optima (days)."""
+
+BAND_COLUMNS: tuple[str, ...] = (
+    "problem", "alpha_max_deg", "target_radius_au", "lower_edge_mm_s2", "lower_edge_pm_mm_s2",
+    "upper_edge_mm_s2", "upper_edge_pm_mm_s2", "cases_inside", "largest_ratio", "largest_ratio_at_mm_s2",
+)
+"""Columns of ``eq5_bands.csv``: an edge is ``location +- half bracket``; empty where the band reaches the end of
+the sampled range."""
+
+
+def _edge(edge: Any) -> tuple[float | None, float | None]:
+    return (None, None) if edge is None else (edge.location, edge.half_width)
+
+
+def band_rows(records: Iterable[Mapping[str, Any]], refinement: Refinement) -> list[dict[str, Any]]:
+    """One row per band of :func:`esail_ocp.studies.refine.eq5_bands`, keys :data:`BAND_COLUMNS`."""
+    records = list(records)
+    rows = []
+    for band in eq5_bands(records, refinement):
+        sample = next(r for r in records if r.get(refinement.column) == band.at and r.get("status") == "ok")
+        lower, lower_pm = _edge(band.lower)
+        upper, upper_pm = _edge(band.upper)
+        rows.append({
+            "problem": sample.get("problem"), "alpha_max_deg": sample.get("alpha_max_deg"),
+            "target_radius_au": sample.get("target_radius_au"), "lower_edge_mm_s2": lower,
+            "lower_edge_pm_mm_s2": lower_pm, "upper_edge_mm_s2": upper, "upper_edge_pm_mm_s2": upper_pm,
+            "cases_inside": band.cases, "largest_ratio": band.largest_ratio, "largest_ratio_at_mm_s2": band.at,
+        })
+    return rows
+
+
+def _cell(value: Any, digits: int = 4) -> str:
+    if value is None:
+        return ""
+    if isinstance(value, float):
+        return f"{value:.{digits}f}"
+    return str(value)
+
+
+def write_band_table(records: Iterable[Mapping[str, Any]], refinement: Refinement,
+                     directory: str | os.PathLike) -> list[Path]:
+    """Write ``eq5_bands.md`` and ``eq5_bands.csv`` in ``directory``; returns the paths.
+
+    Only meaningful for a refinement along a_c (``refinement.column == "a_c_mm_s2"``).
+    """
+    directory = Path(directory)
+    records = list(records)
+    rows = band_rows(records, refinement)
+    ok = sum(1 for r in records if r.get("status") == "ok")
+    lines_md = [
+        f"Bands of a_c where the thrust time leaves Eq. (5) by more than {refinement.ratio_tolerance:g} "
+        f"(relative), from {ok} verified cases; each edge is the midpoint of a bracket of two verified cases, "
+        f"one on each side (+- half the bracket). Written by esail_ocp.studies.bands.write_band_table.",
+        "",
+        "| problem | alpha_max [deg] | lower edge [mm/s^2] | upper edge [mm/s^2] | cases inside | largest ratio "
+        "| at a_c [mm/s^2] |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lower = "(below the range)" if r["lower_edge_mm_s2"] is None else \
+            f"{r['lower_edge_mm_s2']:.4f} +- {r['lower_edge_pm_mm_s2']:.4f}"
+        upper = "(above the range)" if r["upper_edge_mm_s2"] is None else \
+            f"{r['upper_edge_mm_s2']:.4f} +- {r['upper_edge_pm_mm_s2']:.4f}"
+        lines_md.append(f"| {r['problem']} | {_cell(r['alpha_max_deg'], 1)} | {lower} | {upper} | "
+                        f"{r['cases_inside']} | {r['largest_ratio']:.5f} | {r['largest_ratio_at_mm_s2']:.4f} |")
+    buffer = io.StringIO()
+    writer = csv.writer(buffer, lineterminator="\n")
+    writer.writerow(BAND_COLUMNS)
+    for r in rows:
+        writer.writerow(["" if r[c] is None else (repr(r[c]) if isinstance(r[c], float) else r[c])
+                         for c in BAND_COLUMNS])
+    return [atomic_write_text(directory / "eq5_bands.md", "\n".join(lines_md) + "\n"),
+            atomic_write_text(directory / "eq5_bands.csv", buffer.getvalue())]
+
+
+def monotonicity_violations(records: Iterable[Mapping[str, Any]], tolerance: float = MONOTONE_TOLERANCE,
+                            ) -> list[tuple[Mapping[str, Any], Mapping[str, Any]]]:
+    """Pairs ``(better, worse)`` of verified neighbours along a_c where t_f grows with a_c.
+
+    ``worse`` has the larger a_c and a t_f above ``better``'s by more than
+    ``tolerance`` (relative): it can be re-solved from ``better``'s solution.
+    Only ``ok`` cases count, neighbours in a line of fixed other axes.
+    """
+    refinement = Refinement(axis="characteristic_acceleration")
+    out = []
+    for line in lines(records, refinement).values():
+        ok = [r for r in line if r.get("status") == "ok" and isinstance(r.get("t_f_days"), float)
+              and math.isfinite(r["t_f_days"])]
+        for better, worse in zip(ok[:-1], ok[1:]):
+            if worse["t_f_days"] > better["t_f_days"] * (1.0 + tolerance):
+                out.append((better, worse))
+    return out
+
