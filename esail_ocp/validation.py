@@ -201,12 +201,14 @@ def check_state(name: str, value) -> np.ndarray:
 
 def orbital_period(radius: float) -> float:
     """Period of a circular heliocentric orbit of the given radius [s] (used to bound propagation spans)."""
-    return 2.0 * math.pi * math.sqrt(radius**3 / MU_SUN)
+    radius = float(radius)
+    return 2.0 * math.pi * radius * math.sqrt(radius / MU_SUN)  # r^1.5 written so as not to overflow
 
 
 def check_propagation_span(span: float, radius: float, name: str = "switch_times") -> None:
     """Reject a propagation longer than :data:`MAX_PROPAGATION_REVOLUTIONS` periods of the start orbit."""
-    revolutions = span / orbital_period(radius)
+    period = orbital_period(radius)
+    revolutions = span / period if period > 0.0 else math.inf
     if revolutions > MAX_PROPAGATION_REVOLUTIONS:
         raise ValueError(
             f"{name} spans {span:.6g} s = {revolutions:.3g} periods of the initial orbit; at most "

@@ -309,7 +309,8 @@ def critical_time(characteristic_acceleration, pitch_angle, h0=None, *, alpha_ma
             f"h0 must lie in (0, h*) with h* = {np.min(h_crit):.9g} m^2/s, the critical angular momentum of "
             f"Eq. (13): the spiral is already past t*; got h0 = {np.max(h0):.9g} m^2/s"
         )
-    return (h_crit - h0) / (characteristic_acceleration * R_EARTH * np.sin(pitch_angle))
+    with np.errstate(divide="ignore"):  # a_c r_earth sin(alpha) underflows for an absurdly small a_c: t* = inf
+        return (h_crit - h0) / (characteristic_acceleration * R_EARTH * np.sin(pitch_angle))
 
 
 def angular_momentum_at_radius(radius, characteristic_acceleration, pitch_angle, *, alpha_max=ALPHA_MAX_DEFAULT):
