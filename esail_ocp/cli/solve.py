@@ -84,8 +84,8 @@ def main(args: argparse.Namespace) -> int:
     try:
         problem, options = _build(args)
         check_budget(problem, options)
-        out = check_output_dir(args.out, "--out")
         guess = load_initial_guess(args.initial_guess) if getattr(args, "initial_guess", None) else None
+        out = check_output_dir(args.out, "--out")  # last: a rejected command leaves no folder behind
     except (ValueError, TypeError, OSError, KeyError) as exc:
         print(f"esail-ocp solve: error: {exc}", file=sys.stderr)
         return 2

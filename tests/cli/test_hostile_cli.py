@@ -152,3 +152,17 @@ def test_a_second_run_on_a_held_folder_exits_2_naming_it(tmp_path, capsys):
 def test_grid_limit_is_named_and_generous():
     assert MAX_AXIS_POINTS >= 1000
     assert math.isfinite(MAX_AXIS_POINTS)
+
+
+@pytest.mark.parametrize("field, words", [("states", ["'states'", "NaN"]), ("controls", ["'controls'", "NaN"])])
+def test_a_warm_start_with_nan_is_rejected_before_the_solve(earth_venus, tmp_path, capsys, field, words):
+    path = earth_venus.save(tmp_path / "guess.json")
+    data = json.loads(path.read_text())
+    data[field]["data"][3] = math.nan  # json writes NaN, as a corrupted or hand-edited file may hold
+    path.write_text(json.dumps(data))
+    tic = time.perf_counter()
+    code = main(["solve", "earth-venus", "--out", str(tmp_path / "o"), "--initial-guess", str(path)])
+    err = capsys.readouterr().err
+    assert code == 2 and time.perf_counter() - tic < TIME_LIMIT
+    assert "--initial-guess" in err and all(word in err for word in words)
+    assert not (tmp_path / "o").exists()
