@@ -10,6 +10,8 @@ Three forms of the free-throttle set were measured on Earth-Mars
   (redundant) linear cone ``|u_theta| <= u_r tan(19.47 deg)``.  Convex, but the
   cone's apex, where the coast arcs sit, is a degenerate point of the squared
   constraint;
+* ``"huo-cone"``: the same variables with the smoothed cone
+  ``sqrt(|u - tau c|^2 + eps^2) - eps <= tau / 4`` (smooth and exact at the apex, a disk shrunk by ~eps);
 * ``"huo-pitch"``: ``v = (alpha_n, tau)``, ``u = tau (1 + cos^2 alpha_n, sin alpha_n cos alpha_n) / 2``:
   the physical controls, smooth but nonconvex;
 * ``"huo-thrust"``: ``v = (alpha_n,)`` at ``tau = 1``, the thrust arcs of the multi-phase re-solve.
@@ -38,7 +40,7 @@ from esail_ocp.dynamics.thrust import HUO_MAX_CONE_ANGLE, Huo2018
 from esail_ocp.mintime.controls import CONTROL_SETS, ControlSet
 from esail_ocp.mintime.problem import Transfer
 
-__all__ = ["HuoHull", "HuoPitch", "HuoThrust", "HUO_SETS", "HUO_DEFAULT_FORM", "phase_kinds"]
+__all__ = ["HuoHull", "HuoCone", "CONE_SMOOTHING", "HuoPitch", "HuoThrust", "HUO_SETS", "HUO_DEFAULT_FORM", "phase_kinds"]
 
 _LAW = Huo2018()
 
@@ -106,6 +108,35 @@ def _hull_path(n_parameters: int) -> ca.Function:
     return ca.Function("huo_hull", [x, v, a_c], [g])
 
 
+class HuoCone(HuoHull):
+    """``v = (u_r, u_theta, tau)`` with the smoothed cone ``sqrt(|u - tau c|^2 + eps^2) - eps <= tau / 4``.
+
+    Convex and smooth at the apex (exact there: ``tau = 0`` forces ``u = 0``), at the price of a disk
+    shrunk by about ``eps`` (:data:`CONE_SMOOTHING`) at full voltage: a bias of the optimum, measured.
+    """
+
+    name = "huo-cone"
+
+    def phase(self, problem: Transfer, mesh: Mesh, bounds: tuple[float, float]) -> Phase:
+        tau_lower = 0.0 if problem.coasting else 1.0
+        return Phase(self.ode(), mesh, (0.0, -0.25, tau_lower), (1.0, 0.25, 1.0),
+                     _cone_path(getattr(self, "n_parameters", 1)), (-np.inf,), (0.0,),
+                     duration_lower=bounds[0], duration_upper=bounds[1])
+
+
+CONE_SMOOTHING = 1e-5
+"""eps of :class:`HuoCone` (canonical acceleration units of a_c r_earth / r)."""
+
+
+def _cone_path(n_parameters: int) -> ca.Function:
+    x = ca.SX.sym("x", N_STATES)
+    v = ca.SX.sym("v", 3)
+    p = ca.SX.sym("p", n_parameters)
+    eps = CONE_SMOOTHING
+    g = ca.sqrt((v[0] - 0.75 * v[2]) ** 2 + v[1] ** 2 + eps**2) - eps - 0.25 * v[2]
+    return ca.Function("huo_cone", [x, v, p], [g])
+
+
 class HuoPitch(_Huo):
     """``v = (alpha_n, tau)``, alpha_n in [-90, 90] deg, tau in [0, 1]."""
 
@@ -146,7 +177,8 @@ class HuoThrust(_Huo):
         return Phase(self.ode(), mesh, (-a,), (a,), duration_lower=bounds[0], duration_upper=bounds[1])
 
 
-HUO_SETS: dict[str, type[ControlSet]] = {"huo-hull": HuoHull, "huo-pitch": HuoPitch, "huo-thrust": HuoThrust}
+HUO_SETS: dict[str, type[ControlSet]] = {"huo-hull": HuoHull, "huo-cone": HuoCone, "huo-pitch": HuoPitch,
+                                         "huo-thrust": HuoThrust}
 """The Huo sets, added to :data:`esail_ocp.mintime.controls.CONTROL_SETS`."""
 CONTROL_SETS.update(HUO_SETS)
 

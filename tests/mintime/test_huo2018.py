@@ -46,7 +46,7 @@ def test_phase_kinds_follow_the_law():
     Collocation(control_form="huo-hull")  # a free-throttle set of the registry
 
 
-@pytest.mark.parametrize("name", ["huo-hull", "huo-pitch", "huo-thrust"])
+@pytest.mark.parametrize("name", ["huo-hull", "huo-cone", "huo-pitch", "huo-thrust"])
 def test_huo_sets_round_trip_a_guess(name):
     cs = control_set(name)
     guess = analytic_guess(HUO_MARS, 1.2 * eq5_thrust_time(HUO_MARS))

@@ -59,7 +59,8 @@ def test_collocation_takes_heuristics_as_a_dictionary_and_round_trips():
 # ------------------------------------------------------------------ control sets
 def test_control_set_registry_is_the_one_vocabulary():
     assert set(CONTROL_FORMS) <= set(CONTROL_SETS)
-    assert set(CONTROL_SETS) == {"sector", "pitch", "thrust", "coast", "huo-hull", "huo-pitch", "huo-thrust"}
+    assert set(CONTROL_SETS) == {"sector", "pitch", "thrust", "coast", "huo-hull", "huo-cone", "huo-pitch",
+                                 "huo-thrust"}
     for name, cls in CONTROL_SETS.items():
         assert issubclass(cls, ControlSet) and cls.name == name and control_set(name).name == name
     with pytest.raises(ValueError, match="control set"):
