@@ -13,6 +13,8 @@ import time
 import tracemalloc
 
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from esail_ocp.cli import main
 from esail_ocp.cli.checks import MAX_AXIS_POINTS
@@ -166,3 +168,19 @@ def test_a_warm_start_with_nan_is_rejected_before_the_solve(earth_venus, tmp_pat
     assert code == 2 and time.perf_counter() - tic < TIME_LIMIT
     assert "--initial-guess" in err and all(word in err for word in words)
     assert not (tmp_path / "o").exists()
+
+
+@settings(max_examples=100, deadline=1000)
+@given(st.lists(st.one_of(st.text(max_size=12),
+                          st.builds(lambda a, b, n: f"{a}:{b}:{n}", st.floats(), st.floats(),
+                                    st.integers(-5, 10**12))), min_size=1, max_size=4))
+def test_any_grid_tokens_give_finite_values_or_a_named_error(tokens):
+    from esail_ocp.cli.study import parse_values
+
+    try:
+        values = parse_values(tokens, "--ac")
+    except ValueError as exc:
+        assert str(exc).startswith("--ac")
+    else:
+        assert 0 < len(values) <= MAX_AXIS_POINTS * len(tokens)
+        assert all(math.isfinite(v) for v in values)
