@@ -2,6 +2,7 @@
 
     python benchmarks/interrupts.py solve   [--tries 10]   # SIGINT to `esail-ocp solve` at staggered delays
     python benchmarks/interrupts.py study   [--tries 10]   # SIGINT to `esail-ocp study --serial`, then resume
+    python benchmarks/interrupts.py pool    [--tries 10]   # the same with a pool of two worker processes
     python benchmarks/interrupts.py term    [--tries 3]    # SIGTERM to `esail-ocp solve`
     python benchmarks/interrupts.py orphans [--tries 3]    # kill -9 of a process-pool study's main process
 
@@ -38,11 +39,16 @@ def _cli(*args: str) -> list[str]:
     return [sys.executable, "-m", "esail_ocp", *args]
 
 
-def _signal_run(argv: list[str], delay: float, signum: int) -> tuple[int, float, str]:
-    """Start ``argv`` in its own process group, send ``signum`` to the group after ``delay`` s."""
+def _signal_run(argv: list[str], delay: float, signum: int, count_children: bool = False):
+    """Start ``argv`` in its own process group, send ``signum`` to the group after ``delay`` s.
+
+    Returns ``(exit code, seconds from the signal to the exit, stderr)``, and with
+    ``count_children`` also the children seen before the signal that are still alive 1 s after the exit.
+    """
     proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
                             start_new_session=True)
     time.sleep(delay)
+    children = _children(proc.pid) if count_children else []
     sent = time.monotonic()
     try:
         os.killpg(proc.pid, signum)
@@ -50,11 +56,18 @@ def _signal_run(argv: list[str], delay: float, signum: int) -> tuple[int, float,
         pass  # it finished before the signal
     try:
         _, err = proc.communicate(timeout=60)
+        response = time.monotonic() - sent
     except subprocess.TimeoutExpired:
         os.killpg(proc.pid, signal.SIGKILL)
         _, err = proc.communicate()
-        return -9, float("inf"), err
-    return proc.returncode, time.monotonic() - sent, err
+        response = float("inf")
+    if not count_children:
+        return proc.returncode, response, err
+    time.sleep(1.0)
+    left = [c for c in children if _alive(c)]
+    for c in left:
+        os.kill(c, signal.SIGKILL)
+    return proc.returncode, response, err, left
 
 
 def _verdict(code: int, response: float, err: str, expected: int) -> tuple[bool, str]:
@@ -96,7 +109,9 @@ def _table(folder: Path) -> list[dict[str, str]]:
         return [{k: v for k, v in row.items() if k not in _VARYING} for row in csv.DictReader(fh)]
 
 
-def run_study(tries: int) -> bool:
+def run_study(tries: int, pool: bool = False) -> bool:
+    """SIGINT to a study (``--serial``, or a pool of two workers), then the same command to resume."""
+    mode = ["--workers", "2"] if pool else ["--serial"]
     with tempfile.TemporaryDirectory() as tmp:
         ref = Path(tmp) / "reference"
         tic = time.monotonic()
@@ -107,10 +122,11 @@ def run_study(tries: int) -> bool:
         for k in range(tries):
             folder = Path(tmp) / f"try{k}"
             delay = duration * (0.05 + 0.85 * k / max(tries - 1, 1))  # spread over the whole run
-            code, response, err = _signal_run(_cli(*STUDY, "--serial", "--out", str(folder)), delay, signal.SIGINT)
+            code, response, err, left = _signal_run(_cli(*STUDY, *mode, "--out", str(folder)), delay, signal.SIGINT,
+                                                    count_children=True)
             ok, last = _verdict(code, response, err, 130)
             stored = len(list((folder / "cases").glob("*.json"))) if (folder / "cases").exists() else 0
-            resumed = subprocess.run(_cli(*STUDY, "--serial", "--out", str(folder)), capture_output=True)
+            resumed = subprocess.run(_cli(*STUDY, *mode, "--out", str(folder)), capture_output=True)
             table = _table(folder)
             same = resumed.returncode in (0, 1) and table == reference
             if not same:
@@ -118,12 +134,13 @@ def run_study(tries: int) -> bool:
                 rows = [(a["case_id"][:8], {k: (a.get(k), b.get(k)) for k in diff if a.get(k) != b.get(k)})
                         for a, b in zip(table, reference) if a != b]
                 print(f"   rows {len(table)} vs {len(reference)}; differing: {rows}")
-            ok = ok and same
+            ok = ok and same and not left
             passed += ok
             print(f"try {k + 1:2d}: SIGINT at {delay:4.1f} s -> exit {code} after {response:5.2f} s, "
-                  f"{stored} files stored; resumed table {'identical' if same else 'DIFFERENT'}: "
+                  f"{stored} files stored, {len(left)} workers left; resumed table "
+                  f"{'identical' if same else 'DIFFERENT'}: "
                   f"{'PASS' if ok else 'FAIL'}  | {last}")
-        print(f"{passed}/{tries} passed (SIGINT to esail-ocp study --serial, then resume)")
+        print(f"{passed}/{tries} passed (SIGINT to esail-ocp study {' '.join(mode)}, then resume)")
         return passed == tries
 
 
@@ -171,12 +188,13 @@ def run_orphans(tries: int) -> bool:
 
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("mode", choices=("solve", "study", "term", "orphans"))
+    parser.add_argument("mode", choices=("solve", "study", "pool", "term", "orphans"))
     parser.add_argument("--tries", type=int)
     args = parser.parse_args()
-    tries = args.tries or (10 if args.mode in ("solve", "study") else 3)
+    tries = args.tries or (10 if args.mode in ("solve", "study", "pool") else 3)
     runs = {"solve": lambda: run_solve(tries), "term": lambda: run_solve(tries, signal.SIGTERM),
-            "study": lambda: run_study(tries), "orphans": lambda: run_orphans(tries)}
+            "study": lambda: run_study(tries), "pool": lambda: run_study(tries, pool=True),
+            "orphans": lambda: run_orphans(tries)}
     return 0 if runs[args.mode]() else 1
 
 

@@ -112,7 +112,7 @@ def test_interrupt_benchmark_ten_tries_each():
     """benchmarks/interrupts.py: SIGINT to solve and study --serial (then resumed), 10 tries each; kill -9 of a
     process-pool study's main process leaves no worker behind."""
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
-    for mode in ("solve", "study", "orphans"):
+    for mode in ("solve", "study", "pool", "orphans"):
         run = subprocess.run([sys.executable, os.path.join(root, "benchmarks", "interrupts.py"), mode],
                              capture_output=True, text=True, timeout=1200)
         assert run.returncode == 0, run.stdout + run.stderr
