@@ -59,7 +59,8 @@ from esail_ocp.mintime.problem import Collocation, Transfer
 from esail_ocp.mintime.result import MinTimeResult
 from esail_ocp.mintime.solution import assemble
 from esail_ocp.mintime.stages import AttemptPolicy, MeshOutcome, SolveContext, SolveLog, Spent
-from esail_ocp.mintime.structure import Arc, arc_meshes, arc_to_drop, arcs_of, drop_arc, missing_arcs
+from esail_ocp.mintime.structure import (Arc, arc_meshes, arc_to_drop, arcs_of, drop_arc, missing_arcs,
+                                         neighbour_meshes)
 
 __all__ = ["InitialGuess", "analytic_guess", "linear_guess", "solve_min_time", "SolveLog", "AttemptPolicy",
            "first_mesh", "refine_structure", "resolve_structure", "insert_arcs", "warm_structure"]
@@ -157,8 +158,9 @@ def _run(problem: Transfer, options: Collocation, guess, progress: bool, note: s
         log.note(note)
     if options.refine_structure and problem.coasting and getattr(guess, "success", False) and \
             getattr(guess, "arcs", ()):
+        meshes = neighbour_meshes(guess, [a for a in guess.arcs if a.end > a.start])  # before the time scaling
         guess = time_scaled(guess, problem)  # the full solve, if it comes to that, starts from it too
-        warm = warm_structure(ctx, guess, log)
+        warm = warm_structure(ctx, guess, log, meshes)
         if warm is not None:
             return assemble(problem, options, warm, log.stages, tic, True, log.message())
     first = first_mesh(ctx, guess, log)
@@ -243,7 +245,8 @@ def insert_arcs(ctx: SolveContext, best: Attempt, log: SolveLog) -> Attempt:
     return best
 
 
-def warm_structure(ctx: SolveContext, guess: GuessLike, log: SolveLog) -> Attempt | None:
+def warm_structure(ctx: SolveContext, guess: GuessLike, log: SolveLog,
+                   meshes: Sequence[Mesh] | None = None) -> Attempt | None:
     """Continuation: re-solve directly with the arc structure of a converged neighbouring result.
 
     The guess has been stretched by the Eq. (5) thrust-time ratio
@@ -254,14 +257,17 @@ def warm_structure(ctx: SolveContext, guess: GuessLike, log: SolveLog) -> Attemp
     meets the mesh tolerance, and the switching function from its own costates
     agrees in sign with its throttle at every node (the minimum principle: no
     arc is missing or superfluous).  Otherwise None, and the caller runs the
-    full pipeline from the same guess.
+    full pipeline from the same guess.  ``meshes`` are the neighbour's phase
+    meshes (:func:`~esail_ocp.mintime.structure.neighbour_meshes`): an unchanged
+    arc structure re-solves on them, so on the neighbour's cached NLP with new
+    parameters, and is re-meshed only where the error estimate asks for it.
     """
     h = ctx.heuristics
     arcs = [a for a in guess.arcs if a.end > a.start]
     # the optimum of another problem is infeasible here: start with Ipopt's ordinary barrier
     own = getattr(guess, "problem", None) == ctx.problem
     local = log.branch()
-    att = resolve_structure(ctx, None, guess, arcs, AttemptPolicy.continuation(h, own), local)
+    att = resolve_structure(ctx, None, guess, arcs, AttemptPolicy.continuation(h, own), local, meshes)
     if att is None:
         log.note(f"warm start: the guess's arc structure did not re-solve ({local.message()}); full solve")
         return None
@@ -287,20 +293,23 @@ def _violations(ctx: SolveContext, att: Attempt) -> int:
 
 # --------------------------------------------------------------------------- one structure, re-solved
 def resolve_structure(ctx: SolveContext, best: Attempt | None, guess: GuessLike, arcs: Sequence[Arc],
-                      policy: AttemptPolicy, log: SolveLog) -> Attempt | None:
+                      policy: AttemptPolicy, log: SolveLog, meshes: Sequence[Mesh] | None = None) -> Attempt | None:
     """Re-solve with one phase per arc and free switch times; refine the phase meshes.
 
     Returns the last converged attempt whose durations are inside their trust
     regions, or ``best`` if none converged (or the arcs are too many for a
     bang-coast structure).  Vanished arcs are re-meshed away
     (``Heuristics.max_collapses`` times without counting as a refinement).
+    ``meshes`` (one per arc, e.g. a neighbour's) are used as they are;
+    otherwise the arcs are meshed by :func:`arc_meshes`.
     """
     arcs = list(arcs)
     if len(arcs) > ctx.heuristics.max_arcs:
         log.note(f"{len(arcs)} arcs detected: the throttle chatters or is singular, which a bang-coast "
                  "multi-phase re-solve cannot represent; structure refinement skipped")
         return best
-    meshes, spent = None, Spent()
+    meshes = tuple(meshes) if meshes is not None and len(meshes) == len(arcs) else None
+    spent = Spent()
     while True:
         att, arcs, meshes, guess, spent = _solve_until_accepted(ctx, arcs, meshes, guess, policy, spent, log)
         if att is None:

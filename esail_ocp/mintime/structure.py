@@ -21,6 +21,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
+from typing import Any
 
 import numpy as np
 
@@ -31,7 +32,7 @@ from esail_ocp.mintime.controls import control_set
 from esail_ocp.mintime.pmp import switching_function
 from esail_ocp.mintime.problem import Heuristics, Transfer
 
-__all__ = ["Arc", "detect_arcs", "merge_neighbours", "arcs_of", "arc_meshes", "switch_times_of", "drop_arc",
+__all__ = ["Arc", "detect_arcs", "merge_neighbours", "arcs_of", "arc_meshes", "neighbour_meshes", "switch_times_of", "drop_arc",
            "arc_to_drop", "missing_arcs", "THRUST", "COAST"]
 
 THRUST = "thrust"
@@ -198,6 +199,36 @@ def arc_meshes(arcs: tuple[Arc, ...], intervals: int, degree: int) -> tuple[Mesh
     share = durations / max(durations.sum(), np.finfo(float).tiny)
     counts = np.maximum(2, np.round(share * intervals).astype(int))
     return tuple(Mesh.uniform(int(c), degree) for c in counts)
+
+
+def neighbour_meshes(result: Any, arcs: Sequence[Arc]) -> tuple[Mesh, ...] | None:
+    """The phase meshes a converged multi-phase ``result`` was solved on, one per arc of ``arcs``, or None.
+
+    Read from its control interpolant (interval bounds [s] and degrees, kept in
+    a saved result too), so that a continuation re-solves on its neighbour's
+    (refined) meshes, and thus on its cached NLP, instead of re-meshing from
+    scratch.  None when the intervals do not tile the arcs (a single-phase
+    result, whose switches fall inside intervals, or a vanished arc).
+    """
+    ci = getattr(result, "control_interpolant", None)
+    if ci is None or not arcs:
+        return None
+    bounds = np.asarray(ci.bounds, dtype=float).reshape(-1, 2)
+    meshes, used = [], 0
+    for a in arcs:
+        dur = a.end - a.start
+        if not dur > 0.0:
+            return None
+        idx = np.nonzero((bounds[:, 0] >= a.start - 1e-9 * dur) & (bounds[:, 1] <= a.end + 1e-9 * dur))[0]
+        if idx.size == 0 or abs(bounds[idx[0], 0] - a.start) > 1e-9 * dur or abs(bounds[idx[-1], 1] - a.end) > 1e-9 * dur:
+            return None
+        inner = (bounds[idx[:-1], 1] - a.start) / dur
+        breaks = np.concatenate([[0.0], inner, [1.0]])
+        if np.any(np.diff(breaks) <= 0.0):
+            return None
+        meshes.append(Mesh(tuple(breaks), tuple(int(ci.degrees[i]) for i in idx)))
+        used += idx.size
+    return tuple(meshes) if used == len(ci.degrees) else None
 
 
 def drop_arc(arcs: Sequence[Arc], i: int) -> list[Arc]:
