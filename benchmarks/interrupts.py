@@ -4,7 +4,7 @@
     python benchmarks/interrupts.py study   [--tries 10]   # SIGINT to `esail-ocp study --serial`, then resume
     python benchmarks/interrupts.py pool    [--tries 10]   # the same with a pool of two worker processes
     python benchmarks/interrupts.py term    [--tries 3]    # SIGTERM to `esail-ocp solve`
-    python benchmarks/interrupts.py orphans [--tries 3]    # kill -9 of a process-pool study's main process
+    python benchmarks/interrupts.py orphans [--tries 3]    # kill -9 of a process-pool study's main process, resume
 
 The signal goes to the whole process group, as a terminal's Ctrl-C does.  A try passes when
 the exit status is 130 (143 for SIGTERM) within 10 s of the signal, stderr ends with one
@@ -161,10 +161,15 @@ def _alive(pid: int) -> bool:
 
 
 def run_orphans(tries: int) -> bool:
+    """kill -9 of a two-worker study's main process: no worker left behind, and the resumed table is identical."""
     passed = 0
-    for k in range(tries):
-        with tempfile.TemporaryDirectory() as out:
-            proc = subprocess.Popen(_cli(*STUDY, "--workers", "2", "--out", out), stdout=subprocess.DEVNULL,
+    with tempfile.TemporaryDirectory() as tmp:
+        ref = Path(tmp) / "reference"
+        subprocess.run(_cli(*STUDY, "--workers", "2", "--out", str(ref)), check=True, capture_output=True)
+        reference = _table(ref)
+        for k in range(tries):
+            out = Path(tmp) / f"try{k}"
+            proc = subprocess.Popen(_cli(*STUDY, "--workers", "2", "--out", str(out)), stdout=subprocess.DEVNULL,
                                     stderr=subprocess.DEVNULL, start_new_session=True)
             workers: list[int] = []
             deadline = time.monotonic() + 20
@@ -178,11 +183,15 @@ def run_orphans(tries: int) -> bool:
             left = [w for w in workers if _alive(w)]
             for w in left:
                 os.kill(w, signal.SIGKILL)
-        ok = bool(workers) and not left
-        passed += ok
-        print(f"try {k + 1:2d}: kill -9 of the main process with {len(workers)} workers -> "
-              f"{len(left)} alive 2 s later: {'PASS' if ok else 'FAIL'}")
-    print(f"{passed}/{tries} passed (no orphaned pool workers)")
+            stored = len(list((out / "cases").glob("*.json"))) if (out / "cases").exists() else 0
+            resumed = subprocess.run(_cli(*STUDY, "--workers", "2", "--out", str(out)), capture_output=True)
+            same = resumed.returncode in (0, 1) and _table(out) == reference
+            ok = bool(workers) and not left and same
+            passed += ok
+            print(f"try {k + 1:2d}: kill -9 of the main process with {len(workers)} workers -> {len(left)} alive "
+                  f"2 s later, {stored} files stored; resumed table {'identical' if same else 'DIFFERENT'}: "
+                  f"{'PASS' if ok else 'FAIL'}")
+    print(f"{passed}/{tries} passed (kill -9: no orphaned pool workers, nothing finished lost)")
     return passed == tries
 
 
