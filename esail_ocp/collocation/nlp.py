@@ -31,7 +31,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from esail_ocp.collocation.transcription import Mesh
+from esail_ocp.collocation.transcription import Mesh, _diff_matrix, _lgr
 from esail_ocp.interrupts import interrupts_reraised
 
 __all__ = ["Phase", "PhaseGuess", "PhaseSolution", "Solution", "MultiPhaseCollocation", "SolverCache", "SOLVER_CACHE"]
@@ -223,6 +223,28 @@ _EXPAND: tuple[str, ...] = ()
 changed rounding sent one fragile case (a_c = 1 mm/s^2 to 2.5 AU) into Ipopt's restoration; off."""
 
 
+def _defect_matrix(mesh: Mesh) -> ca.DM:
+    """Sparse transpose of :meth:`Mesh.collocation_matrices`' ``D`` (built without the dense ``n^2`` matrix,
+    which for a 5000-node mesh took most of the construction time)."""
+    rows, cols, vals = [], [], []
+    for off, deg in zip(mesh.offsets, mesh.degrees):
+        block = _diff_matrix(deg)
+        r, c = np.nonzero(block)
+        rows.append(r + off)
+        cols.append(c + off)
+        vals.append(block[r, c])
+    n = mesh.n_nodes
+    return ca.DM.triplet(np.concatenate(cols).tolist(), np.concatenate(rows).tolist(),
+                         np.concatenate(vals).tolist(), n, n - 1)
+
+
+def _half_weights(mesh: Mesh) -> tuple[np.ndarray, np.ndarray]:
+    """The ``half_width`` and ``weights`` of :meth:`Mesh.collocation_matrices`, without its dense ``D``."""
+    half = np.repeat(0.5 * np.diff(np.asarray(mesh.breaks)), mesh.degrees)
+    weights = np.concatenate([_lgr(deg)[1] for deg in mesh.degrees])
+    return half, weights
+
+
 def _first(p: ca.SX, f: ca.Function) -> ca.SX:
     """The leading entries of ``p`` that ``f``'s third input takes (a function may read only a prefix)."""
     return p[: f.size1_in(2) * f.size2_in(2)]
@@ -256,8 +278,7 @@ def _build(phases: Sequence[Phase], nx: int, n_p: int, n_q: int, final: ca.Funct
             nw += sym.numel()
             w.append(ca.vec(sym))
         w_index.append(idx)
-        d, _, _ = ph.mesh.collocation_matrices()
-        d_t = ca.sparsify(ca.DM(d.T))
+        d_t = _defect_matrix(ph.mesh)
         f = ph.ode.map(n - 1)(X[:, :-1], V if nv else ca.DM.zeros(0, n - 1), _first(p, ph.ode))
         defect = ca.mtimes(X, d_t) - T * (f * ca.repmat(half, nx, 1))
         g_defect.append((ng, ng + defect.numel()))
@@ -386,7 +407,7 @@ class MultiPhaseCollocation:
             if gp is not None:
                 lbg[slice(*gp)] = np.tile(np.asarray(ph.path_lower, dtype=float), n - 1)
                 ubg[slice(*gp)] = np.tile(np.asarray(ph.path_upper, dtype=float), n - 1)
-            _, half, weights = ph.mesh.collocation_matrices()
+            half, weights = _half_weights(ph.mesh)
             halves.append(half)
             self._weights.append(weights)
         lbg[slice(*b.g_final)] = np.asarray(final_lower, dtype=float).ravel()
