@@ -43,7 +43,7 @@ from typing import Any
 
 from esail_ocp.mintime.record import constant_pitch_comparison
 from esail_ocp.studies.definition import AXES, Case, Study
-from esail_ocp.studies.executors import ProgressBar, SerialExecutor, resolve_executor
+from esail_ocp.studies.executors import ProgressBar, SerialExecutor, resolve_executor, usable_cores
 from esail_ocp.studies.provenance import solver_source_hash
 from esail_ocp.studies.store import JSONWarmStart, ResultStore
 from esail_ocp.studies.tasks import MinTimeSolver, SolveCase, _Provenance, _run_case, _solver_id
@@ -140,7 +140,12 @@ def run_study(
         only one chain or ``workers=1``), ``"serial"``, ``"process"``, any
         :class:`concurrent.futures.Executor` (left open), a
         ``distributed.Client`` (left open), or a Dask scheduler address
-        ``"tcp://HOST:PORT"`` (a client is opened and closed here).
+        ``"tcp://HOST:PORT"`` (a client is opened and closed here).  A local
+        pool lives for the whole call (the grid and every refinement round), so
+        its workers keep their per-process solver caches
+        (:class:`esail_ocp.collocation.nlp.SolverCache`) from case to case;
+        chains are submitted longest first.  The numbers do not depend on the
+        executor: a cached NLP answers bit for bit as a freshly built one.
     workers : int, optional
         Size of the local process pool; all cores by default.
     resume : bool
@@ -183,12 +188,19 @@ def run_study(
         run = _StudyRun(study, store, solver, provenance, progress)
         known = store.load_records() if resume else {}
         stale = run.reuse(known, retry_failed, resume_stale)
-        solved_now = run.solve_pending(executor, workers)
-        repaired = 0
-        if study.refine is not None:
-            solved_now += run.refine(executor, workers, known, retry_failed, resume_stale)
-            if study.refine.repair_monotone and study.refine.axis == "characteristic_acceleration":
-                repaired = run.repair_monotone(executor, workers)
+        close = lambda: None  # noqa: E731
+        if study.refine is not None and executor in (None, "process"):
+            # one long-lived pool for the grid and every refinement round: its workers keep their solver caches
+            executor, close = resolve_executor(executor, workers, max(len(run.chains), workers or usable_cores()))
+        try:
+            solved_now = run.solve_pending(executor, workers)
+            repaired = 0
+            if study.refine is not None:
+                solved_now += run.refine(executor, workers, known, retry_failed, resume_stale)
+                if study.refine.repair_monotone and study.refine.axis == "characteristic_acceleration":
+                    repaired = run.repair_monotone(executor, workers)
+        finally:
+            close()
         records = tuple(run.ordered())
         figures: tuple[Path, ...] = ()
         if plots and records:
