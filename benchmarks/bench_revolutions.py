@@ -1,0 +1,87 @@
+"""Seconds per case against revolutions (1 to ~60) and against mesh size (not a test; run it and read the tables).
+
+    python benchmarks/bench_revolutions.py            # both tables (a few minutes)
+    python benchmarks/bench_revolutions.py --quick    # the short transfers and the mesh table only
+
+Revolutions: circle-to-circle transfers from 1 AU to Mars, Venus and Mercury at
+smaller and smaller a_c and alpha_max, each solved cold (the default pipeline,
+the analytic guess).  Mesh size: Earth-Mars on one uniform mesh of N x 4 LGR
+(no refinement, no structure).  Each row splits the wall time into NLP
+construction, Ipopt and the rest (verification, mesh error, assembly), from the
+per-process solver cache's counters, and gives the Ipopt cost per node and
+iteration (linear in the nodes if that column is flat).
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+import esail_ocp.collocation.nlp as nlp  # noqa: E402
+from esail_ocp.constants import AU, DAY, MM_PER_S2  # noqa: E402
+from esail_ocp.mintime.problem import Collocation  # noqa: E402
+from esail_ocp.mintime.solver import solve_min_time  # noqa: E402
+from esail_ocp.problems import EARTH_MARS, EARTH_VENUS  # noqa: E402
+
+MERCURY = EARTH_MARS.with_overrides(name="earth-mercury", target_radius=0.387 * AU)
+CASES = [  # (problem, a_c [mm/s^2], alpha_max [deg]); measured from ~1 to ~60 revolutions
+    (EARTH_MARS, 1.0, 30), (EARTH_MARS, 0.3, 30), (EARTH_MARS, 0.1, 30), (EARTH_VENUS, 0.1, 30),
+    (EARTH_MARS, 0.05, 20), (MERCURY, 0.1, 30), (EARTH_VENUS, 0.05, 10), (MERCURY, 0.05, 20), (MERCURY, 0.05, 10),
+]
+QUICK = 4
+
+
+def _timed(problem, options=None):
+    c = nlp.SOLVER_CACHE
+    b0, s0 = c.build_seconds, c.solve_seconds
+    tic = time.perf_counter()
+    r = solve_min_time(problem, options)
+    wall = time.perf_counter() - tic
+    return r, wall, c.build_seconds - b0, c.solve_seconds - s0
+
+
+def _row(label, r, wall, build, ipopt):
+    last = r.stages[-1]
+    node_it = sum(s.nodes * s.iterations for s in r.stages)
+    print(f"{label:28s} {r.revolutions:6.1f} {r.flight_time / DAY:9.1f} {last.nodes:6d} {r.iterations:6d} "
+          f"{wall:8.2f} {build:7.2f} {ipopt:7.2f} {wall - build - ipopt:6.2f} "
+          f"{1e6 * ipopt / max(node_it, 1):9.2f} {str(r.success and r.verification.ok):>8s}", flush=True)
+
+
+def _header(first):
+    print(f"{first:28s} {'rev':>6s} {'t_f [d]':>9s} {'nodes':>6s} {'it':>6s} {'wall [s]':>8s} {'build':>7s} "
+          f"{'Ipopt':>7s} {'rest':>6s} {'us/node/it':>9s} {'verified':>8s}")
+
+
+def revolutions(quick: bool) -> None:
+    print("== seconds per case against revolutions (cold, default pipeline) ==")
+    _header("case")
+    for problem, a_c, alpha in CASES[:QUICK] if quick else CASES:
+        p = problem.with_overrides(characteristic_acceleration=a_c * MM_PER_S2, alpha_max=alpha * 3.141592653589793 / 180)
+        _row(f"{problem.name} {a_c:g} mm/s^2 {alpha:g} deg", *_timed(p))
+
+
+def mesh_size() -> None:
+    print("\n== seconds per case against mesh size (Earth-Mars, one uniform N x 4 mesh, no refinement) ==")
+    _header("mesh")
+    for n in (20, 40, 80, 160, 320):
+        o = Collocation(intervals=n, max_refinements=0, refine_structure=False)
+        _row(f"{n} x 4", *_timed(EARTH_MARS, o))
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--quick", action="store_true")
+    args = parser.parse_args()
+    revolutions(args.quick)
+    mesh_size()
+    print("nodes: of the last Ipopt solve; us/node/it: Ipopt seconds over the sum of nodes x iterations of all solves")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
