@@ -11,6 +11,9 @@ outputs go to ``results/studies/NAME/``.
   a_c = 0.1 mm/s^2, for both targets.
 - ``phased-mars``: Earth-Mars meeting Mars itself, over Mars' initial phase
   angle, at a_c = 0.1 mm/s^2 (continuation and cold start, the better kept).
+- ``thrust-models``: the a_c grid of ``ac-sweep`` for both targets under both
+  thrust laws, the paper's Eq. (1) (``ideal``) and Huo, Mengali & Quarta (2018)
+  (``huo2018``; base problems ``earth-mars-huo2018``, ``earth-venus-huo2018``).
 
 References
 ----------
@@ -32,7 +35,8 @@ from esail_ocp.studies.definition import Study
 
 from .transfers import EARTH_MARS, EARTH_MARS_PHASED, EARTH_VENUS
 
-__all__ = ["AC_SWEEP", "ALPHA_MAX_SWEEP", "PHASED_MARS", "STUDIES", "get_study"]
+__all__ = ["AC_SWEEP", "ALPHA_MAX_SWEEP", "PHASED_MARS", "THRUST_MODELS_STUDY", "EARTH_MARS_HUO2018",
+           "EARTH_VENUS_HUO2018", "STUDIES", "get_study"]
 
 
 def _ac_grid(low_mm_s2: float, high_mm_s2: float, n: int) -> tuple[float, ...]:
@@ -74,7 +78,21 @@ guess, so continuation alone follows one revolution branch past the angle where
 the other one becomes faster.
 """
 
-STUDIES: dict[str, Study] = {s.name: s for s in (AC_SWEEP, ALPHA_MAX_SWEEP, PHASED_MARS)}
+EARTH_MARS_HUO2018 = EARTH_MARS.with_overrides(name="earth-mars-huo2018", thrust_model="huo2018")
+"""Earth-Mars under the Huo-Mengali-Quarta (2018) thrust law."""
+EARTH_VENUS_HUO2018 = EARTH_VENUS.with_overrides(name="earth-venus-huo2018", thrust_model="huo2018")
+"""Earth-Venus under the Huo-Mengali-Quarta (2018) thrust law."""
+
+THRUST_MODELS_STUDY = Study(
+    name="thrust-models",
+    problem=(EARTH_MARS, EARTH_MARS_HUO2018, EARTH_VENUS, EARTH_VENUS_HUO2018),
+    characteristic_acceleration=_ac_grid(0.02, 1.0, 15),
+    description="Earth-Mars and Earth-Venus, a_c from 0.02 to 1 mm/s^2, under the ideal (Eq. 1) and huo2018 "
+                "thrust laws",
+)
+"""The a_c grid of ``ac-sweep`` for both targets under both thrust laws (the thrust law is the base problem)."""
+
+STUDIES: dict[str, Study] = {s.name: s for s in (AC_SWEEP, ALPHA_MAX_SWEEP, PHASED_MARS, THRUST_MODELS_STUDY)}
 """All shipped studies, by name."""
 
 
