@@ -16,10 +16,13 @@ import numpy as np
 from esail_ocp.constants import ALPHA_MAX_DEFAULT, MM_PER_S2, MU_SUN
 
 __all__ = [
-    "MAX_CHARACTERISTIC_ACCELERATION", "MAX_OUTPUT_TIMES", "MAX_PROPAGATION_REVOLUTIONS", "as_real_array", "check_characteristic_acceleration",
+    "MAX_CHARACTERISTIC_ACCELERATION", "MAX_OUTPUT_TIMES", "SPEED_OF_LIGHT", "MAX_PROPAGATION_REVOLUTIONS", "as_real_array", "check_characteristic_acceleration",
     "check_finite", "check_pitch_angle", "check_positive", "check_real_scalar", "check_state", "check_times",
     "check_tolerance",
 ]
+
+SPEED_OF_LIGHT = 299_792_458.0
+"""[m/s]: a state moving faster is a unit error (and overflows the integration), not a trajectory."""
 
 MAX_OUTPUT_TIMES = 10_000_000
 """Largest number of output times of one propagation: 10^7 states are 320 MB, beyond any figure or table."""
@@ -196,6 +199,12 @@ def check_state(name: str, value) -> np.ndarray:
     if not arr[0] > 0.0:
         raise ValueError(f"{name}: the radius r = {name}[0] must be > 0 m, allowed range (0, inf); "
                          f"got {arr[0]:.6g} m")
+    for label, speed in (("the radial velocity r_dot = " + name + "[2]", abs(arr[2])),
+                         ("the circumferential velocity h / r = " + name + "[3] / " + name + "[0]",
+                          abs(arr[3]) / arr[0])):
+        if not speed < SPEED_OF_LIGHT:
+            raise ValueError(f"{name}: {label} must be below the speed of light, allowed range "
+                             f"(-{SPEED_OF_LIGHT:.6g}, {SPEED_OF_LIGHT:.6g}) m/s; got {speed:.6g} m/s")
     return arr
 
 

@@ -248,6 +248,11 @@ def propagate_piecewise(
         filled = hi
         x = xs[-1]
     result[order[filled:]] = x
+    if not np.all(np.isfinite(result)):  # an escape to infinity or a fall into r = 0 within the span
+        k = int(np.argmax(~np.all(np.isfinite(result), axis=1)))
+        raise ValueError(f"initial_state: the propagation leaves the finite range by t = {t_out[k]:.6g} s "
+                         "(a fall into the Sun or an escape at an absurd speed); shorten switch_times or check "
+                         "the initial state's units")
     return Trajectory(t=t_out, states=to_si_state(result))
 
 
