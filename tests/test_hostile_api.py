@@ -5,6 +5,7 @@ must name the argument, and no call may take more than a few seconds.
 """
 
 import math
+import os
 import time
 import tracemalloc
 
@@ -30,6 +31,8 @@ ALPHA = math.radians(30.0)  # the paper's alpha_max
 X0 = circular_state(AU)
 H0 = math.sqrt(MU_SUN * AU)
 NAN, INF = float("nan"), float("inf")
+EXAMPLES = int(os.environ.get("ESAIL_OCP_FUZZ_EXAMPLES", "0"))
+"""0: a fixed (derandomised) set of hypothesis examples; N: explore N random examples per test."""
 TIME_LIMIT = 3.0  # [s] per call
 MEMORY_LIMIT = 50 * 2**20  # [bytes] of Python/numpy allocations per call
 
@@ -144,7 +147,8 @@ finite_or_not = st.one_of(
 )
 
 
-@settings(max_examples=60, deadline=2000, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=EXAMPLES or 60, derandomize=not EXAMPLES, deadline=2000,
+          suppress_health_check=[HealthCheck.too_slow])
 @given(t_bad=finite_or_not, where=st.integers(0, 3))
 def test_propagation_with_any_output_time_raises_or_returns_finite_states(t_bad, where):
     times = [0.0, 1e5, 2e5, 3e5]
@@ -159,7 +163,7 @@ def test_propagation_with_any_output_time_raises_or_returns_finite_states(t_bad,
     assert time.perf_counter() - tic < TIME_LIMIT
 
 
-@settings(max_examples=60, deadline=2000)
+@settings(max_examples=EXAMPLES or 60, derandomize=not EXAMPLES, deadline=2000)
 @given(a_c=finite_or_not, alpha=finite_or_not, t=finite_or_not)
 def test_analytic_functions_raise_or_return_finite(a_c, alpha, t):
     for fn in (lambda: an.angular_momentum(t, a_c, alpha, H0),
@@ -174,7 +178,7 @@ def test_analytic_functions_raise_or_return_finite(a_c, alpha, t):
             assert all(np.all(np.isfinite(v)) for v in values)
 
 
-@settings(max_examples=40, deadline=2000)
+@settings(max_examples=EXAMPLES or 40, derandomize=not EXAMPLES, deadline=2000)
 @given(state=st.lists(finite_or_not, min_size=4, max_size=4))
 def test_any_initial_state_raises_or_propagates_finite(state):
     try:

@@ -61,7 +61,10 @@ def parse_values(tokens: list[str], field: str) -> tuple[float, ...]:
                 if not (math.isfinite(low) and math.isfinite(high)):
                     raise ValueError(f"{field}: LOW and HIGH must be finite numbers in {part!r}")
                 logarithmic = field == "--ac" and low > 0 and high > 0
-                grid = np.geomspace(low, high, n) if logarithmic else np.linspace(low, high, n)
+                with np.errstate(all="ignore"):
+                    grid = np.geomspace(low, high, n) if logarithmic else np.linspace(low, high, n)
+                if not np.all(np.isfinite(grid)):
+                    raise ValueError(f"{field}: {part!r} gives values beyond the floating-point range")
                 values += [float(f"{v:.6g}") for v in grid]
             else:
                 try:
@@ -116,6 +119,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     grid.add_argument("--alpha-max", nargs="+", metavar="DEG", help="alpha_max values [deg], or LOW:HIGH:N")
     grid.add_argument("--target-radius", nargs="+", metavar="AU", help="target radii [AU], or LOW:HIGH:N")
     grid.add_argument("--phase", nargs="+", metavar="DEG", help="target initial phase angles [deg], or LOW:HIGH:N")
+    grid.add_argument("--thrust-model", nargs="+", metavar="NAME",
+                      help="thrust laws (ideal, huo2018): each base problem under each, named NAME-LAW but for ideal")
     grid.add_argument("--chain-length", type=int, metavar="N", help="largest number of cases in one continuation chain")
     grid.add_argument("--compare-cold", action="store_true",
                       help="also solve every warm-started case cold and keep the lower t_f")
@@ -160,6 +165,10 @@ def _study_from_args(args: argparse.Namespace):
         changes["target_radius"] = tuple(v * AU for v in parse_values(args.target_radius, "--target-radius"))
     if args.phase:
         changes["target_phase"] = tuple(math.radians(v) for v in parse_values(args.phase, "--phase"))
+    if getattr(args, "thrust_model", None):
+        changes["problem"] = tuple(
+            p.with_overrides(thrust_model=law, name=p.name if law == "ideal" else f"{p.name}-{law}")
+            for p in study.base_problems for law in args.thrust_model)
     if args.chain_length is not None:
         changes["chain_length"] = args.chain_length
     if args.compare_cold:
@@ -174,7 +183,7 @@ def _study_from_args(args: argparse.Namespace):
         changes["product"] = "grid"
     axes = ("characteristic_acceleration", "target_radius", "alpha_max", "target_phase")
     lengths = {axis: len(changes.get(axis, getattr(study, axis, None)) or ()) for axis in axes}
-    check_study_size(lengths, changes.get("product", study.product), len(study.base_problems))
+    check_study_size(lengths, changes.get("product", study.product), len(changes.get("problem", study.base_problems)))
     try:
         return study.with_overrides(**changes) if changes else study
     except TypeError as exc:

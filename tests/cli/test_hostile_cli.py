@@ -6,6 +6,7 @@ naming the option or file, never a traceback, within a few seconds and before an
 
 import json
 import math
+import os
 import socket
 import subprocess
 import sys
@@ -19,6 +20,8 @@ from hypothesis import strategies as st
 from esail_ocp.cli import main
 from esail_ocp.cli.checks import MAX_AXIS_POINTS
 
+EXAMPLES = int(os.environ.get("ESAIL_OCP_FUZZ_EXAMPLES", "0"))
+"""0: a fixed (derandomised) set of hypothesis examples; N: explore N random examples per test."""
 TIME_LIMIT = 5.0  # [s] per command
 MEMORY_LIMIT = 200 * 2**20  # [bytes] of Python/numpy allocations per command (the first imports included)
 
@@ -170,7 +173,7 @@ def test_a_warm_start_with_nan_is_rejected_before_the_solve(earth_venus, tmp_pat
     assert not (tmp_path / "o").exists()
 
 
-@settings(max_examples=100, deadline=1000)
+@settings(max_examples=EXAMPLES or 100, derandomize=not EXAMPLES, deadline=1000)
 @given(st.lists(st.one_of(st.text(max_size=12),
                           st.builds(lambda a, b, n: f"{a}:{b}:{n}", st.floats(), st.floats(),
                                     st.integers(-5, 10**12))), min_size=1, max_size=4))
