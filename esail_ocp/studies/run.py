@@ -140,12 +140,9 @@ def run_study(
         only one chain or ``workers=1``), ``"serial"``, ``"process"``, any
         :class:`concurrent.futures.Executor` (left open), a
         ``distributed.Client`` (left open), or a Dask scheduler address
-        ``"tcp://HOST:PORT"`` (a client is opened and closed here).  A local
-        pool lives for the whole call (the grid and every refinement round), so
-        its workers keep their per-process solver caches
-        (:class:`esail_ocp.collocation.nlp.SolverCache`) from case to case;
-        chains are submitted longest first.  The numbers do not depend on the
-        executor: a cached NLP answers bit for bit as a freshly built one.
+        ``"tcp://HOST:PORT"`` (a client is opened and closed here).  A local pool lives for the whole
+        call (grid and refinement rounds): its workers keep their solver caches; longest chains go first.
+        The numbers do not depend on the executor (a cached NLP answers bit for bit as a fresh one).
     workers : int, optional
         Size of the local process pool; all cores by default.
     resume : bool
