@@ -32,8 +32,8 @@ from esail_ocp.cli.checks import (
     check_grid_size,
     check_linear_solver,
     check_output_dir,
-    connect_scheduler,
     check_study_size,
+    connect_scheduler,
 )
 from esail_ocp.constants import AU, MM_PER_S2
 

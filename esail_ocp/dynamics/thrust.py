@@ -44,7 +44,7 @@ from esail_ocp.constants import ALPHA_MAX_DEFAULT
 from esail_ocp.validation import check_finite
 
 __all__ = ["ThrustModel", "Ideal", "Huo2018", "THRUST_MODELS", "thrust_model", "equivalent_constant_pitch",
-           "HUO_MAX_CONE_ANGLE", "HUO_PEAK_CONE_PITCH"]
+           "best_pitch_thrust_time", "HUO_MAX_CONE_ANGLE", "HUO_PEAK_CONE_PITCH"]
 
 HUO_MAX_CONE_ANGLE: float = math.asin(1.0 / 3.0)
 """Largest thrust cone angle of the Huo model, asin(1/3) = 19.47 deg: the tangent from the origin to the
@@ -278,3 +278,23 @@ def equivalent_constant_pitch(model: ThrustModel | str, sail_pitch, characterist
         raise ValueError(f"characteristic_acceleration must be > 0 m/s^2, got {a_c[a_c <= 0.0].ravel()[0]!r}")
     u = law.acceleration(sail_pitch)
     return a_c * np.hypot(u[..., 0], u[..., 1]), np.arctan2(u[..., 1], u[..., 0])
+
+
+def best_pitch_thrust_time(model: ThrustModel | str, initial_radius, target_radius, characteristic_acceleration):
+    """Eq. (5)-type thrust time of a circle-to-circle transfer at the law's best constant sail pitch [s].
+
+    The sail pitch that maximises the circumferential acceleration (``model.best_pitch``: alpha_max for
+    ``ideal``, 45 deg for ``huo2018``, where ``u_theta = 1/4``) changes h at the constant rate
+    ``a_c_eff r_earth sin(alpha_eff)`` (:func:`equivalent_constant_pitch`), so the thrust time to the target's
+    circular angular momentum is Eq. (5) solved for t.  Huo2018 Earth-Mars, a_c = 0.1 mm/s^2: 3233.6 days,
+    twice the 1616.8 days of Eq. (1) at 30 deg.
+
+    References
+    ----------
+    Quarta & Mengali, Eq. (5) and the minimum-time paragraph; Huo, Mengali & Quarta (2018).
+    """
+    from esail_ocp.dynamics.analytic import thrust_time_circle_to_circle
+
+    law = thrust_model(model) if isinstance(model, str) else model
+    a_eff, alpha = equivalent_constant_pitch(law, law.best_pitch, characteristic_acceleration)
+    return thrust_time_circle_to_circle(initial_radius, target_radius, a_eff, alpha, alpha_max=float(np.max(alpha)))

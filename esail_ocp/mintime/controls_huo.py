@@ -17,7 +17,17 @@ Three forms of the free-throttle set were measured on Earth-Mars
 * ``"huo-thrust"``: ``v = (alpha_n,)`` at ``tau = 1``, the thrust arcs of the multi-phase re-solve.
 
 :func:`phase_kinds` maps the law-neutral names the pipeline uses (``"sector"``,
-``"pitch"``, ``"thrust"``, ``"coast"``) to the sets of the problem's thrust law.
+``"pitch"``, ``"thrust"``, ``"coast"``) to the sets of the problem's thrust law;
+``"sector"``, the default ``Collocation.control_form``, becomes :data:`HUO_DEFAULT_FORM`.
+
+Why ``"huo-pitch"``: all three forms converge to the same optimum from every guess tried
+(Earth-Mars and Earth-Venus, the analytic spiral stretched 0.9-2 x T5: 0 failures in 36 runs), but
+``huo-pitch`` needs about half the Ipopt iterations (pipeline mean 46 / 49 against 107 / 86 for
+``huo-hull`` and 98 / 101 for ``huo-cone``), and its first mesh is unbiased (``huo-cone``'s is 0.18 d
+short on Earth-Mars, its disk being shrunk by eps).  The degenerate apex of ``huo-hull`` does not
+break Ipopt but slows it.  Unlike Eq. (1), where the (alpha, throttle) form stalls in spurious local
+optima, the Huo thrust is a smooth function of the sail pitch over its whole range, with no bound on
+the pitch active on the optimum.
 
 References
 ----------

@@ -19,6 +19,7 @@ from esail_ocp.dynamics.thrust import (
     HUO_MAX_CONE_ANGLE,
     Huo2018,
     Ideal,
+    best_pitch_thrust_time,
     equivalent_constant_pitch,
     thrust_model,
 )
@@ -141,6 +142,8 @@ def test_huo_eq5_thrust_time_against_propagation():
     t5 = float(analytic.thrust_time_circle_to_circle(AU, rf, a_eff, alpha_eff, alpha_max=alpha_eff))
     ideal_t5 = float(analytic.thrust_time_circle_to_circle(AU, rf, A_C, math.radians(30)))
     assert t5 / ideal_t5 == pytest.approx(2.0, rel=1e-12)  # u_theta 1/4 against sin(30 deg) = 1/2
+    assert float(best_pitch_thrust_time("huo2018", AU, rf, A_C)) == pytest.approx(t5, rel=1e-14)
+    assert float(best_pitch_thrust_time("ideal", AU, rf, A_C)) / DAY == pytest.approx(1617, abs=0.5)  # the paper
     analytic_flyby = float(analytic.flight_time_to_radius(rf, a_eff, alpha_eff, alpha_max=alpha_eff))
     numerical = flyby_time(rf, A_C, math.radians(45), thrust_model="huo2018")
     assert abs(analytic_flyby - numerical) / numerical < 0.06
