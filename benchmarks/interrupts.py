@@ -75,7 +75,8 @@ def _verdict(code: int, response: float, err: str, expected: int) -> tuple[bool,
     last = lines[-1] if lines else ""
     if code == 0:
         return True, "finished before the signal"
-    ok = code == expected and response < RESPONSE_LIMIT and "Traceback" not in err and ("interrupted" in last or "terminated" in last)
+    named = "interrupted" in last or "terminated" in last
+    ok = code == expected and response < RESPONSE_LIMIT and "Traceback" not in err and named
     # the progress bar of a study may precede the message; nothing else may
     extra = [ln for ln in lines[:-1] if not ln.startswith(("study ", "ac-sweep ["))]
     ok = ok and not extra

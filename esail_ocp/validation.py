@@ -9,16 +9,15 @@ offending element (with its index for an array), never a neighbouring valid one.
 from __future__ import annotations
 
 import math
-from numbers import Real
 
 import numpy as np
 
 from esail_ocp.constants import ALPHA_MAX_DEFAULT, MM_PER_S2, MU_SUN
 
 __all__ = [
-    "MAX_CHARACTERISTIC_ACCELERATION", "MAX_OUTPUT_TIMES", "SPEED_OF_LIGHT", "MAX_PROPAGATION_REVOLUTIONS", "as_real_array", "check_characteristic_acceleration",
-    "check_finite", "check_pitch_angle", "check_positive", "check_real_scalar", "check_state", "check_times",
-    "check_tolerance",
+    "MAX_CHARACTERISTIC_ACCELERATION", "MAX_OUTPUT_TIMES", "MAX_PROPAGATION_REVOLUTIONS", "SPEED_OF_LIGHT",
+    "as_real_array", "check_characteristic_acceleration", "check_finite", "check_pitch_angle", "check_positive",
+    "check_propagation_span", "check_real_scalar", "check_state", "check_times", "check_tolerance", "orbital_period",
 ]
 
 SPEED_OF_LIGHT = 299_792_458.0

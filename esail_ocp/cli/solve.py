@@ -77,9 +77,8 @@ def _build(args: argparse.Namespace):
 
 def main(args: argparse.Namespace) -> int:
     """Run ``esail-ocp solve``; returns the exit code."""
-    from esail_ocp.mintime.solver import solve_min_time
-
     from esail_ocp.mintime.budget import check_budget
+    from esail_ocp.mintime.solver import solve_min_time
 
     try:
         problem, options = _build(args)

@@ -217,7 +217,8 @@ def propagate_piecewise(
     throttle = np.hypot(u[:, 0], u[:, 1])
     if np.any(throttle > 1.0 + 1e-9):
         k = int(np.argmax(throttle > 1.0 + 1e-9))
-        raise ValueError(f"controls: |u| is the throttle and must lie in [0, 1]; got |controls[{k}]| = {throttle[k]:.6g}")
+        raise ValueError(f"controls: |u| is the throttle and must lie in [0, 1]; "
+                         f"got |controls[{k}]| = {throttle[k]:.6g}")
     rtol, atol = check_tolerance("rtol", rtol), check_tolerance("atol", atol)
     check_propagation_span(tk[-1] - tk[0], x0[0], "switch_times")
     if t_eval is None:
@@ -257,7 +258,8 @@ def propagate_piecewise(
 
 
 def _law(thrust_model):
-    from esail_ocp.dynamics.thrust import ThrustModel, thrust_model as build
+    from esail_ocp.dynamics.thrust import ThrustModel
+    from esail_ocp.dynamics.thrust import thrust_model as build
 
     return thrust_model if isinstance(thrust_model, ThrustModel) else build(thrust_model)
 

@@ -42,10 +42,10 @@ MAX_RADIUS = 1000.0 * AU
 """Largest orbit radius [m]: far beyond the heliopause (~120 AU), where the solar wind that pushes an E-sail ends."""
 
 MAX_FLIGHT_TIME = 100.0 * YEAR
-"""Longest Eq. (5) thrust time [s]: a century, beyond any mission; the paper's slowest case (t* >= 59.2 years) is inside."""
+"""Longest Eq. (5) thrust time [s]: a century, beyond any mission (the paper's t* >= 59.2 years is inside)."""
 
 MAX_REVOLUTIONS = 80.0
-"""Most revolutions of the spiral: at 12 intervals per revolution the multi-phase mesh reaches MAX_NLP_VARIABLES there."""
+"""Most revolutions of the spiral: at 12 intervals per revolution the multi-phase mesh nears MAX_NLP_VARIABLES."""
 
 MAX_NLP_VARIABLES = 25_000
 """Most variables of one NLP: 1000 intervals of degree 4, measured at 1.2 GB and 8 s to build (the memory grows with
@@ -117,12 +117,12 @@ def estimate_budget(problem: Any, options: Any = None, limits: BudgetLimits | No
     naming the field; does not check the limits on time, revolutions and variables.
     """
     limits = BudgetLimits() if limits is None else limits
-    r0 = _radius("initial_radius", getattr(problem, "initial_radius"), limits)
-    rf = _radius("target_radius", getattr(problem, "target_radius"), limits)
-    a_c = _real("characteristic_acceleration", getattr(problem, "characteristic_acceleration"))
+    r0 = _radius("initial_radius", problem.initial_radius, limits)
+    rf = _radius("target_radius", problem.target_radius, limits)
+    a_c = _real("characteristic_acceleration", problem.characteristic_acceleration)
     if not a_c > 0.0:
         raise ValueError(f"characteristic_acceleration must be > 0 m/s^2, got {a_c!r}")
-    alpha_max = _real("alpha_max", getattr(problem, "alpha_max"))
+    alpha_max = _real("alpha_max", problem.alpha_max)
     if not 0.0 < alpha_max < 0.5 * math.pi:
         raise ValueError(f"alpha_max must be in (0, 90) deg, got {math.degrees(alpha_max):.6g} deg")
     rate = a_c * AU * math.sin(alpha_max)  # dh/dt of Eq. (5) [m^2/s^2]
