@@ -15,6 +15,7 @@ iteration (linear in the nodes if that column is flat).
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 import time
 from pathlib import Path
@@ -61,7 +62,7 @@ def revolutions(quick: bool) -> None:
     print("== seconds per case against revolutions (cold, default pipeline) ==")
     _header("case")
     for problem, a_c, alpha in CASES[:QUICK] if quick else CASES:
-        p = problem.with_overrides(characteristic_acceleration=a_c * MM_PER_S2, alpha_max=alpha * 3.141592653589793 / 180)
+        p = problem.with_overrides(characteristic_acceleration=a_c * MM_PER_S2, alpha_max=math.radians(alpha))
         _row(f"{problem.name} {a_c:g} mm/s^2 {alpha:g} deg", *_timed(p))
 
 

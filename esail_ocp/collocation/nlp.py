@@ -395,7 +395,7 @@ class MultiPhaseCollocation:
         lbg, ubg = np.zeros(b.n_constraints), np.zeros(b.n_constraints)
         halves, self._weights = [p, q], []
         for k, (ph, idx, gp) in enumerate(zip(self.phases, b.w_index, b.g_path)):
-            n, nv = ph.mesh.n_nodes, ph.n_controls
+            n = ph.mesh.n_nodes
             m = n - (0 if k == 0 else 1)
             lo, hi = np.tile(xl[:, None], (1, m)), np.tile(xu[:, None], (1, m))
             if k == 0:

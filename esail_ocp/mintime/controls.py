@@ -37,8 +37,8 @@ from esail_ocp.dynamics.model import N_CONTROLS, N_STATES, controls_to_pitch, es
 from esail_ocp.mintime.guess import GuessLike
 from esail_ocp.mintime.problem import Transfer
 
-__all__ = ["P_A_C", "P_TAN_ALPHA", "ControlSet", "Sector", "PitchThrottle", "FullThrust", "Coast", "CONTROL_SETS", "control_set",
-           "pitch_throttle"]
+__all__ = ["P_A_C", "P_TAN_ALPHA", "ControlSet", "Sector", "PitchThrottle", "FullThrust", "Coast", "CONTROL_SETS",
+           "control_set", "pitch_throttle"]
 
 P_A_C, P_TAN_ALPHA = 0, 1
 """Indices in the NLP parameter vector ``p`` (:meth:`ControlSet.parameters`): canonical a_c, tan(alpha_max)."""

@@ -59,8 +59,7 @@ from esail_ocp.mintime.problem import Collocation, Transfer
 from esail_ocp.mintime.result import MinTimeResult
 from esail_ocp.mintime.solution import assemble
 from esail_ocp.mintime.stages import AttemptPolicy, MeshOutcome, SolveContext, SolveLog, Spent
-from esail_ocp.mintime.structure import (Arc, arc_meshes, arc_to_drop, arcs_of, drop_arc, missing_arcs,
-                                         neighbour_meshes)
+from esail_ocp.mintime.structure import Arc, arc_meshes, arc_to_drop, arcs_of, drop_arc, missing_arcs, neighbour_meshes
 
 __all__ = ["InitialGuess", "analytic_guess", "linear_guess", "solve_min_time", "SolveLog", "AttemptPolicy",
            "first_mesh", "refine_structure", "resolve_structure", "insert_arcs", "warm_structure"]

@@ -32,8 +32,8 @@ from esail_ocp.mintime.controls import control_set
 from esail_ocp.mintime.pmp import switching_function
 from esail_ocp.mintime.problem import Heuristics, Transfer
 
-__all__ = ["Arc", "detect_arcs", "merge_neighbours", "arcs_of", "arc_meshes", "neighbour_meshes", "switch_times_of", "drop_arc",
-           "arc_to_drop", "missing_arcs", "THRUST", "COAST"]
+__all__ = ["Arc", "detect_arcs", "merge_neighbours", "arcs_of", "arc_meshes", "neighbour_meshes",
+           "switch_times_of", "drop_arc", "arc_to_drop", "missing_arcs", "THRUST", "COAST"]
 
 THRUST = "thrust"
 COAST = "coast"
@@ -220,7 +220,7 @@ def neighbour_meshes(result: Any, arcs: Sequence[Arc]) -> tuple[Mesh, ...] | Non
         if not dur > 0.0:
             return None
         idx = np.nonzero((bounds[:, 0] >= a.start - 1e-9 * dur) & (bounds[:, 1] <= a.end + 1e-9 * dur))[0]
-        if idx.size == 0 or abs(bounds[idx[0], 0] - a.start) > 1e-9 * dur or abs(bounds[idx[-1], 1] - a.end) > 1e-9 * dur:
+        if idx.size == 0 or max(abs(bounds[idx[0], 0] - a.start), abs(bounds[idx[-1], 1] - a.end)) > 1e-9 * dur:
             return None
         inner = (bounds[idx[:-1], 1] - a.start) / dur
         breaks = np.concatenate([[0.0], inner, [1.0]])

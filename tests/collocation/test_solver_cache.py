@@ -3,10 +3,10 @@
 import numpy as np
 
 from esail_ocp.collocation.nlp import SOLVER_CACHE, SolverCache
+from esail_ocp.constants import MM_PER_S2
 from esail_ocp.mintime import solve_min_time
 from esail_ocp.mintime.problem import Collocation
 from esail_ocp.problems import EARTH_MARS
-from esail_ocp.constants import MM_PER_S2
 
 _QUICK = Collocation(refine_structure=False, max_refinements=0, intervals=20)
 
