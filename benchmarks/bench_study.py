@@ -10,8 +10,12 @@ Each run solves every case from scratch (``resume=False``) in its own
 temporary folder.  One worker runs in this process; more run in a local
 process pool.  The sweep is cut into continuation chains of
 ``--chain-length`` cases (10 by default: two chains, one per core), the same
-for every worker count, so every run computes the same numbers.  Target: under
-60 s wall with 2 workers on a 2-core machine.
+for every worker count, so every run computes the same numbers.  The one-worker
+runs (in this process) also print where the time goes: NLP construction, Ipopt
+and the rest (verification, mesh error, records), and the solver cache's hits
+and misses.  Targets (issue 9, on an otherwise idle 2-core machine):
+continuation on two workers <= 3 s wall, >= 1.5 times faster than all cold on
+two workers; two workers >= 1.8 times faster than one.
 """
 
 from __future__ import annotations
