@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from esail_ocp.constants import AU, DAY
+from esail_ocp.constants import DAY
 from esail_ocp.dynamics import analytic
 from esail_ocp.dynamics.propagate import flyby_time
 from esail_ocp.dynamics.thrust import equivalent_constant_pitch

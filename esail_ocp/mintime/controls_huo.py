@@ -50,7 +50,8 @@ from esail_ocp.dynamics.thrust import HUO_MAX_CONE_ANGLE, Huo2018
 from esail_ocp.mintime.controls import CONTROL_SETS, ControlSet
 from esail_ocp.mintime.problem import Transfer
 
-__all__ = ["HuoHull", "HuoCone", "CONE_SMOOTHING", "HuoPitch", "HuoThrust", "HUO_SETS", "HUO_DEFAULT_FORM", "phase_kinds"]
+__all__ = ["HuoHull", "HuoCone", "CONE_SMOOTHING", "HuoPitch", "HuoThrust", "HUO_SETS", "HUO_DEFAULT_FORM",
+           "phase_kinds"]
 
 _LAW = Huo2018()
 
@@ -100,7 +101,7 @@ class HuoHull(_Huo):
     def phase(self, problem: Transfer, mesh: Mesh, bounds: tuple[float, float]) -> Phase:
         tau_lower = 0.0 if problem.coasting else 1.0
         return Phase(self.ode(), mesh, (0.0, -0.25, tau_lower), (1.0, 0.25, 1.0),
-                     _hull_path(getattr(self, "n_parameters", 1)),
+                     _hull_path(self.n_parameters),
                      (-np.inf, -np.inf, -np.inf), (0.0, 0.0, 0.0),
                      duration_lower=bounds[0], duration_upper=bounds[1])
 
@@ -130,7 +131,7 @@ class HuoCone(HuoHull):
     def phase(self, problem: Transfer, mesh: Mesh, bounds: tuple[float, float]) -> Phase:
         tau_lower = 0.0 if problem.coasting else 1.0
         return Phase(self.ode(), mesh, (0.0, -0.25, tau_lower), (1.0, 0.25, 1.0),
-                     _cone_path(getattr(self, "n_parameters", 1)), (-np.inf,), (0.0,),
+                     _cone_path(self.n_parameters), (-np.inf,), (0.0,),
                      duration_lower=bounds[0], duration_upper=bounds[1])
 
 
