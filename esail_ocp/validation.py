@@ -15,10 +15,14 @@ import numpy as np
 from esail_ocp.constants import ALPHA_MAX_DEFAULT, MM_PER_S2, MU_SUN
 
 __all__ = [
-    "MAX_CHARACTERISTIC_ACCELERATION", "MAX_OUTPUT_TIMES", "MAX_PROPAGATION_REVOLUTIONS", "SPEED_OF_LIGHT",
+    "IPOPT_LINEAR_SOLVERS", "MAX_CHARACTERISTIC_ACCELERATION", "MAX_OUTPUT_TIMES", "MAX_PROPAGATION_REVOLUTIONS", "SPEED_OF_LIGHT",
     "as_real_array", "check_characteristic_acceleration", "check_finite", "check_pitch_angle", "check_positive",
     "check_propagation_span", "check_real_scalar", "check_state", "check_times", "check_tolerance", "orbital_period",
 ]
+
+IPOPT_LINEAR_SOLVERS = ("mumps", "ma27", "ma57", "ma77", "ma86", "ma97", "pardiso", "pardisomkl", "spral", "wsmp",
+                        "custom")
+"""Values Ipopt 3.14 accepts for ``linear_solver``: any other makes CasADi raise when the NLP is built."""
 
 SPEED_OF_LIGHT = 299_792_458.0
 """[m/s]: a state moving faster is a unit error (and overflows the integration), not a trajectory."""

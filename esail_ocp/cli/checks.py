@@ -17,6 +17,8 @@ from typing import Any
 
 import numpy as np
 
+from esail_ocp.validation import IPOPT_LINEAR_SOLVERS
+
 __all__ = [
     "MAX_AXIS_POINTS", "MAX_STUDY_CASES", "SCHEDULER_CONNECT_TIMEOUT", "check_output_dir", "check_scheduler",
     "connect_scheduler",
@@ -34,9 +36,6 @@ SCHEDULER_CONNECT_TIMEOUT = 3.0
 
 _SCHEDULER_PROTOCOLS = ("tcp", "tls", "ws", "wss")
 
-IPOPT_LINEAR_SOLVERS = ("mumps", "ma27", "ma57", "ma77", "ma86", "ma97", "pardiso", "pardisomkl", "spral", "wsmp",
-                        "custom")
-"""Values Ipopt 3.14 accepts for ``linear_solver`` (any other makes CasADi raise when the NLP is built)."""
 
 
 def check_linear_solver(value: Any, option: str = "--collocation linear_solver") -> str:
