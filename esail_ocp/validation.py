@@ -15,7 +15,8 @@ import numpy as np
 from esail_ocp.constants import ALPHA_MAX_DEFAULT, MM_PER_S2, MU_SUN
 
 __all__ = [
-    "IPOPT_LINEAR_SOLVERS", "MAX_CHARACTERISTIC_ACCELERATION", "MAX_OUTPUT_TIMES", "MAX_PROPAGATION_REVOLUTIONS", "SPEED_OF_LIGHT",
+    "IPOPT_LINEAR_SOLVERS", "MAX_CHARACTERISTIC_ACCELERATION", "MAX_OUTPUT_TIMES", "MAX_PROPAGATION_REVOLUTIONS",
+    "SPEED_OF_LIGHT",
     "as_real_array", "check_characteristic_acceleration", "check_finite", "check_pitch_angle", "check_positive",
     "check_propagation_span", "check_real_scalar", "check_state", "check_times", "check_tolerance", "orbital_period",
 ]
