@@ -11,7 +11,10 @@ of ``a_c r_earth / r``.  A thrust arc at pitch angle alpha with throttle
 ``eta`` in [0, 1] is ``u = eta (cos alpha, sin alpha)``; a coast arc is
 ``u = (0, 0)``.  Written this way the admissible set (``u_r >= 0``,
 ``|u| <= 1``, ``|u_theta| <= u_r tan(alpha_max)``) is a convex circular sector,
-which is what the minimum-time NLP uses.
+which is what the minimum-time NLP uses.  Eqs. (2)-(4) are linear in ``u``, so
+another thrust law (:mod:`esail_ocp.dynamics.thrust`, e.g. Huo, Mengali &
+Quarta 2018) changes only the map from the sail attitude to ``u`` and its
+admissible set, not this model.
 
 Parameter ``a_c``: the characteristic acceleration, in canonical units
 (solar gravity at 1 AU, 5.93 mm/s^2).
