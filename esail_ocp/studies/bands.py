@@ -53,12 +53,11 @@ def band_rows(records: Iterable[Mapping[str, Any]], refinement: Refinement) -> l
     records = list(records)
     rows = []
     for band in eq5_bands(records, refinement):
-        sample = next(r for r in records if r.get(refinement.column) == band.at and r.get("status") == "ok")
         lower, lower_pm = _edge(band.lower)
         upper, upper_pm = _edge(band.upper)
         rows.append({
-            "problem": sample.get("problem"), "alpha_max_deg": sample.get("alpha_max_deg"),
-            "target_radius_au": sample.get("target_radius_au"), "lower_edge_mm_s2": lower,
+            "problem": band.problem, "alpha_max_deg": band.alpha_max_deg,
+            "target_radius_au": band.target_radius_au, "lower_edge_mm_s2": lower,
             "lower_edge_pm_mm_s2": lower_pm, "upper_edge_mm_s2": upper, "upper_edge_pm_mm_s2": upper_pm,
             "cases_inside": band.cases, "largest_ratio": band.largest_ratio, "largest_ratio_at_mm_s2": band.at,
         })

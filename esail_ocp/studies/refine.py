@@ -177,29 +177,42 @@ def _slope_jumps(line: Sequence[Mapping[str, Any]], refinement: Refinement) -> s
 
 def disagreeing_pairs(records: Iterable[Mapping[str, Any]],
                       refinement: Refinement) -> list[tuple[Mapping[str, Any], Mapping[str, Any]]]:
-    """Neighbouring solved cases along the axis whose indicators disagree, wider than ``width``.
+    """Neighbouring verified cases along the axis whose indicators disagree, wider than ``width``.
 
-    A pair with a failed or unverified case is not refined (there is no
-    verified structure to compare); such gaps are left for the caller to report.
+    Failed or unverified cases carry no structure to compare: they are
+    stepped over, so the two verified cases on either side of one still form
+    a pair (and :func:`plan_round` splits it elsewhere than at the failed case).
     """
     pairs = []
     for line in lines(records, refinement).values():
-        kinks = _slope_jumps(line, refinement) if "slope" in refinement.indicators else set()
-        for i, (a, b) in enumerate(zip(line[:-1], line[1:])):
-            ia, ib = indicator_values(a, refinement), indicator_values(b, refinement)
-            if ia is None or ib is None:
-                continue
-            if ia == ib and i not in kinks:
+        usable = [r for r in line if indicator_values(r, refinement) is not None]
+        kinks = _slope_jumps(usable, refinement) if "slope" in refinement.indicators else set()
+        for i, (a, b) in enumerate(zip(usable[:-1], usable[1:])):
+            if indicator_values(a, refinement) == indicator_values(b, refinement) and i not in kinks:
                 continue
             if refinement.to_si(b[refinement.column] - a[refinement.column]) > refinement.width * (1.0 + 1e-9):
                 pairs.append((a, b))
     return pairs
 
 
-def midpoint(a: Mapping[str, Any], b: Mapping[str, Any], refinement: Refinement) -> float:
-    """The SI axis value halfway between two records (9 significant digits, so labels stay readable)."""
-    mid = 0.5 * (refinement.to_si(a[refinement.column]) + refinement.to_si(b[refinement.column]))
-    return float(f"{mid:.9g}")
+SPLITS: tuple[float, ...] = (0.5, 1.0 / 3.0, 2.0 / 3.0, 0.25, 0.75)
+"""Where a pair is split: halfway, or, if a case (a failed one) already sits there, at the next free fraction."""
+
+
+def midpoint(a: Mapping[str, Any], b: Mapping[str, Any], refinement: Refinement,
+             taken: Iterable[float] = ()) -> float | None:
+    """The SI axis value splitting a pair: halfway unless ``taken`` (SI values already solved) holds it.
+
+    Rounded to 9 significant digits so that labels stay readable; None if
+    every split of :data:`SPLITS` is taken.
+    """
+    lo, hi = refinement.to_si(a[refinement.column]), refinement.to_si(b[refinement.column])
+    taken = {float(f"{t:.9g}") for t in taken}
+    for fraction in SPLITS:
+        value = float(f"{lo + fraction * (hi - lo):.9g}")
+        if value not in taken:
+            return value
+    return None
 
 
 def plan_round(records: Iterable[Mapping[str, Any]], refinement: Refinement) -> list[tuple[Mapping[str, Any], float]]:
@@ -208,7 +221,14 @@ def plan_round(records: Iterable[Mapping[str, Any]], refinement: Refinement) -> 
     The neighbour is the left case of the pair (the lower axis value), so that
     the plan, and therefore every number, is the same on any executor.
     """
-    return [(a, midpoint(a, b, refinement)) for a, b in disagreeing_pairs(records, refinement)]
+    records = list(records)
+    taken = [refinement.to_si(r[refinement.column]) for r in records if _finite(r.get(refinement.column))]
+    plan = []
+    for a, b in disagreeing_pairs(records, refinement):
+        value = midpoint(a, b, refinement, taken)
+        if value is not None:
+            plan.append((a, value))
+    return plan
 
 
 @dataclass(frozen=True)
@@ -242,6 +262,9 @@ class Band:
     cases: int
     largest_ratio: float
     at: float
+    problem: str = ""
+    alpha_max_deg: float = math.nan
+    target_radius_au: float = math.nan
 
 
 def eq5_bands(records: Iterable[Mapping[str, Any]], refinement: Refinement) -> list[Band]:
@@ -266,6 +289,7 @@ def eq5_bands(records: Iterable[Mapping[str, Any]], refinement: Refinement) -> l
             worst = max(inside, key=lambda r: r["thrust_ratio_eq5"])
             lower = BandEdge(ok[start - 1][column], ok[start][column]) if start > 0 else None
             upper = BandEdge(ok[k][column], ok[k - 1][column]) if k < len(ok) else None
-            bands.append(Band(key, lower, upper, len(inside), float(worst["thrust_ratio_eq5"]),
-                              float(worst[column])))
+            bands.append(Band(key, lower, upper, len(inside), float(worst["thrust_ratio_eq5"]), float(worst[column]),
+                              str(worst.get("problem")), worst.get("alpha_max_deg", math.nan),
+                              worst.get("target_radius_au", math.nan)))
     return bands
