@@ -89,8 +89,8 @@ def test_bad_refinement_names_the_field(kwargs, name):
 
 def test_a_failed_midpoint_is_stepped_over_and_the_pair_split_elsewhere():
     refinement = Refinement(width=1e-6)
-    records = [_record(0.15), _record(0.2, status="unverified"), _record(0.25)]
+    records = [_record(0.15), _record(0.185, status="unverified"), _record(0.22)]
     (pair,) = disagreeing_pairs(records, refinement)
-    assert (pair[0]["a_c_mm_s2"], pair[1]["a_c_mm_s2"]) == (0.15, 0.25)
+    assert (pair[0]["a_c_mm_s2"], pair[1]["a_c_mm_s2"]) == (0.15, 0.22)
     ((_, value),) = plan_round(records, refinement)
-    assert value == pytest.approx((0.15 + 0.1 / 3.0) * 1e-3)  # halfway is taken by the failed case
+    assert value == pytest.approx((0.15 + 0.07 / 3.0) * 1e-3)  # halfway is taken by the failed case
