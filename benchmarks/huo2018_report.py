@@ -21,13 +21,13 @@ from pathlib import Path
 
 import numpy as np
 
-from esail_ocp.constants import DAY
+from esail_ocp.constants import DAY, SUN_AU
 from esail_ocp.dynamics import analytic
 from esail_ocp.dynamics.propagate import flyby_time
 from esail_ocp.dynamics.thrust import equivalent_constant_pitch
 from esail_ocp.mintime import solve_min_time
 from esail_ocp.mintime.guess import analytic_guess, eq5_thrust_time
-from esail_ocp.mintime.pmp import sign_violations
+from esail_ocp.mintime.pmp import sign_violations, switching_function
 from esail_ocp.mintime.problem import Collocation
 from esail_ocp.registry import get_problem
 
@@ -73,6 +73,16 @@ def _constant_pitch(problem) -> dict:
             "flyby_numerical_days": t_num / DAY, "flyby_relative_error": (t_an - t_num) / t_num}
 
 
+def _pitch_against_costates(problem, result) -> float:
+    """Largest |sail pitch of the NLP - sail pitch the costates ask for| on thrust nodes [deg] (the minimum
+    principle: alpha_n* = atan2(q_t, q_r) / 2 under huo2018, the clipped direction of q under Eq. 1)."""
+    x = SUN_AU.state_from_si(result.states)
+    a_c = problem.characteristic_acceleration / SUN_AU.acceleration
+    _, star = switching_function(x, result.costates_canonical, a_c, problem.alpha_max, thrust=problem.thrust)
+    on = (result.throttle > 0.5) & np.isfinite(result.pitch_angle)
+    return float(np.degrees(np.max(np.abs(result.pitch_angle[on] - star[on]))))
+
+
 def solve_case(name: str, law: str) -> tuple[dict, object]:
     problem = _problem(name, law)
     base = solve_min_time(problem)
@@ -90,6 +100,7 @@ def solve_case(name: str, law: str) -> tuple[dict, object]:
         "switching_sign_violations": sign_violations(base.switching_function_canonical, base.throttle,
                                                      base.options.heuristics),
         "max_abs_H_plus_1": float(np.max(np.abs(base.hamiltonian + 1.0))),
+        "pitch_vs_costates_deg": _pitch_against_costates(problem, base),
         "fine_t_f_days": fine.flight_time / DAY, "fine_verified": bool(fine.success and fine.verification.ok),
         "fine_minus_base_days": (fine.flight_time - base.flight_time) / DAY,
         "guess_scales": list(SCALES), "guesses_converged": len(ok),
@@ -166,15 +177,17 @@ def write_readme(rows: list[dict], forms: list[dict], path: Path) -> None:
              "## Optima", "",
              "| target | law | t_f [d] | thrust time [d] | Eq. (5) thrust time [d] | ratio | coast arcs | "
              "finer mesh - base [d] | guesses converged (same t_f) | max deviation over guesses [d] | "
-             "switching sign violations | max abs(H+1) | verified (miss r [m]) |",
-             "|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+             "switching sign violations | max abs(H+1) | sail pitch - costates' pitch, max [deg] | "
+             "verified (miss r [m]) |",
+             "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         lines.append(
             f"| {r['target']} | {r['thrust_model']} | {_fmt(r['t_f_days'])} | {_fmt(r['thrust_time_days'])} | "
             f"{_fmt(r['thrust_time_eq5_days'])} | {_fmt(r['thrust_ratio_eq5'], 6)} | {r['coast_arcs']} | "
             f"{r['fine_minus_base_days']:+.1e} | {r['guesses_converged']}/{len(r['guess_scales'])} | "
             f"{r['guess_max_deviation_days']:.1e} | {r['switching_sign_violations']} | "
-            f"{r['max_abs_H_plus_1']:.1e} | {r['verified']} ({r['miss_radius_m']:.1e}) |")
+            f"{r['max_abs_H_plus_1']:.1e} | {r['pitch_vs_costates_deg']:.1e} | {r['verified']} "
+            f"({r['miss_radius_m']:.1e}) |")
     lines += ["", f"Initial guesses: the analytic constant-pitch spiral stretched to {list(SCALES)} x the Eq. (5) "
               "thrust time; finer mesh: `Collocation(intervals=80, phase_intervals=120, degree=5)`.", "",
               "## Arcs", "", "| target | law | arc | start [d] | end [d] | sail pitch [deg] min / mean / max | "
