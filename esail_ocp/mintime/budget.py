@@ -4,9 +4,10 @@ The mesh of :mod:`esail_ocp.mintime.solver` is sized from the analytic spiral:
 ``Heuristics.intervals_per_revolution`` intervals per revolution on the first mesh and
 ``Heuristics.phase_intervals_per_revolution`` on the multi-phase re-solve.  An input the
 field checks of :class:`~esail_ocp.mintime.problem.Transfer` accept can still ask for
-thousands of revolutions (a target of 0.01 AU, a_c = 1e-4 mm/s^2, alpha_max = 0.01 deg),
-that is millions of NLP variables and tens of GiB, or a process killed by
-``std::bad_alloc``.  :func:`check_budget` estimates the size in closed form, in
+hundreds or thousands of revolutions (a target of 0.01 AU, a_c = 1e-4 mm/s^2,
+alpha_max = 0.01 deg), that is hundreds of thousands to millions of NLP variables: with
+the dense assembly of earlier versions tens of GiB or a process killed by
+``std::bad_alloc``, with the parametric build still minutes per NLP.  :func:`check_budget` estimates the size in closed form, in
 microseconds and without allocating, and rejects such a problem with a ValueError naming
 the field and the limit; it also rejects radii that are physically meaningless (below
 the Sun's surface, plainly in the wrong unit, far beyond the heliopause) and transfers
@@ -45,11 +46,12 @@ MAX_FLIGHT_TIME = 100.0 * YEAR
 """Longest Eq. (5) thrust time [s]: a century, beyond any mission (the paper's t* >= 59.2 years is inside)."""
 
 MAX_REVOLUTIONS = 80.0
-"""Most revolutions of the spiral: at 12 intervals per revolution the multi-phase mesh nears MAX_NLP_VARIABLES."""
+"""Most revolutions of the spiral: 16 times the paper's transfers (3-5) and 4 times the widest shipped sweep (18);
+the mesh follows at 12 intervals per revolution, 23 000 variables there."""
 
-MAX_NLP_VARIABLES = 25_000
-"""Most variables of one NLP: 1000 intervals of degree 4, measured at 1.2 GB and 8 s to build (the memory grows with
-the square of the nodes, as the LGR differentiation matrices are assembled dense: 4000 intervals took 17.6 GB)."""
+MAX_NLP_VARIABLES = 100_000
+"""Most variables of one NLP: 4000 intervals of degree 4 took 0.4 GB and 12 s to build (1000: 0.15 GB, 1 s); the
+build time grows with the square of the size (16 000 intervals: 1.3 GB, 5 minutes), and Ipopt's time with it."""
 
 _UNIT_HINT_BELOW = 1.0e4
 """A radius below this [m] was almost certainly given in AU (1.524 for Mars): the message says so."""
@@ -194,6 +196,6 @@ def check_budget(problem: Any, options: Any = None, limits: BudgetLimits | None 
         raise ValueError(
             f"the mesh (intervals = {est.first_intervals}, phase_intervals = {est.phase_intervals}, degree = "
             f"{est.degree}) gives {est.variables} NLP variables: more than MAX_NLP_VARIABLES = "
-            f"{limits.max_nlp_variables} (about 1 GB and 10 s per NLP build there, growing with the square); "
+            f"{limits.max_nlp_variables} (12 s per NLP build there, growing with the square of the size); "
             "lower intervals, phase_intervals or degree"
         )
