@@ -8,10 +8,10 @@ hundreds or thousands of revolutions (a target of 0.01 AU, a_c = 1e-4 mm/s^2,
 alpha_max = 0.01 deg), that is hundreds of thousands to millions of NLP variables: with
 the dense assembly of earlier versions tens of GiB or a process killed by
 ``std::bad_alloc``, with the parametric build still minutes per NLP.
-:func:`check_budget` estimates the size in closed form, in microseconds and without allocating, and rejects such a problem with a ValueError naming
-the field and the limit; it also rejects radii that are physically meaningless (below
-the Sun's surface, plainly in the wrong unit, far beyond the heliopause) and transfers
-longer than a stated horizon.
+:func:`check_budget` estimates the size in closed form, in microseconds and without
+allocating, and rejects such a problem with a ValueError naming the field and the limit;
+it also rejects radii that are physically meaningless (below the Sun's surface, plainly in
+the wrong unit, far beyond the heliopause) and transfers longer than a stated horizon.
 
 The revolutions are those of a spiral through circular orbits with h changing at the
 Eq. (5) rate ``c = a_c r_earth sin(alpha_max)``: ``theta_dot = h / r^2 = mu^2 / h^3`` and
