@@ -19,11 +19,38 @@ The named problems and studies (:mod:`esail_ocp.problems`) are found by name
 through :mod:`esail_ocp.registry`.
 """
 
-from esail_ocp.mintime import Collocation, InitialGuess, MinTimeResult, Transfer, solve_min_time
-from esail_ocp.registry import get_problem, get_study
-from esail_ocp.studies import Study, read_summary, run_study
+from __future__ import annotations
+
+from importlib import import_module
+from typing import TYPE_CHECKING, Any
 
 __version__ = "0.1.0"
 
+_ENTRY_POINTS = {
+    "Collocation": "esail_ocp.mintime", "InitialGuess": "esail_ocp.mintime", "MinTimeResult": "esail_ocp.mintime",
+    "Transfer": "esail_ocp.mintime", "solve_min_time": "esail_ocp.mintime",
+    "get_problem": "esail_ocp.registry", "get_study": "esail_ocp.registry",
+    "Study": "esail_ocp.studies", "read_summary": "esail_ocp.studies", "run_study": "esail_ocp.studies",
+}
+"""The entry points, imported on first use (PEP 562): ``import esail_ocp`` and ``esail-ocp --help`` stay light,
+and a Ctrl-C during start-up reaches the command's own handler instead of an import half done."""
+
 __all__ = ["Collocation", "InitialGuess", "MinTimeResult", "Study", "Transfer", "__version__", "get_problem",
            "get_study", "read_summary", "run_study", "solve_min_time"]
+
+if TYPE_CHECKING:
+    from esail_ocp.mintime import Collocation, InitialGuess, MinTimeResult, Transfer, solve_min_time
+    from esail_ocp.registry import get_problem, get_study
+    from esail_ocp.studies import Study, read_summary, run_study
+
+
+def __getattr__(name: str) -> Any:
+    if name in _ENTRY_POINTS:
+        value = getattr(import_module(_ENTRY_POINTS[name]), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module 'esail_ocp' has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

@@ -32,6 +32,7 @@ import numpy as np
 from esail_ocp.constants import MM_PER_S2
 from esail_ocp.registry import lookup
 from esail_ocp.studies.definition import Study
+from esail_ocp.studies.refine import Refinement
 
 from .transfers import EARTH_MARS, EARTH_MARS_PHASED, EARTH_VENUS
 
@@ -92,7 +93,24 @@ THRUST_MODELS_STUDY = Study(
 )
 """The a_c grid of ``ac-sweep`` for both targets under both thrust laws (the thrust law is the base problem)."""
 
-STUDIES: dict[str, Study] = {s.name: s for s in (AC_SWEEP, ALPHA_MAX_SWEEP, PHASED_MARS, THRUST_MODELS_STUDY)}
+EQ5_BANDS = Study(
+    name="eq5-bands",
+    problem=(EARTH_MARS, EARTH_VENUS),
+    characteristic_acceleration=_ac_grid(0.02, 1.0, 200),
+    refine=Refinement(width=1e-3 * MM_PER_S2, indicators=("eq5", "coast_arcs")),
+    description="where Eq. (5) holds: a_c from 0.02 to 1 mm/s^2 (200 values), every change of the Eq. (5) ratio or "
+                "of the coast arcs bisected to 0.001 mm/s^2",
+)
+"""Earth-Mars and Earth-Venus at alpha_max = 30 deg, 200 log-spaced a_c (2 % apart), refined where structure changes.
+
+Each interval of a_c where ``|thrust_ratio_eq5 - 1| > 1e-4``, and each change in the number of
+coast arcs, is bracketed by verified cases to 0.001 mm/s^2 (``eq5_bands.md``); a case whose t_f
+grows with a_c is re-solved from its neighbour.  A band narrower than the grid spacing (2 % of
+a_c) that no sample falls into, and that changes no coast arc, can still be missed.
+"""
+
+STUDIES: dict[str, Study] = {s.name: s for s in (AC_SWEEP, ALPHA_MAX_SWEEP, PHASED_MARS, THRUST_MODELS_STUDY,
+                                                 EQ5_BANDS)}
 """All shipped studies, by name."""
 
 

@@ -24,6 +24,7 @@ from typing import Any
 
 from esail_ocp.constants import ALPHA_MAX_DEFAULT, AU, MM_PER_S2
 from esail_ocp.dynamics.thrust import THRUST_MODELS, ThrustModel
+from esail_ocp.validation import IPOPT_LINEAR_SOLVERS
 
 __all__ = ["Transfer", "Collocation", "Heuristics", "CONTROL_FORMS"]
 
@@ -34,6 +35,8 @@ any free-throttle control set of :data:`esail_ocp.mintime.controls.CONTROL_SETS`
 
 
 def _finite(name: str, value: Any) -> float:
+    if isinstance(value, bool):  # True is not 1 m/s^2
+        raise ValueError(f"{name} must be a real number, got {value!r}")
     try:
         value = float(value)
     except (TypeError, ValueError):
@@ -375,8 +378,8 @@ class Collocation:
         for field in ("refine_structure", "verbose"):
             if not isinstance(getattr(self, field), bool):
                 raise ValueError(f"{field} must be True or False, got {getattr(self, field)!r}")
-        if not isinstance(self.linear_solver, str) or not self.linear_solver:
-            raise ValueError(f"linear_solver must be a non-empty string, got {self.linear_solver!r}")
+        if self.linear_solver not in IPOPT_LINEAR_SOLVERS:
+            raise ValueError(f"linear_solver must be one of Ipopt's {IPOPT_LINEAR_SOLVERS}, got {self.linear_solver!r}")
 
     def with_overrides(self, **changes: Any) -> Collocation:
         """A copy with some fields replaced (validated again)."""

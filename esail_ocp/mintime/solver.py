@@ -53,6 +53,7 @@ from esail_ocp.collocation.transcription import Mesh
 from esail_ocp.constants import DAY, SUN_AU
 from esail_ocp.dynamics.model import N_STATES
 from esail_ocp.mintime.attempt import Attempt, as_guess, node_data
+from esail_ocp.mintime.budget import check_budget
 from esail_ocp.mintime.guess import GuessLike, InitialGuess, analytic_guess, eq5_thrust_time, linear_guess, time_scaled
 from esail_ocp.mintime.pmp import sign_violations, switching_function
 from esail_ocp.mintime.problem import Collocation, Transfer
@@ -84,6 +85,8 @@ def _check_inputs(problem, options, initial_guess) -> Collocation:
             raise ValueError("initial_guess.states must be (n, 4) and initial_guess.controls (n, 2)")
         if not np.all(np.isfinite(initial_guess.states)):
             raise ValueError("initial_guess.states must be finite")
+        if not np.all(np.isfinite(np.asarray(initial_guess.controls, dtype=float))):
+            raise ValueError("initial_guess.controls must be finite")
     return options
 
 
@@ -137,6 +140,7 @@ def solve_min_time(
     Quarta & Mengali, Eqs. (1)-(5) and the minimum-time rendezvous paragraph.
     """
     options = _check_inputs(problem, options, initial_guess)
+    check_budget(problem, options)  # before any NLP is built: names the field and the limit
     if initial_guess is not None:
         return _run(problem, options, initial_guess, progress)
     try:

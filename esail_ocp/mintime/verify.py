@@ -25,6 +25,7 @@ import numpy as np
 from esail_ocp.constants import SUN_AU
 from esail_ocp.dynamics.model import N_STATES, esail_ode
 from esail_ocp.dynamics.propagate import circular_state, propagate_piecewise, to_canonical_state, to_si_state
+from esail_ocp.interrupts import interrupts_reraised
 
 if TYPE_CHECKING:
     from esail_ocp.dynamics.thrust import ThrustModel
@@ -269,11 +270,13 @@ def _integrate_polynomial_control(a_c: float, x_si: np.ndarray, lo: float, hi: f
     u = np.asarray(control_at(lo + (hi - lo) * _chebyshev(m)), dtype=float)
     p = np.concatenate([[a_c / SUN_AU.acceleration, (hi - lo) / SUN_AU.time], u[:, 0], u[:, 1]])
     if times is None:
-        out = _polynomial_integrator(m)(x0=to_canonical_state(x_si), p=p)
+        with interrupts_reraised():
+            out = _polynomial_integrator(m)(x0=to_canonical_state(x_si), p=p)
         return to_si_state(np.asarray(out["xf"]).ravel())
     grid, back = np.unique(np.asarray(times, dtype=float), return_inverse=True)
     tau = tuple(float(v) for v in (grid - lo) / (hi - lo))
-    xs = np.asarray(_polynomial_integrator(m, tau)(x0=to_canonical_state(x_si), p=p)["xf"]).T
+    with interrupts_reraised():
+        xs = np.asarray(_polynomial_integrator(m, tau)(x0=to_canonical_state(x_si), p=p)["xf"]).T
     return to_si_state(xs)[back.ravel()]
 
 

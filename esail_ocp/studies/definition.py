@@ -190,6 +190,12 @@ class Study:
                     raise ValueError(f"alpha_max[{k}] must be in (0, 90) deg, got {math.degrees(a):.6g} deg")
         if self.product not in ("grid", "zip"):
             raise ValueError(f"product must be 'grid' or 'zip', got {self.product!r}")
+        if self.options is not None:
+            from esail_ocp.mintime.problem import Collocation
+
+            if not isinstance(self.options, Collocation):
+                raise ValueError(f"options must be an esail_ocp.mintime.problem.Collocation or None, got "
+                                 f"{self.options!r}")
         given = self.axes
         if self.product == "zip":
             lengths = {axis: len(values) for axis, values in given.items()}
