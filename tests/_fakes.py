@@ -164,3 +164,23 @@ def monotone_bad_solve(problem, warm_start):
 
 
 monotone_bad_solve.result_type = FakeResult
+
+
+def crossing_solve(problem, warm_start):
+    """band_solve whose band branch reaches past the band's upper edge, 1 day slower, when continued into it.
+
+    Just above ``BAND_AC[1]`` (up to 0.26 mm/s^2), a solve warm-started from a case inside the band
+    stays on the band's branch (Eq. (5) fails, t_f one day above the optimum); from anywhere else it
+    finds the optimum.  Bisection from the left neighbour then misplaces the upper edge; solving
+    each side of the change from the other finds it.
+    """
+    result = band_solve(problem, warm_start)
+    a_c = problem.characteristic_acceleration
+    from_inside = warm_start is not None and BAND_AC[0] < warm_start.problem.characteristic_acceleration < BAND_AC[1]
+    if BAND_AC[1] <= a_c < 0.26 * MM_PER_S2 and from_inside:
+        return replace(result, flight_time=result.flight_time + DAY, thrust_time=result.thrust_time_eq5 * 1.02,
+                       coast_arcs=1)
+    return result
+
+
+crossing_solve.result_type = FakeResult

@@ -35,8 +35,8 @@ CASE_COLUMNS: dict[str, str] = {
     "solver_source_hash": "sha256 of the case solver's source (esail_ocp.studies.provenance); a stored "
                           "record with another hash is stale",
     "refinement_round": "0 for a case of the study's grid, k for one added by the k-th round of Study.refine",
-    "t_f_before_repair_days": "t_f of the first solve [days] where it grew with a_c against a neighbour and the "
-                              "case was solved again from that neighbour (esail_ocp.studies.bands)",
+    "t_f_before_repair_days": "t_f of the first solve [days] where a re-solve from a neighbour (cross-solve at a "
+                              "change of structure, or monotonicity in a_c) found a faster optimum",
 }
 """The study's columns of a case record, with a one-line description each."""
 

@@ -27,8 +27,8 @@ from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
-__all__ = ["AXIS_COLUMNS", "INDICATORS", "Band", "BandEdge", "Refinement", "disagreeing_pairs", "eq5_bands",
-           "indicator_values", "lines", "midpoint", "plan_round"]
+__all__ = ["AXIS_COLUMNS", "INDICATORS", "SPLITS", "Band", "BandEdge", "Refinement", "disagreeing_pairs", "eq5_bands",
+           "indicator_values", "lines", "midpoint", "plan_round", "structure_changes"]
 
 AXIS_COLUMNS: dict[str, tuple[str, float]] = {
     "characteristic_acceleration": ("a_c_mm_s2", 1e-3),
@@ -75,6 +75,14 @@ class Refinement:
         For the a_c axis: after the rounds, re-solve every case whose t_f
         grows with a_c against its neighbour from that neighbour's solution
         (:func:`esail_ocp.studies.bands.monotonicity_violations`).
+    cross_solve : bool
+        After the rounds, solve both cases of every change of structure from
+        each other's solution and keep the faster: continuation follows one
+        branch of local optima, and at a change the other branch may be the
+        better one.
+    passes : int
+        Rounds of (bisection, cross-solve, monotonicity repair) at most,
+        repeated while the last improved some case.
     """
 
     axis: str = "characteristic_acceleration"
@@ -84,6 +92,8 @@ class Refinement:
     slope_tolerance: float = 0.5
     max_rounds: int = 12
     repair_monotone: bool = True
+    cross_solve: bool = True
+    passes: int = 3
 
     def __post_init__(self) -> None:
         if self.axis not in AXIS_COLUMNS:
@@ -99,8 +109,11 @@ class Refinement:
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not (math.isfinite(value)
                                                                                      and value > 0.0):
                 raise ValueError(f"refine.{name} must be a finite number > 0, got {value!r}")
-        if not isinstance(self.repair_monotone, bool):
-            raise ValueError(f"refine.repair_monotone must be True or False, got {self.repair_monotone!r}")
+        for name in ("repair_monotone", "cross_solve"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"refine.{name} must be True or False, got {getattr(self, name)!r}")
+        if isinstance(self.passes, bool) or not isinstance(self.passes, int) or not 1 <= self.passes <= 10:
+            raise ValueError(f"refine.passes must be an integer in [1, 10], got {self.passes!r}")
         if isinstance(self.max_rounds, bool) or not isinstance(self.max_rounds, int) or not 1 <= self.max_rounds <= 60:
             raise ValueError(f"refine.max_rounds must be an integer in [1, 60], got {self.max_rounds!r}")
 
@@ -192,6 +205,17 @@ def disagreeing_pairs(records: Iterable[Mapping[str, Any]],
                 continue
             if refinement.to_si(b[refinement.column] - a[refinement.column]) > refinement.width * (1.0 + 1e-9):
                 pairs.append((a, b))
+    return pairs
+
+
+def structure_changes(records: Iterable[Mapping[str, Any]],
+                      refinement: Refinement) -> list[tuple[Mapping[str, Any], Mapping[str, Any]]]:
+    """Every pair of neighbouring verified cases whose pointwise indicators differ, however close."""
+    pairs = []
+    for line in lines(records, refinement).values():
+        usable = [r for r in line if indicator_values(r, refinement) is not None]
+        pairs += [(a, b) for a, b in zip(usable[:-1], usable[1:])
+                  if indicator_values(a, refinement) != indicator_values(b, refinement)]
     return pairs
 
 

@@ -42,6 +42,7 @@ from pathlib import Path
 from typing import Any
 
 from esail_ocp.mintime.record import constant_pitch_comparison
+from esail_ocp.studies.adaptive import AdaptiveRounds
 from esail_ocp.studies.definition import AXES, Case, Study
 from esail_ocp.studies.executors import ProgressBar, SerialExecutor, resolve_executor, usable_cores
 from esail_ocp.studies.provenance import solver_source_hash
@@ -192,10 +193,15 @@ def run_study(
         try:
             solved_now = run.solve_pending(executor, workers)
             repaired = 0
-            if study.refine is not None:
+            for _ in range(study.refine.passes if study.refine is not None else 0):
+                # bisect, then let the two sides of every structure change compete; repeat while that helps
                 solved_now += run.refine(executor, workers, known, retry_failed, resume_stale)
+                improved = run.cross_solve(executor, workers) if study.refine.cross_solve else 0
                 if study.refine.repair_monotone and study.refine.axis == "characteristic_acceleration":
-                    repaired = run.repair_monotone(executor, workers)
+                    improved += run.repair_monotone(executor, workers)
+                repaired += improved
+                if not improved:
+                    break
         finally:
             close()
         records = tuple(run.ordered())
@@ -212,7 +218,7 @@ def run_study(
                        figures=figures, stale=stale, resume_stale=resume_stale, repaired=repaired)
 
 
-class _StudyRun:
+class _StudyRun(AdaptiveRounds):
     """The cases of one run on a locked store: what is reused, what is solved, in which order."""
 
     def __init__(self, study: Study, store: ResultStore, solver: SolveCase, provenance: _Provenance,
@@ -254,82 +260,6 @@ class _StudyRun:
         self.records[c.case_id] = {**r, "index": c.index, "study": self.study.name, "chain": c.chain,
                                    "chain_position": c.chain_position, "refinement_round": c.refinement_round}
         return stale
-
-    def refine(self, executor: Any, workers: int | None, known: dict[str, dict[str, Any]], retry_failed: bool,
-               resume_stale: bool) -> int:
-        """Rounds of :attr:`Study.refine`: bisect disagreeing neighbours until none is wider than its width.
-
-        Each planned case is a chain of its own, warm-started from the stored
-        solution of its left neighbour; the plan depends on the records only,
-        so the cases and numbers do not depend on the executor.
-        """
-        from esail_ocp.studies.definition import _case_key
-        from esail_ocp.studies.refine import plan_round
-
-        refinement = self.study.refine
-        by_id = {c.case_id: c for c in self.cases}
-        solved = 0
-        for round_ in range(1, refinement.max_rounds + 1):
-            added = 0
-            for neighbour, value in plan_round(self.ordered(), refinement):
-                left = by_id[neighbour["case_id"]]
-                problem = left.problem.with_overrides(**{refinement.axis: value})
-                case_id = _case_key(problem, self.study.options)
-                if case_id in by_id:
-                    continue
-                case = Case(index=len(self.cases), case_id=case_id, problem=problem, chain=len(self.chains),
-                            chain_position=1, refinement_round=round_)
-                self.cases.append(case)
-                self.chains.append((case,))
-                self.position.append(0)
-                self.warm.append((left.case_id, self.store.load_solution(left.case_id)))
-                by_id[case_id] = case
-                self._reuse(case, known, retry_failed, resume_stale)
-                added += 1
-            if not added:
-                break
-            solved += self.solve_pending(executor, workers)
-        return solved
-
-    def repair_monotone(self, executor: Any, workers: int | None, passes: int = 3) -> int:
-        """Re-solve each case whose t_f grows with a_c from its better neighbour; returns how many improved.
-
-        A sail can throttle down to fly a weaker sail's trajectory, so the
-        minimum t_f cannot grow with a_c: a case that does stopped in a worse
-        local optimum.  The re-solve is kept only if it is verified and
-        faster (its record then says ``t_f_before_repair_days``); passes
-        repeat while they improve something.  The pairs come from the records
-        in axis order, so the outcome does not depend on the executor.
-        """
-        from esail_ocp.studies.bands import monotonicity_violations
-
-        by_id = {c.case_id: c for c in self.cases}
-        repaired = 0
-        for _ in range(passes):
-            pairs = monotonicity_violations(self.ordered())
-            if not pairs:
-                break
-            pool, close = resolve_executor(executor, workers, len(pairs))
-            improved = 0
-            try:
-                futures = [(pool.submit(_run_case, self.solver, self.study.name, by_id[worse["case_id"]],
-                                        self.store.load_solution(better["case_id"]), better["case_id"],
-                                        self.provenance), worse) for better, worse in pairs]
-                for future, worse in futures:  # in submission order: the same on any executor
-                    record, solution = future.result()
-                    if record["status"] == "ok" and record["t_f_days"] < worse["t_f_days"] * (1.0 - 1e-9):
-                        record["t_f_before_repair_days"] = worse.get("t_f_before_repair_days") or worse["t_f_days"]
-                        record["refinement_round"] = worse.get("refinement_round", 0)
-                        self.store.write_record(record, solution)
-                        self.records[record["case_id"]] = record
-                        improved += 1
-            finally:
-                close()
-                self.store.write_summary(self.ordered())
-            repaired += improved
-            if not improved:
-                break
-        return repaired
 
     def solve_pending(self, executor: Any, workers: int | None) -> int:
         """Solve every case without a record, chains in parallel; returns how many were solved."""

@@ -70,3 +70,17 @@ def test_band_table_is_written_with_the_figures(tmp_path):
     table = (tmp_path / "eq5_bands.md").read_text()
     assert "| earth-mars | 30.0 | 0.187" in table and "0.241" in table
     assert tmp_path / "eq5_bands.csv" in result.figures
+
+
+@pytest.mark.parametrize("cross", [True, False])
+def test_cross_solve_puts_the_edge_where_the_two_branches_cross(tmp_path, cross):
+    from tests._fakes import crossing_solve
+
+    refinement = Refinement(width=1e-3 * MM_PER_S2, cross_solve=cross, repair_monotone=False)
+    study = _study().with_overrides(refine=refinement)
+    result = run_study(study, tmp_path, solve_case=crossing_solve, executor="serial", progress=False, plots=False)
+    (band,) = eq5_bands(result.records, refinement)
+    brackets = min(band.upper.inside, band.upper.outside) <= BAND_AC[1] / MM_PER_S2 <= max(band.upper.inside,
+                                                                                           band.upper.outside)
+    assert brackets is cross  # without the cross-solve the edge sits where the wrong branch ends
+    assert (result.repaired > 0) is cross

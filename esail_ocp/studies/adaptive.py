@@ -1,0 +1,130 @@
+"""The adaptive part of a study run: bisection rounds, cross-solves at structure changes, monotonicity repair.
+
+:class:`AdaptiveRounds` is mixed into the run of :func:`esail_ocp.studies.run.run_study`
+(which owns the cases, chains, records, store and executor); it adds the cases that
+:attr:`Study.refine <esail_ocp.studies.definition.Study.refine>` asks for and re-solves
+cases from their neighbours where that finds a faster optimum.  Every plan is made
+from the records in axis order and every future is read in submission order, so the
+outcome does not depend on the executor.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from esail_ocp.studies.definition import Case
+from esail_ocp.studies.executors import resolve_executor
+from esail_ocp.studies.tasks import _run_case
+
+__all__ = ["AdaptiveRounds"]
+
+
+class AdaptiveRounds:
+    """Methods of a study run for :class:`~esail_ocp.studies.refine.Refinement` (a mixin)."""
+
+    cases: list
+    chains: list
+    position: list
+    warm: list
+    records: dict
+    store: Any
+    study: Any
+    solver: Any
+    provenance: Any
+
+    def refine(self, executor: Any, workers: int | None, known: dict[str, dict[str, Any]], retry_failed: bool,
+               resume_stale: bool) -> int:
+        """Rounds of :attr:`Study.refine`: bisect disagreeing neighbours until none is wider than its width.
+
+        Each planned case is a chain of its own, warm-started from the stored
+        solution of its left neighbour; the plan depends on the records only,
+        so the cases and numbers do not depend on the executor.
+        """
+        from esail_ocp.studies.definition import _case_key
+        from esail_ocp.studies.refine import plan_round
+
+        refinement = self.study.refine
+        by_id = {c.case_id: c for c in self.cases}
+        solved = 0
+        for round_ in range(1, refinement.max_rounds + 1):
+            added = 0
+            for neighbour, value in plan_round(self.ordered(), refinement):
+                left = by_id[neighbour["case_id"]]
+                problem = left.problem.with_overrides(**{refinement.axis: value})
+                case_id = _case_key(problem, self.study.options)
+                if case_id in by_id:
+                    continue
+                case = Case(index=len(self.cases), case_id=case_id, problem=problem, chain=len(self.chains),
+                            chain_position=1, refinement_round=round_)
+                self.cases.append(case)
+                self.chains.append((case,))
+                self.position.append(0)
+                self.warm.append((left.case_id, self.store.load_solution(left.case_id)))
+                by_id[case_id] = case
+                self._reuse(case, known, retry_failed, resume_stale)
+                added += 1
+            if not added:
+                break
+            solved += self.solve_pending(executor, workers)
+        return solved
+
+    def improve(self, executor: Any, workers: int | None, pairs: list[tuple[dict, dict]]) -> int:
+        """Re-solve each ``target`` of ``(source, target)`` from ``source``'s solution; returns how many improved.
+
+        A re-solve is kept only if it is verified and faster (its record then
+        says ``t_f_before_repair_days``).  Futures are read in submission
+        order, so the outcome does not depend on the executor.
+        """
+        by_id = {c.case_id: c for c in self.cases}
+        pairs = [(s, t) for s, t in pairs if s.get("status") == "ok"]
+        if not pairs:
+            return 0
+        pool, close = resolve_executor(executor, workers, len(pairs))
+        improved = 0
+        try:
+            futures = [(pool.submit(_run_case, self.solver, self.study.name, by_id[target["case_id"]],
+                                    self.store.load_solution(source["case_id"]), source["case_id"],
+                                    self.provenance), target["case_id"]) for source, target in pairs]
+            for future, case_id in futures:
+                record, solution = future.result()
+                old = self.records[case_id]
+                better = old.get("status") != "ok" or record["t_f_days"] < old["t_f_days"] * (1.0 - 1e-9)
+                if record["status"] == "ok" and better:
+                    record["t_f_before_repair_days"] = old.get("t_f_before_repair_days") or old.get("t_f_days")
+                    record["refinement_round"] = old.get("refinement_round", 0)
+                    self.store.write_record(record, solution)
+                    self.records[case_id] = record
+                    improved += 1
+        finally:
+            close()
+            self.store.write_summary(self.ordered())
+        return improved
+
+    def cross_solve(self, executor: Any, workers: int | None) -> int:
+        """At every change of structure, solve each side from the other; returns how many improved.
+
+        Continuation follows one branch of local optima; where two branches
+        meet (a change of the indicators between neighbours), the lower t_f
+        is the optimum, and it may belong to the other side's branch.
+        """
+        from esail_ocp.studies.refine import structure_changes
+
+        pairs = structure_changes(self.ordered(), self.study.refine)
+        return self.improve(executor, workers, [p for a, b in pairs for p in ((a, b), (b, a))])
+
+    def repair_monotone(self, executor: Any, workers: int | None, passes: int = 3) -> int:
+        """Re-solve each case whose t_f grows with a_c from its better neighbour; returns how many improved.
+
+        A sail can throttle down to fly a weaker sail's trajectory, so the
+        minimum t_f cannot grow with a_c: a case that does stopped in a worse
+        local optimum.  Passes repeat while they improve something.
+        """
+        from esail_ocp.studies.bands import monotonicity_violations
+
+        repaired = 0
+        for _ in range(passes):
+            improved = self.improve(executor, workers, monotonicity_violations(self.ordered()))
+            repaired += improved
+            if not improved:
+                break
+        return repaired
