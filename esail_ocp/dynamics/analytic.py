@@ -12,6 +12,10 @@ alpha = 0 where Eq. (10) divides by tan(alpha), an angular momentum past the
 critical one (t > t*, Eq. 13, where Eq. 6 has no real root), non-positive radii,
 and target radii that the constant-pitch spiral never reaches.
 
+The module is longer than the house's 400 lines on purpose: it is the paper's
+Eqs. (5)-(13) in order, one function per equation with its check and its
+cancellation-free form, and reads best as one piece beside the paper.
+
 References
 ----------
 Quarta, A. A. and Mengali, G., "Trajectory Approximation for Low-Performance

@@ -5,7 +5,9 @@ Adams-Bashforth-Moulton method at absolute and relative tolerances of 1e-12.
 Here CasADi's CVODES in Adams mode (functional iteration, variable order up to
 12) plays that part, on the one model of :mod:`esail_ocp.dynamics.model`.  The public
 functions take and return SI quantities; the integration runs in canonical
-units (AU, mu_sun = 1), where the tolerances are applied.
+units (AU, mu_sun = 1), where the tolerances are applied.  (A little over the
+house's 400 lines: the argument checks of the two public propagators, which
+must never hang on NaN or infinite times, live beside them.)
 
 References
 ----------

@@ -1,0 +1,130 @@
+"""Write the Eq. (5) findings into README.md and results/studies/README.md from the study's data.
+
+Every number in the blocks between ``<!-- eq5-findings:begin -->`` and
+``<!-- eq5-findings:end -->`` comes from ``results/studies/eq5-bands`` (written by
+``esail-ocp study eq5-bands``): the band table, how many cases it rests on, the
+grid's resolution, how many cases the cross-solve and the monotonicity repair
+improved.  Run it after the study::
+
+    esail-ocp study eq5-bands && python scripts/explain_eq5_bands.py && python scripts/write_findings.py
+"""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+from esail_ocp.registry import get_study
+from esail_ocp.studies import read_summary
+from esail_ocp.studies.bands import band_rows, monotonicity_violations
+
+REPO = Path(__file__).resolve().parents[1]
+STUDY = REPO / "results" / "studies" / "eq5-bands"
+BEGIN, END = "<!-- eq5-findings:begin -->", "<!-- eq5-findings:end -->"
+
+
+def _edge(value: float | None, pm: float | None, missing: str) -> str:
+    return missing if value is None else f"{value:.4f} ± {pm:.4f}"
+
+
+def findings(link_prefix: str) -> str:
+    """The Markdown block: what the refined study shows, with its resolution."""
+    study = get_study("eq5-bands")
+    refinement = study.refine
+    records = read_summary(STUDY)
+    ok = [r for r in records if r["status"] == "ok"]
+    grid = [r for r in records if r["refinement_round"] == 0]
+    values = sorted({r["a_c_mm_s2"] for r in grid})
+    spacing = (values[-1] / values[0]) ** (1.0 / (len(values) - 1)) - 1.0
+    repaired = [r for r in records if r.get("t_f_before_repair_days") is not None]
+    gain = max((r["t_f_before_repair_days"] - r["t_f_days"] for r in repaired), default=0.0)
+    rows = band_rows(records, refinement)
+    violations = monotonicity_violations(records)
+    bad = [r for r in records if r["status"] != "ok"]
+    bad_values = ", ".join(f"{r['a_c_mm_s2']:g} ({r['problem']})" for r in bad)
+    lines = [
+        BEGIN,
+        f"*Written by `python scripts/write_findings.py` from `results/studies/eq5-bands` ({len(records)} cases, "
+        f"{len(ok)} verified).*",
+        "",
+        f"Where the thrust time of the minimum-time optimum equals Eq. (5) (alpha_max = 30 deg, a_c from "
+        f"{values[0]:g} to {values[-1]:g} mm/s^2): {len(values)} log-spaced a_c per target ({100 * spacing:.1f} % "
+        f"apart), then every change of the thrust ratio (threshold {refinement.ratio_tolerance:g}, four orders "
+        f"above the solver's 2e-8 noise on it) or of the number of coast arcs bisected to "
+        f"{refinement.width / 1e-3:g} mm/s^2 ({len(records) - len(grid)} cases added). At every change both sides "
+        f"were also solved from each other's solution and the faster kept (continuation follows one branch of "
+        f"local optima), and every case whose t_f grew with a_c was re-solved from its neighbour: "
+        f"{len(repaired)} cases improved, by up to {gain:.2f} d; {len(violations)} monotonicity violations "
+        f"(beyond 1e-6 relative) are left."
+        + (f" {len(bad)} case(s) failed verification and are drawn as such, not interpolated over "
+           f"(a_c = {bad_values} mm/s^2)." if bad else ""),
+        "",
+        "| target | Eq. (5) fails from [mm/s^2] | to [mm/s^2] | cases inside | largest thrust / Eq. (5) "
+        "| at a_c [mm/s^2] |",
+        "|---|---|---|---|---|---|",
+    ]
+    for r in rows:
+        lines.append(f"| {r['problem']} | {_edge(r['lower_edge_mm_s2'], r['lower_edge_pm_mm_s2'], '(below)')} | "
+                     f"{_edge(r['upper_edge_mm_s2'], r['upper_edge_pm_mm_s2'], '(1, the end of the range)')} | "
+                     f"{r['cases_inside']} | {r['largest_ratio']:.4f} | {r['largest_ratio_at_mm_s2']:.4f} |")
+    targets = sorted({r["problem"] for r in rows})
+    lowest = {p: min(r["lower_edge_mm_s2"] for r in rows if r["problem"] == p) for p in targets}
+    last = {p: min((r["lower_edge_mm_s2"] for r in rows if r["problem"] == p and r["upper_edge_mm_s2"] is None),
+                   default=float("nan")) for p in targets}
+    widths = [r["upper_edge_mm_s2"] - r["lower_edge_mm_s2"] for r in rows if r["upper_edge_mm_s2"] is not None]
+    lines += [
+        "",
+        f"Eq. (5) does not fail at isolated points: it fails on {len(widths)} bounded bands of a_c "
+        f"({min(widths):.4f} to {max(widths):.4f} mm/s^2 wide) and everywhere above "
+        + " / ".join(f"{last[p]:.3f}" for p in targets) + f" mm/s^2 ({' / '.join(targets)}). Below "
+        + " / ".join(f"{lowest[p]:.3f}" for p in targets)
+        + " mm/s^2 it holds at every sampled a_c. Inside a band part of a thrust arc flies a pitch below "
+        "alpha_max (a short dip on an early arc at the narrow bands, a sweep over tens of days where a coast arc "
+        "disappears), so the optimum is no longer bang-coast at |alpha| = alpha_max and the thrust time exceeds "
+        "Eq. (5), which is then a lower bound. The ratio leaves 1 continuously: an edge is where it crosses "
+        f"1 + {refinement.ratio_tolerance:g}, and the pitch starts to leave the limit a little below it. "
+        f"A band narrower than the grid spacing ({100 * spacing:.1f} % of a_c) "
+        "that no sample falls into and that changes no coast arc can still be missed. Why the structure "
+        f"changes, from the solutions on both sides of band edges: [{link_prefix}why/README.md]"
+        f"({link_prefix}why/README.md). Band table as data: [{link_prefix}eq5_bands.csv]({link_prefix}eq5_bands.csv).",
+        END,
+    ]
+    return "\n".join(lines)
+
+
+def studies_table() -> str:
+    """The table of the committed study folders: cases, outcome, solve time, solver version."""
+    lines = [TABLE_BEGIN, "| study | cases | ok | not ok | sum of case solve times | package | solver source |",
+             "|---|---:|---:|---:|---:|---|---|"]
+    for folder in sorted(p.parent for p in (REPO / "results" / "studies").glob("*/summary.csv")):
+        rows = read_summary(folder)
+        ok = sum(r["status"] == "ok" for r in rows)
+        wall = sum(r["wall_time_s"] or 0.0 for r in rows)
+        versions = sorted({str(r.get("package_version")) for r in rows})
+        hashes = sorted({str(r.get("solver_source_hash"))[:10] for r in rows})
+        lines.append(f"| `{folder.name}` | {len(rows)} | {ok} | {len(rows) - ok} | {wall:.1f} s | "
+                     f"{', '.join(versions)} | {', '.join(hashes)} |")
+    return "\n".join(lines + [TABLE_END])
+
+
+TABLE_BEGIN, TABLE_END = "<!-- studies-table:begin -->", "<!-- studies-table:end -->"
+
+
+def _replace(path: Path, block: str, begin: str = BEGIN, end: str = END) -> None:
+    text = path.read_text()
+    if begin not in text:
+        raise SystemExit(f"{path}: no {begin} marker; add one where the block belongs")
+    text = re.sub(re.escape(begin) + ".*?" + re.escape(end), lambda _: block, text, flags=re.S)
+    path.write_text(text)
+
+
+def main() -> int:
+    _replace(REPO / "README.md", findings("results/studies/eq5-bands/"))
+    _replace(REPO / "results" / "studies" / "README.md", findings("eq5-bands/"))
+    _replace(REPO / "results" / "studies" / "README.md", studies_table(), TABLE_BEGIN, TABLE_END)
+    print(findings("results/studies/eq5-bands/"))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
