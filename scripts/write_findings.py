@@ -110,6 +110,53 @@ def studies_table() -> str:
 TABLE_BEGIN, TABLE_END = "<!-- studies-table:begin -->", "<!-- studies-table:end -->"
 
 
+def _pct(value: float | None) -> str:
+    return "" if value is None else f"{100 * value:.1f}%"
+
+
+def _signed_pct(value: float | None) -> str:
+    return "" if value is None else f"{100 * value:+.1f}%"
+
+
+def _num(value: float | None, digits: int) -> str:
+    return "" if value is None else f"{value:.{digits}f}"
+
+
+STUDY_TABLES = {
+    "ac-sweep": (
+        ("target", "a_c [mm/s²]", "t_f [d]", "thrust [d]", "thrust / Eq. 5", "coast", "coast arcs", "revs",
+         "const. pitch, Eqs. 5-6 [d]", "const. pitch, propagated [d]", "error", "Ipopt it"),
+        lambda r: (r["problem"].replace("earth-", ""), f"{r['a_c_mm_s2']:g}", _num(r["t_f_days"], 1),
+                   _num(r["thrust_time_days"], 1), _num(r["thrust_ratio_eq5"], 4), _pct(r["coast_fraction"]),
+                   r["coast_arcs"], _num(r["revolutions"], 2), _num(r["t_constant_pitch_analytic_days"], 1),
+                   _num(r["t_constant_pitch_numerical_days"], 1), _signed_pct(r["constant_pitch_relative_error"]),
+                   r["iterations"])),
+    "alpha-max": (
+        ("target", "alpha_max [deg]", "t_f [d]", "thrust [d]", "thrust / Eq. 5", "coast", "coast arcs",
+         "const. pitch error", "Ipopt it"),
+        lambda r: (r["problem"].replace("earth-", ""), f"{r['alpha_max_deg']:g}", _num(r["t_f_days"], 1),
+                   _num(r["thrust_time_days"], 1), _num(r["thrust_ratio_eq5"], 4), _pct(r["coast_fraction"]),
+                   r["coast_arcs"], _signed_pct(r["constant_pitch_relative_error"]), r["iterations"])),
+    "phased-mars": (
+        ("Mars phase [deg]", "kept", "t_f [d]", "other solve t_f [d]", "thrust [d]", "thrust / Eq. 5", "coast arcs",
+         "revs", "Ipopt it (both)"),
+        lambda r: (f"{r['target_phase_deg']:g}", r["start"], _num(r["t_f_days"], 1), _num(r["t_f_other_days"], 1),
+                   _num(r["thrust_time_days"], 1), _num(r["thrust_ratio_eq5"], 4), r["coast_arcs"],
+                   _num(r["revolutions"], 2), r["iterations"])),
+}
+"""The per-case tables of results/studies/README.md: header and row of each study's summary.csv."""
+
+
+def study_table(name: str) -> str:
+    """The Markdown table of one study, in its table order, between its markers."""
+    header, row = STUDY_TABLES[name]
+    lines = [f"<!-- table:{name}:begin -->", "| " + " | ".join(header) + " |",
+             "|" + "---:|" * len(header)]
+    for r in read_summary(REPO / "results" / "studies" / name):
+        lines.append("| " + " | ".join(str(v) for v in row(r)) + " |")
+    return "\n".join(lines + [f"<!-- table:{name}:end -->"])
+
+
 def _replace(path: Path, block: str, begin: str = BEGIN, end: str = END) -> None:
     text = path.read_text()
     if begin not in text:
@@ -122,6 +169,9 @@ def main() -> int:
     _replace(REPO / "README.md", findings("results/studies/eq5-bands/"))
     _replace(REPO / "results" / "studies" / "README.md", findings("eq5-bands/"))
     _replace(REPO / "results" / "studies" / "README.md", studies_table(), TABLE_BEGIN, TABLE_END)
+    for name in STUDY_TABLES:
+        _replace(REPO / "results" / "studies" / "README.md", study_table(name), f"<!-- table:{name}:begin -->",
+                 f"<!-- table:{name}:end -->")
     print(findings("results/studies/eq5-bands/"))
     return 0
 
