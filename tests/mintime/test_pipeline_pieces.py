@@ -188,11 +188,9 @@ def test_result_with_control_polynomials_round_trips(earth_mars, tmp_path):
 
 
 @pytest.mark.parametrize("name", ["earth-mars", "earth-venus"])
-def test_committed_results_still_load(name):
-    path = REPO / "results" / "solve" / f"{name}.json"
-    if not path.exists():
-        pytest.fail(f"{path} is missing")
-    r = MinTimeResult.load(path)
+def test_results_of_the_first_release_still_load(name):
+    # results/solve/*.json as the first release wrote them (old key names, no control polynomials)
+    r = MinTimeResult.load(REPO / "tests" / "data" / f"{name}-round1.json")
     assert r.costates_canonical.shape == (r.t.size, 4) and r.switching_function_canonical.shape == r.t.shape
     assert r.verification.ok and r.problem.target_radius > 0.5 * AU
     with pytest.raises(ValueError, match="control polynomials"):
@@ -256,3 +254,11 @@ def test_solve_log_and_policies():
     assert AttemptPolicy.continuation(h, own=False) == AttemptPolicy("warm phases", False, 0, 7, 2)
     assert AttemptPolicy.refinement(h).max_retries == h.structure_retries
     assert Spent(refinements=1, collapses=1, retries=2).stage_name("phases") == "phases 2 (retry 2)"
+
+
+@pytest.mark.parametrize("name", ["earth-mars", "earth-venus"])
+def test_committed_results_load_with_their_control(name):
+    r = MinTimeResult.load(REPO / "results" / "solve" / f"{name}.json")
+    assert r.verification.ok and r.control_interpolant is not None
+    throttle = r.control_at(np.linspace(0.0, r.flight_time, 7))[:, 1]
+    assert np.all((throttle > -1e-9) & (throttle < 1 + 1e-9))
