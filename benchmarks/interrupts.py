@@ -35,6 +35,11 @@ RESPONSE_LIMIT = 10.0
 """Seconds from the signal to the exit for a try to pass."""
 
 
+def _default_sigint() -> None:
+    """A terminal's SIGINT disposition for the child, even when this script runs in a shell's background."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _cli(*args: str) -> list[str]:
     return [sys.executable, "-m", "esail_ocp", *args]
 
@@ -46,7 +51,7 @@ def _signal_run(argv: list[str], delay: float, signum: int, count_children: bool
     ``count_children`` also the children seen before the signal that are still alive 1 s after the exit.
     """
     proc = subprocess.Popen(argv, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True)
+                            start_new_session=True, preexec_fn=_default_sigint)
     time.sleep(delay)
     children = _children(proc.pid) if count_children else []
     sent = time.monotonic()
@@ -171,7 +176,7 @@ def run_orphans(tries: int) -> bool:
         for k in range(tries):
             out = Path(tmp) / f"try{k}"
             proc = subprocess.Popen(_cli(*STUDY, "--workers", "2", "--out", str(out)), stdout=subprocess.DEVNULL,
-                                    stderr=subprocess.DEVNULL, start_new_session=True)
+                                    stderr=subprocess.DEVNULL, start_new_session=True, preexec_fn=_default_sigint)
             workers: list[int] = []
             deadline = time.monotonic() + 20
             while time.monotonic() < deadline and len(workers) < 2:

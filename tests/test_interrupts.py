@@ -40,9 +40,15 @@ SLOW_SOLVE = ["solve", "earth-mars", "--ac", "0.03", "--intervals", "300", "--de
 """About 10 s on one core, so that the signal lands inside the work."""
 
 
+def _default_sigint() -> None:
+    # A run started in the background of a non-interactive shell (nohup, `cmd &`, some CI runners)
+    # inherits SIGINT ignored, and Python then keeps ignoring it: give the child a terminal's disposition.
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _signal_child(argv, signum, delay, ready=None, timeout=20.0):
     proc = subprocess.Popen(argv, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                            start_new_session=True)
+                            start_new_session=True, preexec_fn=_default_sigint)
     if ready is not None:
         assert proc.stdout.readline().strip() == ready
     time.sleep(delay)
