@@ -25,6 +25,7 @@ import numpy as np
 from esail_ocp.constants import SUN_AU
 from esail_ocp.dynamics.model import N_CONTROLS, N_STATES, esail_ode, pitch_controls
 from esail_ocp.interrupts import interrupts_reraised
+from esail_ocp.threads import serialised
 from esail_ocp.validation import (
     as_real_array,
     check_characteristic_acceleration,
@@ -167,6 +168,7 @@ def _integrate_piece(x0, a_c, u, dt, tau_out, rtol, atol) -> np.ndarray:
     return np.asarray(out["xf"]).T
 
 
+@serialised
 def propagate_piecewise(
     characteristic_acceleration: float,
     switch_times,
@@ -273,6 +275,7 @@ def _pitch_angle(value) -> float:
     return alpha
 
 
+@serialised
 def propagate_constant_pitch(
     characteristic_acceleration: float,
     pitch_angle: float,

@@ -21,6 +21,7 @@ from esail_ocp.mintime.pmp import sign_violations
 from esail_ocp.mintime.problem import Collocation, Transfer
 from esail_ocp.mintime.structure import Arc
 from esail_ocp.mintime.verify import Verification, piecewise_controls, reintegrate
+from esail_ocp.threads import serialised
 
 __all__ = ["Stage", "MinTimeResult"]
 
@@ -223,6 +224,7 @@ class MinTimeResult:
         pitch, throttle = self.problem.thrust.pitch_throttle(self.control_interpolant(times))
         return np.column_stack([pitch, throttle])
 
+    @serialised
     def simulate(self, times: float | np.ndarray) -> np.ndarray:
         """The re-integrated trajectory (CVODES Adams, 1e-12) at any times in ``[0, t_f]``.
 

@@ -61,6 +61,7 @@ from esail_ocp.mintime.result import MinTimeResult
 from esail_ocp.mintime.solution import assemble
 from esail_ocp.mintime.stages import AttemptPolicy, MeshOutcome, SolveContext, SolveLog, Spent
 from esail_ocp.mintime.structure import Arc, arc_meshes, arc_to_drop, arcs_of, drop_arc, missing_arcs, neighbour_meshes
+from esail_ocp.threads import serialised
 
 __all__ = ["InitialGuess", "analytic_guess", "linear_guess", "solve_min_time", "SolveLog", "AttemptPolicy",
            "first_mesh", "refine_structure", "resolve_structure", "insert_arcs", "warm_structure"]
@@ -90,6 +91,7 @@ def _check_inputs(problem, options, initial_guess) -> Collocation:
     return options
 
 
+@serialised
 def solve_min_time(
     problem: Transfer,
     options: Collocation | None = None,
