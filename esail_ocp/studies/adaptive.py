@@ -31,6 +31,10 @@ class AdaptiveRounds:
     study: Any
     solver: Any
     provenance: Any
+    attempted: set
+    neighbour_solves: int = 0
+    """Re-solves from a neighbour made by this run (counted in ``StudyResult.solved_now``)."""
+    """``"source>target"`` pairs already re-solved from a neighbour (kept in the store across restarts)."""
 
     def refine(self, executor: Any, workers: int | None, known: dict[str, dict[str, Any]], retry_failed: bool,
                resume_stale: bool) -> int:
@@ -44,6 +48,7 @@ class AdaptiveRounds:
         from esail_ocp.studies.refine import plan_round
 
         refinement = self.study.refine
+        self._adopt_refined(known, retry_failed, resume_stale)
         by_id = {c.case_id: c for c in self.cases}
         solved = 0
         for round_ in range(1, refinement.max_rounds + 1):
@@ -54,8 +59,8 @@ class AdaptiveRounds:
                 case_id = _case_key(problem, self.study.options)
                 if case_id in by_id:
                     continue
-                case = Case(index=len(self.cases), case_id=case_id, problem=problem, chain=len(self.chains),
-                            chain_position=1, refinement_round=round_)
+                case = Case(index=max(c.index for c in self.cases) + 1, case_id=case_id, problem=problem,
+                            chain=len(self.chains), chain_position=1, refinement_round=round_)
                 self.cases.append(case)
                 self.chains.append((case,))
                 self.position.append(0)
@@ -68,6 +73,44 @@ class AdaptiveRounds:
             solved += self.solve_pending(executor, workers)
         return solved
 
+    def _adopt_refined(self, known: dict[str, dict[str, Any]], retry_failed: bool, resume_stale: bool) -> None:
+        """Take back, as cases, the refined cases a previous run of this study stored, in their old places.
+
+        The plan of a resumed run starts from records that earlier cross-solves
+        may have changed, so it need not reach every case the first run added;
+        without this those records would drop out of the table.
+        """
+        from esail_ocp.studies.definition import _case_key
+        from esail_ocp.studies.refine import AXIS_COLUMNS
+
+        if getattr(self, "_adopted", False):
+            return
+        self._adopted = True
+        column, unit = AXIS_COLUMNS[self.study.refine.axis]
+        bases = {b.name: b for b in self.study.base_problems}
+        have = {c.case_id for c in self.cases}
+        for record in sorted(known.values(), key=lambda r: r.get("index") or 0):
+            base = bases.get(record.get("problem"))
+            if (record.get("study") != self.study.name or not record.get("refinement_round") or base is None
+                    or record["case_id"] in have or record.get(column) is None):
+                continue
+            problem = base.with_overrides(**{self.study.refine.axis: float(f"{record[column] * unit:.9g}")})
+            if _case_key(problem, self.study.options) != record["case_id"]:
+                continue  # not this study's numerics: another definition wrote it
+            case = Case(index=int(record["index"]), case_id=record["case_id"], problem=problem,
+                        chain=len(self.chains), chain_position=1, refinement_round=int(record["refinement_round"]))
+            if any(c.index == case.index for c in self.cases):
+                case = Case(index=max(c.index for c in self.cases) + 1, case_id=case.case_id, problem=problem,
+                            chain=case.chain, chain_position=1, refinement_round=case.refinement_round)
+            self.cases.append(case)
+            self.chains.append((case,))
+            self.position.append(0)
+            self.warm.append(("", None))
+            have.add(case.case_id)
+            self._reuse(case, known, retry_failed, resume_stale)
+        self.cases.sort(key=lambda c: c.index)
+        self.store.write_summary(self.ordered())
+
     def improve(self, executor: Any, workers: int | None, pairs: list[tuple[dict, dict]]) -> int:
         """Re-solve each ``target`` of ``(source, target)`` from ``source``'s solution; returns how many improved.
 
@@ -76,16 +119,19 @@ class AdaptiveRounds:
         order, so the outcome does not depend on the executor.
         """
         by_id = {c.case_id: c for c in self.cases}
-        pairs = [(s, t) for s, t in pairs if s.get("status") == "ok"]
+        key = lambda s, t: f"{s['case_id']}>{t['case_id']}"  # noqa: E731
+        # a pair tried before (by this run or one that was stopped) is not solved again
+        pairs = [(s, t) for s, t in pairs if s.get("status") == "ok" and key(s, t) not in self.attempted]
         if not pairs:
             return 0
+        self.neighbour_solves += len(pairs)
         pool, close = resolve_executor(executor, workers, len(pairs))
         improved = 0
         try:
             futures = [(pool.submit(_run_case, self.solver, self.study.name, by_id[target["case_id"]],
                                     self.store.load_solution(source["case_id"]), source["case_id"],
-                                    self.provenance), target["case_id"]) for source, target in pairs]
-            for future, case_id in futures:
+                                    self.provenance), source["case_id"], target["case_id"]) for source, target in pairs]
+            for future, source_id, case_id in futures:
                 record, solution = future.result()
                 old = self.records[case_id]
                 better = old.get("status") != "ok" or record["t_f_days"] < old["t_f_days"] * (1.0 - 1e-9)
@@ -95,9 +141,11 @@ class AdaptiveRounds:
                     self.store.write_record(record, solution)
                     self.records[case_id] = record
                     improved += 1
+                self.attempted.add(f"{source_id}>{case_id}")
         finally:
             close()
             self.store.write_summary(self.ordered())
+            self.store.write_attempts(self.attempted)
         return improved
 
     def cross_solve(self, executor: Any, workers: int | None) -> int:

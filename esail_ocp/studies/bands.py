@@ -104,8 +104,21 @@ def write_band_table(records: Iterable[Mapping[str, Any]], refinement: Refinemen
     for r in rows:
         writer.writerow(["" if r[c] is None else (repr(r[c]) if isinstance(r[c], float) else r[c])
                          for c in BAND_COLUMNS])
+    display = io.StringIO()  # the same table rounded for reading (the docs include it)
+    writer = csv.writer(display, lineterminator="\n")
+    writer.writerow(["target", "Eq. (5) fails from [mm/s^2]", "to [mm/s^2]", "cases inside", "largest ratio",
+                     "at a_c [mm/s^2]"])
+    for r in rows:
+        writer.writerow([r["problem"], _edge_text(r["lower_edge_mm_s2"], r["lower_edge_pm_mm_s2"], "(below)"),
+                         _edge_text(r["upper_edge_mm_s2"], r["upper_edge_pm_mm_s2"], "(end of range)"),
+                         r["cases_inside"], f"{r['largest_ratio']:.4f}", f"{r['largest_ratio_at_mm_s2']:.4f}"])
     return [atomic_write_text(directory / "eq5_bands.md", "\n".join(lines_md) + "\n"),
-            atomic_write_text(directory / "eq5_bands.csv", buffer.getvalue())]
+            atomic_write_text(directory / "eq5_bands.csv", buffer.getvalue()),
+            atomic_write_text(directory / "eq5_bands_display.csv", display.getvalue())]
+
+
+def _edge_text(value: float | None, pm: float | None, missing: str) -> str:
+    return missing if value is None else f"{value:.4f} ± {pm:.4f}"
 
 
 def monotonicity_violations(records: Iterable[Mapping[str, Any]], tolerance: float = MONOTONE_TOLERANCE,

@@ -185,6 +185,7 @@ def run_study(
     with store:
         run = _StudyRun(study, store, solver, provenance, progress)
         known = store.load_records() if resume else {}
+        run.attempted = store.load_attempts() if resume else set()
         stale = run.reuse(known, retry_failed, resume_stale)
         close = lambda: None  # noqa: E731
         if study.refine is not None and executor in (None, "process"):
@@ -204,6 +205,7 @@ def run_study(
                     break
         finally:
             close()
+        solved_now += run.neighbour_solves
         records = tuple(run.ordered())
         figures: tuple[Path, ...] = ()
         if plots and records:
@@ -231,6 +233,7 @@ class _StudyRun(AdaptiveRounds):
         self.warm: list[tuple[str, Any]] = [("", None)] * len(self.chains)
         self.in_flight: dict[cf.Future, int] = {}
         self.bar: ProgressBar | None = None
+        self.attempted: set[str] = set()
         store.write_definition({**study.to_dict(), "solver": provenance.solver_id})
 
     def ordered(self) -> list[dict[str, Any]]:

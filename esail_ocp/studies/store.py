@@ -276,6 +276,22 @@ class ResultStore:
         """Regenerate ``summary.csv`` atomically from ``records`` (already in order)."""
         return atomic_write_text(self.summary_path, summary_csv(records))
 
+    @property
+    def attempts_path(self) -> Path:
+        """The re-solves from a neighbour already tried (:mod:`esail_ocp.studies.adaptive`), one per line."""
+        return self.directory / "neighbour_attempts.txt"
+
+    def load_attempts(self) -> set[str]:
+        """The ``"source>target"`` case-id pairs already re-solved from a neighbour (empty if none or unreadable)."""
+        try:
+            return {line.strip() for line in self.attempts_path.read_text().splitlines() if ">" in line}
+        except OSError:
+            return set()
+
+    def write_attempts(self, attempts: Iterable[str]) -> Path:
+        """Record the tried pairs atomically, so that a resumed study does not solve them again."""
+        return atomic_write_text(self.attempts_path, "".join(f"{a}\n" for a in sorted(attempts)))
+
     def write_definition(self, definition: Mapping[str, Any]) -> Path:
         """Write ``study.json``, the definition of the study that last ran here."""
         text = json.dumps(_json_safe(dict(definition)), indent=1)

@@ -84,3 +84,16 @@ def test_cross_solve_puts_the_edge_where_the_two_branches_cross(tmp_path, cross)
                                                                                            band.upper.outside)
     assert brackets is cross  # without the cross-solve the edge sits where the wrong branch ends
     assert (result.repaired > 0) is cross
+
+
+def test_a_finished_refined_study_run_again_solves_nothing(tmp_path):
+    from tests._fakes import crossing_solve
+
+    # the wrong branch moves the edge by one bisection step per pass: enough passes to finish in one run
+    study = _study().with_overrides(refine=Refinement(width=1e-3 * MM_PER_S2, passes=10))
+    first = run_study(study, tmp_path, solve_case=crossing_solve, executor="serial", progress=False, plots=False)
+    assert first.repaired > 0 and (tmp_path / "neighbour_attempts.txt").exists()
+    table = summary_text(tmp_path)
+    again = run_study(study, tmp_path, solve_case=crossing_solve, executor="serial", progress=False, plots=False)
+    assert first.solved_now > len(first.records)  # the neighbour re-solves count too
+    assert again.solved_now == 0 and again.repaired == 0 and summary_text(tmp_path) == table
