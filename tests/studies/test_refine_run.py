@@ -97,3 +97,19 @@ def test_a_finished_refined_study_run_again_solves_nothing(tmp_path):
     again = run_study(study, tmp_path, solve_case=crossing_solve, executor="serial", progress=False, plots=False)
     assert first.solved_now > len(first.records)  # the neighbour re-solves count too
     assert again.solved_now == 0 and again.repaired == 0 and summary_text(tmp_path) == table
+
+
+def test_a_real_band_edge_lies_between_two_verified_cases(tmp_path):  # about 3 s
+    # the lower edge of the Mars band near 0.186 mm/s^2 (results/studies/eq5-bands)
+    from esail_ocp.problems import EARTH_MARS
+
+    refinement = Refinement(width=2e-3 * MM_PER_S2, indicators=("eq5",))
+    study = Study("edge", EARTH_MARS, characteristic_acceleration=ac_values(0.17, 0.2), refine=refinement)
+    result = run_study(study, tmp_path, workers=1, progress=False, plots=False)
+    (band,) = eq5_bands(result.records, refinement)
+    by_ac = {r["a_c_mm_s2"]: r for r in result.records}
+    outside, inside = by_ac[band.lower.outside], by_ac[band.lower.inside]
+    assert outside["status"] == inside["status"] == "ok" and outside["verification_ok"] and inside["verification_ok"]
+    assert abs(outside["thrust_ratio_eq5"] - 1.0) < 1e-6 and inside["thrust_ratio_eq5"] > 1.0 + 1e-4
+    assert abs(band.lower.inside - band.lower.outside) <= 2e-3 * (1 + 1e-9)
+    assert 0.180 < band.lower.location < 0.192
