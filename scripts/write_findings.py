@@ -1,4 +1,4 @@
-"""Write the Eq. (5) findings into README.md and results/studies/README.md from the study's data.
+"""Write the tables and findings of README.md and results/studies/README.md from the committed results.
 
 Every number in the blocks between ``<!-- eq5-findings:begin -->`` and
 ``<!-- eq5-findings:end -->`` comes from ``results/studies/eq5-bands`` (written by
@@ -157,6 +157,27 @@ def study_table(name: str) -> str:
     return "\n".join(lines + [f"<!-- table:{name}:end -->"])
 
 
+SOLVE_BEGIN, SOLVE_END = "<!-- solve-table:begin -->", "<!-- solve-table:end -->"
+
+
+def solve_table() -> str:
+    """The README's table of the two reference rendezvous, from ``results/solve`` (``esail-ocp solve NAME``)."""
+    from esail_ocp.mintime import MinTimeResult
+
+    lines = [SOLVE_BEGIN,
+             "| case (a_c = 0.1 mm/s^2, alpha_max = 30 deg) | t_f | thrust time | Eq. (5) | pitch on thrust arcs "
+             "| final miss in r | Ipopt iterations | wall |", "|---|---|---|---|---|---|---|---|"]
+    for name, label in (("earth-mars", "Earth-Mars (paper: 1782 d, 1617 d thrusting)"), ("earth-venus", "Earth-Venus")):
+        r = MinTimeResult.load(REPO / "results" / "solve" / f"{name}.json")
+        pitches = [a.pitch_angle for a in r.arcs if a.kind == "thrust"]
+        mean = sum(pitches) / len(pitches)
+        lines.append(f"| {label} | {r.flight_time / 86400:.2f} d | {r.thrust_time / 86400:.2f} d | "
+                     f"{r.thrust_time_eq5 / 86400:.2f} d | {mean * 180 / 3.141592653589793:+.4f} deg "
+                     f"({len(pitches)} arcs, {r.coast_arcs} coasts) | {r.verification.miss_radius:.0f} m | "
+                     f"{r.iterations} | {r.wall_time:.1f} s |")
+    return "\n".join(lines + [SOLVE_END])
+
+
 def _replace(path: Path, block: str, begin: str = BEGIN, end: str = END) -> None:
     text = path.read_text()
     if begin not in text:
@@ -167,6 +188,7 @@ def _replace(path: Path, block: str, begin: str = BEGIN, end: str = END) -> None
 
 def main() -> int:
     _replace(REPO / "README.md", findings("results/studies/eq5-bands/"))
+    _replace(REPO / "README.md", solve_table(), SOLVE_BEGIN, SOLVE_END)
     _replace(REPO / "results" / "studies" / "README.md", findings("eq5-bands/"))
     _replace(REPO / "results" / "studies" / "README.md", studies_table(), TABLE_BEGIN, TABLE_END)
     for name in STUDY_TABLES:
