@@ -113,3 +113,57 @@ def test_a_real_band_edge_lies_between_two_verified_cases(tmp_path):  # about 3 
     assert abs(outside["thrust_ratio_eq5"] - 1.0) < 1e-6 and inside["thrust_ratio_eq5"] > 1.0 + 1e-4
     assert abs(band.lower.inside - band.lower.outside) <= 2e-3 * (1 + 1e-9)
     assert 0.180 < band.lower.location < 0.192
+
+
+_KILL_REFINED = """
+import sys
+sys.path[:0] = [{repo!r}]
+from esail_ocp.constants import MM_PER_S2
+from esail_ocp.studies.refine import Refinement
+from tests._fakes import crossing_solve
+from tests.studies.test_refine_run import _study
+study = _study().with_overrides(refine=Refinement(width=1e-3 * MM_PER_S2, passes=10))
+from esail_ocp.studies import run_study
+run_study(study, {out!r}, solve_case=crossing_solve, workers=2, progress=False, plots=False)
+"""
+
+
+def _outcome(directory):
+    rows = read_summary(directory)
+    return sorted((r["a_c_mm_s2"], r["status"], round(r["t_f_days"], 9), r["coast_arcs"]) for r in rows)
+
+
+@pytest.mark.parametrize("kill_after", [9, 14])
+def test_a_refined_study_killed_with_kill_9_resumes_to_the_same_cases(tmp_path, kill_after):
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+    from pathlib import Path
+
+    from tests._fakes import crossing_solve
+
+    repo = Path(__file__).resolve().parents[2]
+    study = _study().with_overrides(refine=Refinement(width=1e-3 * MM_PER_S2, passes=10))
+    run_study(study, tmp_path / "reference", solve_case=crossing_solve, executor="serial", progress=False,
+              plots=False)
+    out = tmp_path / "killed"
+    env = {**os.environ, "ESAIL_FAKE_DELAY": "0.1"}
+    proc = subprocess.Popen([sys.executable, "-c", _KILL_REFINED.format(repo=str(repo), out=str(out))], env=env,
+                            stderr=subprocess.PIPE, start_new_session=True)
+    try:
+        deadline = time.monotonic() + 60
+        while time.monotonic() < deadline and proc.poll() is None:
+            if sum(1 for p in (out / "cases").glob("*.json") if not p.name.endswith(".warm.json")) >= kill_after:
+                break
+            time.sleep(0.02)
+        assert proc.poll() is None, proc.stderr.read().decode()
+    finally:
+        os.killpg(proc.pid, signal.SIGKILL)
+        proc.wait()
+    resumed = run_study(study, out, solve_case=crossing_solve, workers=2, progress=False, plots=False)
+    assert resumed.solved_now > 0
+    # the same cases and numbers; the bookkeeping columns (row order, refinement_round, the warm-start source of
+    # a case planned in another round than the uninterrupted run planned it) may differ
+    assert _outcome(out) == _outcome(tmp_path / "reference")
