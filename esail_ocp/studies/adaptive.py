@@ -32,6 +32,8 @@ class AdaptiveRounds:
     solver: Any
     provenance: Any
     attempted: set
+    adopted_stale: int = 0
+    """Stale records among the refined cases taken back on resume (added to ``StudyResult.stale``)."""
     neighbour_solves: int = 0
     """Re-solves from a neighbour made by this run (counted in ``StudyResult.solved_now``)."""
     """``"source>target"`` pairs already re-solved from a neighbour (kept in the store across restarts)."""
@@ -107,7 +109,7 @@ class AdaptiveRounds:
             self.position.append(0)
             self.warm.append(("", None))
             have.add(case.case_id)
-            self._reuse(case, known, retry_failed, resume_stale)
+            self.adopted_stale += self._reuse(case, known, retry_failed, resume_stale)
         self.cases.sort(key=lambda c: c.index)
         self.store.write_summary(self.ordered())
 

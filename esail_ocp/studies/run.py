@@ -206,6 +206,7 @@ def run_study(
         finally:
             close()
         solved_now += run.neighbour_solves
+        stale += run.adopted_stale
         records = tuple(run.ordered())
         figures: tuple[Path, ...] = ()
         if plots and records:
