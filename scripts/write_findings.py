@@ -16,15 +16,11 @@ from pathlib import Path
 
 from esail_ocp.registry import get_study
 from esail_ocp.studies import read_summary
-from esail_ocp.studies.bands import band_rows, monotonicity_violations
+from esail_ocp.studies.bands import band_rows, edge_text, monotonicity_violations
 
 REPO = Path(__file__).resolve().parents[1]
 STUDY = REPO / "results" / "studies" / "eq5-bands"
 BEGIN, END = "<!-- eq5-findings:begin -->", "<!-- eq5-findings:end -->"
-
-
-def _edge(value: float | None, pm: float | None, missing: str) -> str:
-    return missing if value is None else f"{value:.4f} ± {pm:.4f}"
 
 
 def findings(link_prefix: str) -> str:
@@ -64,8 +60,8 @@ def findings(link_prefix: str) -> str:
         "|---|---|---|---|---|---|",
     ]
     for r in rows:
-        lines.append(f"| {r['problem']} | {_edge(r['lower_edge_mm_s2'], r['lower_edge_pm_mm_s2'], '(below)')} | "
-                     f"{_edge(r['upper_edge_mm_s2'], r['upper_edge_pm_mm_s2'], '(1, the end of the range)')} | "
+        lines.append(f"| {r['problem']} | {edge_text(r['lower_edge_mm_s2'], r['lower_edge_pm_mm_s2'], '(below)')} | "
+                     f"{edge_text(r['upper_edge_mm_s2'], r['upper_edge_pm_mm_s2'], '(1, the end of the range)')} | "
                      f"{r['cases_inside']} | {r['largest_ratio']:.4f} | {r['largest_ratio_at_mm_s2']:.4f} |")
     targets = sorted({r["problem"] for r in rows})
     lowest = {p: min(r["lower_edge_mm_s2"] for r in rows if r["problem"] == p) for p in targets}

@@ -178,6 +178,13 @@ def _sector_path(n_parameters: int) -> ca.Function:
     return ca.Function("sector", [x, v, p], [g])
 
 
+def _throttled(alpha, eta):
+    """``u = eta (cos alpha, sin alpha)`` (Eq. 1 with a throttle), on numpy columns or CasADi scalars."""
+    if isinstance(alpha, np.ndarray):
+        return np.column_stack([eta * np.cos(alpha), eta * np.sin(alpha)])
+    return ca.vertcat(eta * ca.cos(alpha), eta * ca.sin(alpha))
+
+
 class PitchThrottle(ControlSet):
     """``v = (alpha, throttle)``, ``u = throttle (cos alpha, sin alpha)``, alpha in [-alpha_max, alpha_max]."""
 
@@ -186,8 +193,8 @@ class PitchThrottle(ControlSet):
 
     def model_controls(self, v: ca.SX | ca.DM | np.ndarray) -> ca.SX | ca.DM | np.ndarray:
         if isinstance(v, np.ndarray):
-            return np.column_stack([v[:, 1] * np.cos(v[:, 0]), v[:, 1] * np.sin(v[:, 0])])
-        return ca.vertcat(v[1] * ca.cos(v[0]), v[1] * ca.sin(v[0]))
+            return _throttled(v[:, 0], v[:, 1])
+        return _throttled(v[0], v[1])
 
     def decision_controls(self, u: np.ndarray) -> np.ndarray:
         return np.column_stack(_guess_pitch(u))
@@ -207,10 +214,8 @@ class FullThrust(ControlSet):
 
     def model_controls(self, v: ca.SX | ca.DM | np.ndarray) -> ca.SX | ca.DM | np.ndarray:
         if isinstance(v, np.ndarray):
-            alpha = v[:, 0]
-            eta = np.ones_like(alpha)
-            return np.column_stack([eta * np.cos(alpha), eta * np.sin(alpha)])
-        return ca.vertcat(1.0 * ca.cos(v[0]), 1.0 * ca.sin(v[0]))
+            return _throttled(v[:, 0], np.ones_like(v[:, 0]))
+        return _throttled(v[0], 1.0)
 
     def decision_controls(self, u: np.ndarray) -> np.ndarray:
         return _guess_pitch(u)[0][:, None]

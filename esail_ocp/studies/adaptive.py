@@ -50,7 +50,6 @@ class AdaptiveRounds:
         from esail_ocp.studies.refine import plan_round
 
         refinement = self.study.refine
-        self._adopt_refined(known, retry_failed, resume_stale)
         by_id = {c.case_id: c for c in self.cases}
         solved = 0
         for round_ in range(1, refinement.max_rounds + 1):
@@ -75,7 +74,7 @@ class AdaptiveRounds:
             solved += self.solve_pending(executor, workers)
         return solved
 
-    def _adopt_refined(self, known: dict[str, dict[str, Any]], retry_failed: bool, resume_stale: bool) -> None:
+    def adopt_refined(self, known: dict[str, dict[str, Any]], retry_failed: bool, resume_stale: bool) -> None:
         """Take back, as cases, the refined cases a previous run of this study stored, in their old places.
 
         The plan of a resumed run starts from records that earlier cross-solves
@@ -85,9 +84,6 @@ class AdaptiveRounds:
         from esail_ocp.studies.definition import _case_key
         from esail_ocp.studies.refine import AXIS_COLUMNS
 
-        if getattr(self, "_adopted", False):
-            return
-        self._adopted = True
         column, unit = AXIS_COLUMNS[self.study.refine.axis]
         bases = {b.name: b for b in self.study.base_problems}
         have = {c.case_id for c in self.cases}

@@ -29,7 +29,8 @@ from typing import Any
 from esail_ocp.studies.refine import Refinement, eq5_bands, lines
 from esail_ocp.studies.store import atomic_write_text
 
-__all__ = ["BAND_COLUMNS", "MONOTONE_TOLERANCE", "band_rows", "monotonicity_violations", "write_band_table"]
+__all__ = ["BAND_COLUMNS", "MONOTONE_TOLERANCE", "band_rows", "edge_text", "monotonicity_violations",
+           "write_band_table"]
 
 MONOTONE_TOLERANCE = 1e-6
 """Relative growth of t_f with a_c that counts as a violation: three orders above the solver's accuracy
@@ -109,15 +110,16 @@ def write_band_table(records: Iterable[Mapping[str, Any]], refinement: Refinemen
     writer.writerow(["target", "Eq. (5) fails from [mm/s^2]", "to [mm/s^2]", "cases inside", "largest ratio",
                      "at a_c [mm/s^2]"])
     for r in rows:
-        writer.writerow([r["problem"], _edge_text(r["lower_edge_mm_s2"], r["lower_edge_pm_mm_s2"], "(below)"),
-                         _edge_text(r["upper_edge_mm_s2"], r["upper_edge_pm_mm_s2"], "(end of range)"),
+        writer.writerow([r["problem"], edge_text(r["lower_edge_mm_s2"], r["lower_edge_pm_mm_s2"], "(below)"),
+                         edge_text(r["upper_edge_mm_s2"], r["upper_edge_pm_mm_s2"], "(end of range)"),
                          r["cases_inside"], f"{r['largest_ratio']:.4f}", f"{r['largest_ratio_at_mm_s2']:.4f}"])
     return [atomic_write_text(directory / "eq5_bands.md", "\n".join(lines_md) + "\n"),
             atomic_write_text(directory / "eq5_bands.csv", buffer.getvalue()),
             atomic_write_text(directory / "eq5_bands_display.csv", display.getvalue())]
 
 
-def _edge_text(value: float | None, pm: float | None, missing: str) -> str:
+def edge_text(value: float | None, pm: float | None, missing: str) -> str:
+    """A band edge as ``location ± half bracket`` [mm/s^2], or ``missing`` where the band reaches the range's end."""
     return missing if value is None else f"{value:.4f} ± {pm:.4f}"
 
 

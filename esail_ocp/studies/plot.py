@@ -86,6 +86,18 @@ def _failed_note(ax, records: Sequence[Record]) -> None:
                 fontsize=8, color="0.4")
 
 
+def _column_vs_ac(records: Sequence[Record], column: str, ylabel: str, title: str, ax=None):
+    """One record column against a_c (log axis), one line per transfer, failed cases noted."""
+    fig, ax = _axes(ax)
+    for label, (x, y) in _series(records, "a_c_mm_s2", column, _others(records, "a_c_mm_s2")).items():
+        ax.plot(x, y, "o-", ms=3, label=label)
+    ax.set(xscale="log", xlabel="characteristic acceleration a_c [mm/s^2]", ylabel=ylabel, title=title)
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    _failed_note(ax, records)
+    return fig, ax
+
+
 def plot_flight_time_vs_ac(records: Sequence[Record], ax=None, constant_pitch: bool = True):
     """Minimum flight time t_f against a_c, log-log, one line per transfer.
 
@@ -115,29 +127,16 @@ def plot_thrust_ratio_vs_ac(records: Sequence[Record], ax=None):
     A ratio of one is the bang-coast structure with |alpha| = alpha_max that
     the paper reports; the departure from one marks where it stops holding.
     """
-    fig, ax = _axes(ax)
-    for label, (x, y) in _series(records, "a_c_mm_s2", "thrust_ratio_eq5", _others(records, "a_c_mm_s2")).items():
-        ax.plot(x, y, "o-", ms=3, label=label)
+    fig, ax = _column_vs_ac(records, "thrust_ratio_eq5", "thrust time / Eq. (5) thrust time",
+                            "Validity of the Eq. (5) thrust time", ax)
     ax.axhline(1.0, color="k", lw=0.8, ls="--")
-    ax.set(xscale="log", xlabel="characteristic acceleration a_c [mm/s^2]",
-           ylabel="thrust time / Eq. (5) thrust time", title="Validity of the Eq. (5) thrust time")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    _failed_note(ax, records)
     return fig, ax
 
 
 def plot_coast_fraction_vs_ac(records: Sequence[Record], ax=None):
     """Fraction of the flight time spent coasting, 1 - t_thrust / t_f, against a_c."""
-    fig, ax = _axes(ax)
-    for label, (x, y) in _series(records, "a_c_mm_s2", "coast_fraction", _others(records, "a_c_mm_s2")).items():
-        ax.plot(x, y, "o-", ms=3, label=label)
-    ax.set(xscale="log", xlabel="characteristic acceleration a_c [mm/s^2]", ylabel="coast fraction of t_f",
-           title="Coasting in the minimum-time transfer")
-    ax.grid(True, which="both", alpha=0.3)
-    ax.legend(fontsize=8)
-    _failed_note(ax, records)
-    return fig, ax
+    return _column_vs_ac(records, "coast_fraction", "coast fraction of t_f", "Coasting in the minimum-time transfer",
+                         ax)
 
 
 def plot_constant_pitch_error_vs_ac(records: Sequence[Record], ax=None):

@@ -194,6 +194,8 @@ def run_study(
         try:
             solved_now = run.solve_pending(executor, workers)
             repaired = 0
+            if study.refine is not None:  # the refined cases a stopped run stored, back in their rows
+                run.adopt_refined(known, retry_failed, resume_stale)
             for _ in range(study.refine.passes if study.refine is not None else 0):
                 # bisect, then let the two sides of every structure change compete; repeat while that helps
                 solved_now += run.refine(executor, workers, known, retry_failed, resume_stale)
