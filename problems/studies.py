@@ -14,6 +14,10 @@ outputs go to ``results/studies/NAME/``.
 - ``thrust-models``: the a_c grid of ``ac-sweep`` for both targets under both
   thrust laws, the paper's Eq. (1) (``ideal``) and Huo, Mengali & Quarta (2018)
   (``huo2018``; base problems ``earth-mars-huo2018``, ``earth-venus-huo2018``).
+- ``eq5-bands``: 200 a_c for both targets, every change of structure bisected
+  to 0.001 mm/s^2: the band table of where Eq. (5) fails.
+- ``eq5-map-radius``, ``eq5-map-alpha``: the 2-D maps, a_c against the target
+  radius (Mercury to Jupiter) and against alpha_max (2080 cases together).
 
 References
 ----------
@@ -29,14 +33,15 @@ import math
 
 import numpy as np
 
-from esail_ocp.constants import MM_PER_S2
+from esail_ocp.constants import AU, MM_PER_S2
 from esail_ocp.registry import lookup
 from esail_ocp.studies.definition import Study
 from esail_ocp.studies.refine import Refinement
 
 from .transfers import EARTH_MARS, EARTH_MARS_PHASED, EARTH_VENUS
 
-__all__ = ["AC_SWEEP", "ALPHA_MAX_SWEEP", "PHASED_MARS", "THRUST_MODELS_STUDY", "EARTH_MARS_HUO2018",
+__all__ = ["AC_SWEEP", "ALPHA_MAX_SWEEP", "EARTH_CIRCULAR", "EQ5_MAP_ALPHA", "EQ5_MAP_RADIUS", "MAP_RADII_AU",
+           "PHASED_MARS", "THRUST_MODELS_STUDY", "EARTH_MARS_HUO2018",
            "EARTH_VENUS_HUO2018", "STUDIES", "get_study"]
 
 
@@ -109,8 +114,49 @@ grows with a_c is re-solved from its neighbour.  A band narrower than the grid s
 a_c) that no sample falls into, and that changes no coast arc, can still be missed.
 """
 
+EARTH_CIRCULAR = EARTH_MARS.with_overrides(name="earth-circular")
+"""Circle-to-circle rendezvous from 1 AU, its target radius set by the study (the base of ``eq5-map-radius``)."""
+
+MAP_AC_POINTS = 40
+"""a_c values of the 2-D maps: log-spaced over 0.02-1 mm/s^2, 10.5 % apart."""
+
+MAP_RADII_AU: tuple[float, ...] = tuple(sorted(
+    {float(f"{v:.4g}") for v in np.geomspace(0.387, 0.93, 13)} | {0.723}
+    | {float(f"{v:.4g}") for v in np.geomspace(1.07, 5.2, 15)} | {1.524}))
+"""Target radii of ``eq5-map-radius`` [AU]: 14 inside 1 AU (Mercury 0.387 to 0.93, with Venus 0.723) and 16
+outside (1.07 to Jupiter 5.2, with Mars 1.524), 7.6 % apart inside and 12 % outside."""
+
+EQ5_MAP_RADIUS = Study(
+    name="eq5-map-radius",
+    problem=EARTH_CIRCULAR,
+    characteristic_acceleration=_ac_grid(0.02, 1.0, MAP_AC_POINTS),
+    target_radius=tuple(r * AU for r in MAP_RADII_AU),
+    refine=Refinement(indicators=(), cross_solve=False),
+    description="where Eq. (5) holds over a_c (0.02-1 mm/s^2, 40 values) and target radius (0.387-5.2 AU, 30 "
+                "values), alpha_max = 30 deg; t_f made monotone in a_c",
+)
+"""The design map: 40 a_c x 30 target radii (Mercury to Jupiter, raising and lowering), alpha_max = 30 deg.
+
+No bisection (``Refinement(indicators=())``): the grid is the resolution, 10.5 % in a_c and 7.6 %
+(inside 1 AU) or 12 % (outside) in r; every case whose t_f grows with a_c is re-solved from its neighbour.
+"""
+
+EQ5_MAP_ALPHA = Study(
+    name="eq5-map-alpha",
+    problem=(EARTH_MARS, EARTH_VENUS),
+    characteristic_acceleration=_ac_grid(0.02, 1.0, MAP_AC_POINTS),
+    alpha_max=tuple(math.radians(d) for d in np.arange(10.0, 35.01, 2.5)),
+    refine=Refinement(indicators=(), cross_solve=False),
+    description="where Eq. (5) holds over a_c (0.02-1 mm/s^2, 40 values) and alpha_max (10-35 deg, 11 values), "
+                "Earth-Mars and Earth-Venus; t_f made monotone in a_c and alpha_max",
+)
+"""40 a_c x 11 pitch limits (10 to 35 deg in 2.5 deg steps) for Earth-Mars and Earth-Venus.
+
+Every case whose t_f grows with a_c or with alpha_max is re-solved from its better neighbour.
+"""
+
 STUDIES: dict[str, Study] = {s.name: s for s in (AC_SWEEP, ALPHA_MAX_SWEEP, PHASED_MARS, THRUST_MODELS_STUDY,
-                                                 EQ5_BANDS)}
+                                                 EQ5_BANDS, EQ5_MAP_RADIUS, EQ5_MAP_ALPHA)}
 """All shipped studies, by name."""
 
 

@@ -159,17 +159,22 @@ class AdaptiveRounds:
         return self.improve(executor, workers, [p for a, b in pairs for p in ((a, b), (b, a))])
 
     def repair_monotone(self, executor: Any, workers: int | None, passes: int = 3) -> int:
-        """Re-solve each case whose t_f grows with a_c from its better neighbour; returns how many improved.
+        """Re-solve each case whose t_f grows with a_c or alpha_max from its better neighbour; count the improved.
 
-        A sail can throttle down to fly a weaker sail's trajectory, so the
-        minimum t_f cannot grow with a_c: a case that does stopped in a worse
-        local optimum.  Passes repeat while they improve something.
+        A sail can throttle down to fly a weaker sail's trajectory, and a wider
+        pitch bound admits every pitch history of a narrower one, so the
+        minimum t_f grows with neither: a case that does stopped in a worse
+        local optimum.  Each swept axis of :data:`~esail_ocp.studies.bands.MONOTONE_AXES`
+        is checked; passes repeat while they improve something.
         """
-        from esail_ocp.studies.bands import monotonicity_violations
+        from esail_ocp.studies.bands import MONOTONE_AXES, monotonicity_violations
 
+        axes = [a for a in MONOTONE_AXES if len(self.study.axes.get(a) or ()) > 1 or a == self.study.refine.axis]
         repaired = 0
         for _ in range(passes):
-            improved = self.improve(executor, workers, monotonicity_violations(self.ordered()))
+            improved = 0
+            for axis in axes:
+                improved += self.improve(executor, workers, monotonicity_violations(self.ordered(), axis=axis))
             repaired += improved
             if not improved:
                 break

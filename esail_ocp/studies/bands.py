@@ -29,7 +29,7 @@ from typing import Any
 from esail_ocp.studies.refine import Refinement, eq5_bands, lines
 from esail_ocp.studies.store import atomic_write_text
 
-__all__ = ["BAND_COLUMNS", "MONOTONE_TOLERANCE", "band_rows", "edge_text", "monotonicity_violations",
+__all__ = ["BAND_COLUMNS", "MONOTONE_AXES", "MONOTONE_TOLERANCE", "band_rows", "edge_text", "monotonicity_violations",
            "write_band_table"]
 
 MONOTONE_TOLERANCE = 1e-6
@@ -123,15 +123,23 @@ def edge_text(value: float | None, pm: float | None, missing: str) -> str:
     return missing if value is None else f"{value:.4f} ± {pm:.4f}"
 
 
-def monotonicity_violations(records: Iterable[Mapping[str, Any]], tolerance: float = MONOTONE_TOLERANCE,
-                            ) -> list[tuple[Mapping[str, Any], Mapping[str, Any]]]:
-    """Pairs ``(better, worse)`` of verified neighbours along a_c where t_f grows with a_c.
+MONOTONE_AXES: tuple[str, ...] = ("characteristic_acceleration", "alpha_max")
+"""Axes along which the minimum t_f cannot grow: a sail can throttle down to a weaker sail's thrust, and a
+wider pitch bound admits every pitch history of a narrower one."""
 
-    ``worse`` has the larger a_c and a t_f above ``better``'s by more than
-    ``tolerance`` (relative): it can be re-solved from ``better``'s solution.
-    Only ``ok`` cases count, neighbours in a line of fixed other axes.
+
+def monotonicity_violations(records: Iterable[Mapping[str, Any]], tolerance: float = MONOTONE_TOLERANCE,
+                            axis: str = "characteristic_acceleration",
+                            ) -> list[tuple[Mapping[str, Any], Mapping[str, Any]]]:
+    """Pairs ``(better, worse)`` of verified neighbours along ``axis`` where t_f grows with it.
+
+    ``worse`` has the larger value of ``axis`` (one of :data:`MONOTONE_AXES`) and a t_f above
+    ``better``'s by more than ``tolerance`` (relative): it can be re-solved from ``better``'s
+    solution.  Only ``ok`` cases count, neighbours in a line of fixed other axes.
     """
-    refinement = Refinement(axis="characteristic_acceleration")
+    if axis not in MONOTONE_AXES:
+        raise ValueError(f"axis must be one of {MONOTONE_AXES}, got {axis!r}")
+    refinement = Refinement(axis=axis)
     out = []
     for line in lines(records, refinement).values():
         ok = [r for r in line if r.get("status") == "ok" and isinstance(r.get("t_f_days"), float)
@@ -140,4 +148,3 @@ def monotonicity_violations(records: Iterable[Mapping[str, Any]], tolerance: flo
             if worse["t_f_days"] > better["t_f_days"] * (1.0 + tolerance):
                 out.append((better, worse))
     return out
-

@@ -61,7 +61,10 @@ class Refinement:
         Stop when a disagreeing pair is at most this far apart, in SI units of
         the axis (m/s^2 for a_c: 1e-6 m/s^2 = 0.001 mm/s^2).
     indicators : tuple of str
-        Any of :data:`INDICATORS`.
+        Any of :data:`INDICATORS`; empty for a study that wants only the
+        repairs (``repair_monotone``) and the band table on its grid, no
+        bisection and no cross-solves (the 2-D maps: a dense grid whose
+        every line would otherwise be bisected at every change).
     ratio_tolerance : float
         ``eq5`` holds when ``|thrust_ratio_eq5 - 1| <= ratio_tolerance``.  The
         default 1e-4 is four orders above the solver's noise on the ratio (a
@@ -72,9 +75,10 @@ class Refinement:
     max_rounds : int
         Bisection rounds at most (each halves every disagreeing pair).
     repair_monotone : bool
-        For the a_c axis: after the rounds, re-solve every case whose t_f
-        grows with a_c against its neighbour from that neighbour's solution
-        (:func:`esail_ocp.studies.bands.monotonicity_violations`).
+        After the rounds, re-solve every case whose t_f grows with a_c, or
+        with alpha_max, against its neighbour from that neighbour's solution
+        (:func:`esail_ocp.studies.bands.monotonicity_violations`), along each
+        of the two that the study sweeps.
     cross_solve : bool
         After the rounds, solve both cases of every change of structure from
         each other's solution and keep the faster: continuation follows one
@@ -102,8 +106,8 @@ class Refinement:
             object.__setattr__(self, "indicators", (self.indicators,))
         object.__setattr__(self, "indicators", tuple(self.indicators))
         unknown = [i for i in self.indicators if i not in INDICATORS]
-        if unknown or not self.indicators:
-            raise ValueError(f"refine.indicators must be a non-empty subset of {INDICATORS}, got {self.indicators!r}")
+        if unknown:
+            raise ValueError(f"refine.indicators must be a subset of {INDICATORS}, got {self.indicators!r}")
         for name in ("width", "ratio_tolerance", "slope_tolerance"):
             value = getattr(self, name)
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not (math.isfinite(value)

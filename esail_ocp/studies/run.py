@@ -78,7 +78,7 @@ class StudyResult:
     resume_stale: bool = True
     """Whether those were kept (True) or solved again (False)."""
     repaired: int = 0
-    """Cases whose t_f grew with a_c and that a re-solve from their neighbour improved (Study.refine)."""
+    """Cases that a re-solve from a neighbour improved (Study.refine): cross-solves and monotonicity repairs."""
 
     @property
     def summary_path(self) -> Path:
@@ -200,7 +200,7 @@ def run_study(
                 # bisect, then let the two sides of every structure change compete; repeat while that helps
                 solved_now += run.refine(executor, workers, known, retry_failed, resume_stale)
                 improved = run.cross_solve(executor, workers) if study.refine.cross_solve else 0
-                if study.refine.repair_monotone and study.refine.axis == "characteristic_acceleration":
+                if study.refine.repair_monotone:
                     improved += run.repair_monotone(executor, workers)
                 repaired += improved
                 if not improved:
