@@ -335,12 +335,60 @@ def propagate_constant_pitch(
     times = np.concatenate(([0.0], t)) if t[0] > 0.0 else t
     if times.size == 1:
         return Trajectory(t=t, states=np.atleast_2d(x0).copy())
-    traj = propagate_piecewise(characteristic_acceleration, [0.0, times[-1]], [u], x0, times, rtol=rtol, atol=atol)
+    if stop_radius is None:
+        traj = propagate_piecewise(characteristic_acceleration, [0.0, times[-1]], [u], x0, times, rtol=rtol,
+                                   atol=atol)
+    else:
+        traj = _march_to_radius(characteristic_acceleration, u, x0, times, stop_radius, rtol, atol)
     if t[0] > 0.0:
-        traj = Trajectory(t=t, states=traj.states[1:])
+        traj = Trajectory(t=traj.t[1:], states=traj.states[1:])
     if stop_radius is None:
         return traj
     return _cut_at_radius(traj, characteristic_acceleration, u, stop_radius, x0, rtol, atol)
+
+
+_MARCH_WINDOWS = 4
+"""Windows of :func:`_march_to_radius` over the output grid: on the 200 samples of :func:`flyby_time`, whose
+horizon is three analytic flight times, the crossing falls in the second.  Each restart of CVODES costs accuracy
+(the Mars flyby at 1e-12 is 9e-7 d off its 1e-14 value with 20 windows, 7e-8 d with 4, 9e-8 d with one), so the
+count is fixed, not the samples per window."""
+
+
+def _march_to_radius(characteristic_acceleration, u, x0, times, stop_radius, rtol, atol) -> Trajectory:
+    """Propagate over ``times`` window by window, stopping after the window in which ``stop_radius`` is crossed.
+
+    One integration over the whole horizon would go on past the crossing, and a
+    lowering spiral goes on into the Sun, where CVODES gives up (``CV_TOO_MUCH_WORK``,
+    after a minute of tiny steps) and the crossing, long passed, is lost.  Window by
+    window (:data:`_MARCH_WINDOWS` of them, a failed one again sample by sample), the
+    trajectory stops where the event is.
+    """
+    sign = np.sign(stop_radius - x0[0])
+    ts, xs = [times[0]], [np.asarray(x0, dtype=float)]
+    per_window = -(-(len(times) - 1) // _MARCH_WINDOWS)
+    for i0 in range(0, len(times) - 1, per_window):
+        i1 = min(i0 + per_window, len(times) - 1)
+        try:
+            piece = propagate_piecewise(characteristic_acceleration, [times[i0], times[i1]], [u], xs[-1],
+                                        times[i0:i1 + 1], rtol=rtol, atol=atol)
+            pieces = [piece]
+        except RuntimeError:
+            pieces = []
+            for k in range(i0, i1):  # sample by sample, up to the one where the integration fails
+                start = pieces[-1].states[-1] if pieces else xs[-1]
+                try:
+                    pieces.append(propagate_piecewise(characteristic_acceleration, [times[k], times[k + 1]], [u],
+                                                      start, times[k:k + 2], rtol=rtol, atol=atol))
+                except RuntimeError:
+                    if not pieces or sign * (pieces[-1].states[-1][0] - stop_radius) < 0.0:
+                        raise
+                    break
+        for piece in pieces:
+            ts.extend(piece.t[1:])
+            xs.extend(piece.states[1:])
+        if np.any(sign * (np.asarray(xs)[:, 0] - stop_radius) >= 0.0):
+            break
+    return Trajectory(t=np.asarray(ts), states=np.vstack(xs))
 
 
 def _cut_at_radius(traj, characteristic_acceleration, u, stop_radius, x0, rtol, atol) -> Trajectory:

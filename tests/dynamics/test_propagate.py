@@ -91,6 +91,32 @@ def test_flyby_event_times_match_the_paper(radius_au, alpha_deg, paper_days):
     assert traj.t[-1] == traj.event_time and np.all(np.diff(traj.t) > 0)
 
 
+def test_lowering_flyby_stops_at_the_crossing_not_in_the_sun():
+    """A lowering spiral to Mercury over a 20-year grid: past the crossing it falls into the Sun.
+
+    Integrating the whole grid made CVODES give up there (CV_TOO_MUCH_WORK after ~45 s)
+    and lost the crossing; the event time must match DOP853's terminal event.
+    """
+    ac, alpha, radius = 0.3667 * MM_PER_S2, -ALPHA, 0.387 * AU
+    traj = propagate_constant_pitch(ac, alpha, np.linspace(0, 20 * YEAR, 200), stop_radius=radius)
+    ca, sa = np.cos(alpha), np.sin(alpha)
+
+    def rhs(_t, y):
+        r, _, r_dot, h = y
+        return [r_dot, h / r**2, -MU_SUN / r**2 + h**2 / r**3 + ac * AU * ca / r, ac * AU * sa]
+
+    def crossing(_t, y):
+        return y[0] - radius
+
+    crossing.terminal = True
+    atol = 1e-12 * np.array([AU, 1.0, np.sqrt(MU_SUN / AU), np.sqrt(MU_SUN * AU)])
+    sol = solve_ivp(rhs, (0, 20 * YEAR), circular_state(AU), method="DOP853", events=crossing, rtol=1e-12, atol=atol)
+    (t_event,) = sol.t_events[0]
+    assert traj.event_time == pytest.approx(t_event, rel=1e-9)
+    assert traj.event_time / DAY == pytest.approx(710.57, abs=0.01)
+    assert traj.r[-1] == pytest.approx(radius, rel=1e-13)
+
+
 def test_event_time_is_independent_of_the_output_grid():
     times = [propagate_constant_pitch(AC, ALPHA, np.linspace(0, 6 * YEAR, n), stop_radius=1.524 * AU).event_time
              for n in (50, 333, 4000)]

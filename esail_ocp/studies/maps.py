@@ -1,0 +1,375 @@
+"""Two-dimensional maps of a study: a_c against the target radius, or against alpha_max.
+
+A study that sweeps a_c and a second axis (``eq5-map-radius``, ``eq5-map-alpha``)
+is drawn as maps over the (a_c, y) plane, one panel per base problem: a design
+chart of t_f, the thrust ratio to Eq. (5) with the region where Eq. (5) holds
+outlined, the coast fraction and the revolutions.  Each cell is one case of the
+grid; a failed or unverified case is drawn as such (hatched) and never
+interpolated over: contour lines stop at it.  The data of every map is written
+beside the figures as ``map.csv``, one row per cell.
+
+References
+----------
+Quarta & Mengali, Eq. (5): the thrust time of a bang-coast optimum at |alpha| = alpha_max.
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import math
+import os
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from esail_ocp.studies.store import atomic_write_text
+
+__all__ = ["MAP_CSV_COLUMNS", "MAP_Y_COLUMNS", "MapGrid", "map_axis", "map_grids", "plot_coast_fraction_map",
+           "plot_flight_time_map", "plot_revolutions_map", "plot_thrust_ratio_map", "write_map_csv",
+           "write_map_figures"]
+
+MAP_Y_COLUMNS: tuple[str, ...] = ("target_radius_au", "alpha_max_deg")
+"""Record columns that can be the second axis of a map (a_c is always the first)."""
+
+EQ5_TOLERANCE = 1e-4
+"""Eq. (5) holds in a cell when ``|thrust_ratio_eq5 - 1| <= EQ5_TOLERANCE`` (the tolerance of the
+band table, :class:`esail_ocp.studies.refine.Refinement`: four orders above the solver's noise)."""
+
+MAP_CSV_COLUMNS: tuple[str, ...] = (
+    "problem", "a_c_mm_s2", "y_column", "y", "status", "t_f_days", "t_f_years", "thrust_ratio_eq5", "eq5_holds",
+    "coast_fraction", "coast_arcs", "revolutions", "case_id",
+)
+"""Columns of ``map.csv``: one row per cell; the values are empty where the case is not ``ok``."""
+
+_DAYS_PER_YEAR = 365.25
+_STATUSES = ("ok", "unverified", "failed", "missing")
+
+
+@dataclass(frozen=True)
+class MapGrid:
+    """The cells of one panel: a_c (columns) against ``y_column`` (rows).
+
+    Attributes
+    ----------
+    label : str
+        The base problem of the panel.
+    y_column : str
+        The record column of the rows (one of :data:`MAP_Y_COLUMNS`).
+    a_c : numpy.ndarray
+        Sorted a_c values [mm/s^2], shape (nx,).
+    y : numpy.ndarray
+        Sorted values of ``y_column``, shape (ny,).
+    status : numpy.ndarray of str
+        Shape (ny, nx): ``ok``, ``unverified``, ``failed`` (failed or error) or ``missing``.
+    records : numpy.ndarray of object
+        Shape (ny, nx): the record of each cell, or None.
+    """
+
+    label: str
+    y_column: str
+    a_c: np.ndarray
+    y: np.ndarray
+    status: np.ndarray
+    records: np.ndarray
+
+    def values(self, column: str) -> np.ndarray:
+        """``column`` of every ``ok`` cell as float, NaN elsewhere (shape (ny, nx))."""
+        out = np.full(self.status.shape, np.nan)
+        for (i, j), record in np.ndenumerate(self.records):
+            if self.status[i, j] == "ok":
+                v = record.get(column)
+                if isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v):
+                    out[i, j] = v
+        return out
+
+    def counts(self) -> dict[str, int]:
+        """Cells per status."""
+        return {s: int(np.count_nonzero(self.status == s)) for s in _STATUSES}
+
+
+def _status(record: Mapping[str, Any]) -> str:
+    status = record.get("status")
+    if status in ("ok", "unverified"):
+        return str(status)
+    return "failed"
+
+
+def map_axis(records: Sequence[Mapping[str, Any]]) -> str | None:
+    """The second axis of a map study (a column of :data:`MAP_Y_COLUMNS` that varies with a_c), or None."""
+    by_problem: dict[Any, list[Mapping[str, Any]]] = {}
+    for r in records:
+        by_problem.setdefault(r.get("problem"), []).append(r)
+    for column in MAP_Y_COLUMNS:
+        for group in by_problem.values():
+            if len({r.get(column) for r in group}) > 1 and len({r.get("a_c_mm_s2") for r in group}) > 1:
+                return column
+    return None
+
+
+def map_grids(records: Iterable[Mapping[str, Any]], y_column: str) -> list[MapGrid]:
+    """One :class:`MapGrid` per base problem, over every a_c and ``y_column`` value its records have.
+
+    Refined cases (``refinement_round`` > 0, off the grid) are left out: a cell is one grid case.
+    """
+    if y_column not in MAP_Y_COLUMNS:
+        raise ValueError(f"y_column must be one of {MAP_Y_COLUMNS}, got {y_column!r}")
+    groups: dict[str, list[Mapping[str, Any]]] = {}
+    for r in records:
+        if not r.get("refinement_round") and r.get("a_c_mm_s2") is not None and r.get(y_column) is not None:
+            groups.setdefault(str(r.get("problem")), []).append(r)
+    grids = []
+    for label, group in groups.items():
+        a_c = np.array(sorted({float(r["a_c_mm_s2"]) for r in group}))
+        y = np.array(sorted({float(r[y_column]) for r in group}))
+        status = np.full((len(y), len(a_c)), "missing", dtype=object)
+        cells = np.full((len(y), len(a_c)), None, dtype=object)
+        col = {v: j for j, v in enumerate(a_c)}
+        row = {v: i for i, v in enumerate(y)}
+        for r in group:
+            i, j = row[float(r[y_column])], col[float(r["a_c_mm_s2"])]
+            status[i, j], cells[i, j] = _status(r), r
+        grids.append(MapGrid(label, y_column, a_c, y, status.astype(str), cells))
+    return grids
+
+
+# --------------------------------------------------------------------------- drawing
+
+
+def _edges(values: np.ndarray, log: bool) -> np.ndarray:
+    """Cell edges around sorted centres: midpoints (geometric if ``log``), the ends mirrored."""
+    v = np.log(values) if log else np.asarray(values, dtype=float)
+    if len(v) == 1:
+        e = np.array([v[0] - 0.5, v[0] + 0.5]) if not log else np.array([v[0] - 0.05, v[0] + 0.05])
+    else:
+        mid = 0.5 * (v[1:] + v[:-1])
+        e = np.concatenate([[2 * v[0] - mid[0]], mid, [2 * v[-1] - mid[-1]]])
+    return np.exp(e) if log else e
+
+
+def _y_log(grid: MapGrid) -> bool:
+    return grid.y_column == "target_radius_au"
+
+
+_Y_LABELS = {"target_radius_au": "target orbit radius r_f [AU]", "alpha_max_deg": "pitch limit alpha_max [deg]"}
+_BODIES = {"Mercury": 0.387, "Venus": 0.723, "Earth": 1.0, "Mars": 1.524, "Jupiter": 5.2}
+
+
+def _panels(grids: Sequence[MapGrid], title: str):
+    import matplotlib.pyplot as plt
+
+    n = len(grids)
+    fig, axes = plt.subplots(1, n, figsize=(6.8 * n, 5.4), layout="constrained", squeeze=False, sharey=True)
+    fig.suptitle(title)
+    return fig, list(axes[0])
+
+
+def _frame(ax, grid: MapGrid) -> tuple[np.ndarray, np.ndarray]:
+    """Axes scales, labels, body markers; returns the cell edges (x, y)."""
+    xe, ye = _edges(grid.a_c, True), _edges(grid.y, _y_log(grid))
+    ax.set_xscale("log")
+    if _y_log(grid):
+        ax.set_yscale("log")
+        for name, r in _BODIES.items():
+            if ye[0] <= r <= ye[-1]:
+                ax.axhline(r, color="0.35", lw=0.6, ls=":")
+                ax.annotate(name, (xe[-1], r), xytext=(3, 0), textcoords="offset points", va="center",
+                            fontsize=8, color="0.25", annotation_clip=False)
+        ax.set_yticks([0.4, 0.5, 0.7, 1.0, 1.5, 2, 3, 5])
+        ax.set_yticklabels(["0.4", "0.5", "0.7", "1", "1.5", "2", "3", "5"])
+    ax.set_xlim(xe[0], xe[-1])
+    ax.set_ylim(ye[0], ye[-1])
+    ax.set_xlabel("characteristic acceleration a_c [mm/s^2]")
+    ax.set_ylabel(_Y_LABELS[grid.y_column])
+    ax.set_title(grid.label)
+    return xe, ye
+
+
+def _not_ok(ax, grid: MapGrid, xe: np.ndarray, ye: np.ndarray) -> list:
+    """Hatch the cells that are not ok (unverified: '//', failed or missing: 'xx'); returns legend handles."""
+    from matplotlib.patches import Patch, Rectangle
+
+    styles = {"unverified": ("////", "0.55", "unverified (re-integration misses the target)"),
+              "failed": ("xxxx", "0.3", "failed (solver or budget)"),
+              "missing": ("....", "0.7", "not solved yet")}
+    handles = []
+    for status, (hatch, colour, text) in styles.items():
+        cells = np.argwhere(grid.status == status)
+        for i, j in cells:
+            ax.add_patch(Rectangle((xe[j], ye[i]), xe[j + 1] - xe[j], ye[i + 1] - ye[i], facecolor="white",
+                                   edgecolor=colour, hatch=hatch, lw=0.0))
+        if len(cells):
+            handles.append(Patch(facecolor="white", edgecolor=colour, hatch=hatch, label=f"{text}: {len(cells)}"))
+    return handles
+
+
+def _legend(fig, handles: list) -> None:
+    if handles:
+        fig.legend(handles=handles, loc="outside lower center", ncols=min(len(handles), 4), fontsize=8,
+                   frameon=False)
+
+
+def _contour_lines(ax, grid: MapGrid, z: np.ndarray, levels: Sequence[float], fmt) -> None:
+    """Labelled contour lines of ``z`` through the cell centres; NaN cells (not ok) break them."""
+    finite = np.isfinite(z)
+    if finite.sum() < 4:
+        return
+    inside = [v for v in levels if np.nanmin(z) < v < np.nanmax(z)]
+    if not inside:
+        return
+    cs = ax.contour(grid.a_c, grid.y, np.ma.masked_invalid(z), levels=inside, colors="k", linewidths=0.7)
+    ax.clabel(cs, fmt=fmt, fontsize=7, inline=True)
+
+
+def plot_flight_time_map(grids: Sequence[MapGrid]):
+    """Design chart: the minimum t_f over the (a_c, y) plane, colour in years, contours in days.
+
+    Returns
+    -------
+    (matplotlib.figure.Figure, list of Axes)
+    """
+    from matplotlib.colors import LogNorm
+
+    fig, axes = _panels(grids, "Minimum rendezvous time t_f (colour: years; lines: days)")
+    t = [g.values("t_f_days") / _DAYS_PER_YEAR for g in grids]
+    finite = np.concatenate([v[np.isfinite(v)] for v in t]) if t else np.array([])
+    norm = LogNorm(vmin=finite.min(), vmax=finite.max()) if finite.size else None
+    handles: list = []
+    mesh = None
+    for ax, grid, years in zip(axes, grids, t):
+        xe, ye = _frame(ax, grid)
+        mesh = ax.pcolormesh(xe, ye, np.ma.masked_invalid(years), norm=norm, cmap="viridis", shading="flat")
+        _contour_lines(ax, grid, years * _DAYS_PER_YEAR, (200, 300, 500, 700, 1000, 1500, 2000, 3000, 5000, 7000,
+                                                          10000, 15000, 20000, 30000), lambda v: f"{v:g} d")
+        handles = _not_ok(ax, grid, xe, ye) or handles
+    if mesh is not None:
+        fig.colorbar(mesh, ax=axes, label="t_f [years]")
+    _legend(fig, handles)
+    return fig, axes
+
+
+def plot_thrust_ratio_map(grids: Sequence[MapGrid], tolerance: float = EQ5_TOLERANCE):
+    """The thrust time over the Eq. (5) thrust time, |ratio - 1| in log colour, the Eq. (5) region outlined.
+
+    Cells with ``|ratio - 1| <= tolerance`` are where the optimum is bang-coast at
+    |alpha| = alpha_max with the thrust time of Eq. (5); the thick line bounds them.
+    """
+    from matplotlib.colors import LogNorm
+    from matplotlib.lines import Line2D
+
+    fig, axes = _panels(grids, f"Where Eq. (5) holds: thrust time / Eq. (5) (outlined: |ratio - 1| <= {tolerance:g})")
+    norm = LogNorm(vmin=1e-9, vmax=1.0)
+    mesh = None
+    handles: list = [Line2D([], [], color="k", lw=2.0, label="edge of the Eq. (5) region")]
+    for ax, grid in zip(axes, grids):
+        xe, ye = _frame(ax, grid)
+        dev = np.abs(grid.values("thrust_ratio_eq5") - 1.0)
+        mesh = ax.pcolormesh(xe, ye, np.ma.masked_invalid(np.clip(dev, 1e-9, 1.0)), norm=norm, cmap="magma_r",
+                             shading="flat")
+        holds = np.where(np.isfinite(dev), (dev <= tolerance).astype(float), np.nan)
+        if np.isfinite(holds).sum() >= 4 and 0 < np.nansum(holds) < np.isfinite(holds).sum():
+            ax.contour(grid.a_c, grid.y, np.ma.masked_invalid(holds), levels=[0.5], colors="k", linewidths=2.0)
+        handles = handles[:1] + (_not_ok(ax, grid, xe, ye) or handles[1:])
+    if mesh is not None:
+        fig.colorbar(mesh, ax=axes, label="|thrust time / Eq. (5) thrust time - 1|")
+    _legend(fig, handles)
+    return fig, axes
+
+
+def _scalar_map(grids: Sequence[MapGrid], column: str, title: str, label: str, cmap: str, log: bool,
+                levels: Sequence[float], fmt):
+    from matplotlib.colors import LogNorm, Normalize
+
+    fig, axes = _panels(grids, title)
+    z = [g.values(column) for g in grids]
+    finite = np.concatenate([v[np.isfinite(v)] for v in z]) if z else np.array([])
+    if log:
+        finite = finite[finite > 0]
+    norm = None
+    if finite.size:
+        norm = LogNorm(finite.min(), finite.max()) if log else Normalize(finite.min(), finite.max())
+    mesh = None
+    handles: list = []
+    for ax, grid, values in zip(axes, grids, z):
+        xe, ye = _frame(ax, grid)
+        shown = np.where(values > 0, values, np.nan) if log else values
+        mesh = ax.pcolormesh(xe, ye, np.ma.masked_invalid(shown), norm=norm, cmap=cmap, shading="flat")
+        _contour_lines(ax, grid, values, levels, fmt)
+        handles = _not_ok(ax, grid, xe, ye) or handles
+    if mesh is not None:
+        fig.colorbar(mesh, ax=axes, label=label)
+    _legend(fig, handles)
+    return fig, axes
+
+
+def plot_coast_fraction_map(grids: Sequence[MapGrid]):
+    """The fraction of t_f spent coasting over the (a_c, y) plane."""
+    return _scalar_map(grids, "coast_fraction", "Coast fraction of the minimum-time transfer", "coast time / t_f",
+                       "cividis", False, (0.01, 0.05, 0.1, 0.2, 0.3, 0.5), lambda v: f"{v:g}")
+
+
+def plot_revolutions_map(grids: Sequence[MapGrid]):
+    """The revolutions about the Sun over the (a_c, y) plane (log colour)."""
+    return _scalar_map(grids, "revolutions", "Revolutions about the Sun of the minimum-time transfer",
+                       "revolutions", "plasma", True, (1, 2, 3, 5, 10, 20, 50), lambda v: f"{v:g} rev")
+
+
+# --------------------------------------------------------------------------- files
+
+
+def _cell(value: Any) -> str:
+    if value is None or (isinstance(value, float) and not math.isfinite(value)):
+        return ""
+    if isinstance(value, bool):
+        return "true" if value else "false"
+    if isinstance(value, float):
+        return repr(value)
+    return str(value)
+
+
+def write_map_csv(grids: Sequence[MapGrid], path: str | os.PathLike, tolerance: float = EQ5_TOLERANCE) -> Path:
+    """The cells of every panel as CSV (:data:`MAP_CSV_COLUMNS`), row by row; returns the path."""
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    writer.writerow(MAP_CSV_COLUMNS)
+    for grid in grids:
+        for i, y in enumerate(grid.y):
+            for j, a_c in enumerate(grid.a_c):
+                r = grid.records[i, j] or {}
+                shown = r if grid.status[i, j] == "ok" else {}
+                get = shown.get
+                ratio, t_f = get("thrust_ratio_eq5"), get("t_f_days")
+                holds = None if ratio is None else abs(ratio - 1.0) <= tolerance
+                writer.writerow([_cell(v) for v in (
+                    grid.label, float(a_c), grid.y_column, float(y), grid.status[i, j], t_f,
+                    None if t_f is None else t_f / _DAYS_PER_YEAR, ratio, holds, get("coast_fraction"),
+                    get("coast_arcs"), get("revolutions"), r.get("case_id"))])
+    path = Path(path)
+    atomic_write_text(path, out.getvalue())
+    return path
+
+
+def write_map_figures(records: Sequence[Mapping[str, Any]], directory: str | os.PathLike,
+                      dpi: int = 120) -> list[Path]:
+    """The four maps as PNG and ``map.csv`` in ``directory``, if the records form a map; returns the paths."""
+    import matplotlib.pyplot as plt
+
+    y_column = map_axis(records)
+    if y_column is None:
+        return []
+    grids = map_grids(records, y_column)
+    directory = Path(directory)
+    paths = [write_map_csv(grids, directory / "map.csv")]
+    for name, plot in (("map_flight_time", plot_flight_time_map), ("map_thrust_ratio", plot_thrust_ratio_map),
+                       ("map_coast_fraction", plot_coast_fraction_map), ("map_revolutions", plot_revolutions_map)):
+        fig, _ = plot(grids)
+        path = directory / f"{name}.png"
+        tmp = directory / f".{name}.tmp.png"
+        fig.savefig(tmp, dpi=dpi)
+        os.replace(tmp, path)
+        plt.close(fig)
+        paths.append(path)
+    return paths
