@@ -88,6 +88,104 @@ def findings(link_prefix: str) -> str:
     return "\n".join(lines)
 
 
+MAP_BEGIN, MAP_END = "<!-- map-findings:begin -->", "<!-- map-findings:end -->"
+MAPS = ("eq5-map-radius", "eq5-map-alpha")
+WALL_TIMES = REPO / "results" / "studies" / "wall_times.jsonl"
+
+
+def _wall_times(name: str) -> str:
+    """The measured wall times of ``name`` (``benchmarks/bench_maps.py --record``), one clause each."""
+    import json
+
+    if not WALL_TIMES.exists():
+        return "not measured"
+    entries = [json.loads(line) for line in WALL_TIMES.read_text().splitlines() if line.strip()]
+    parts = [f"{e['wall_s'] / 60:.1f} min on a {e['executor']} of {e['workers']} workers ({e['solved_now']} "
+             f"solves{', ' + e['note'] if e.get('note') else ''})" for e in entries if e["study"] == name]
+    return "; ".join(parts) if parts else "not measured"
+
+
+def _row_text(row: dict) -> str:
+    fails = row["fails_at_mm_s2"] or "nowhere"
+    below = "every sample" if row["holds_below_mm_s2"] is None else f"{row['holds_below_mm_s2']:.4g}"
+    ratio = "" if row["largest_ratio"] is None else f"{row['largest_ratio']:.4f} at {row['largest_ratio_at_mm_s2']:.4g}"
+    return f"{row['ok']} | {row['eq5_holds']} | {below} | {fails} | {ratio} | {row['unverified']} | {row['failed']}"
+
+
+def map_findings(link_prefix: str, tables: bool) -> str:
+    """The Markdown block on the two 2-D maps: sampling, outcome, repairs, where Eq. (5) holds (per row if
+    ``tables``)."""
+
+    from esail_ocp.mintime.problem import Heuristics
+    from esail_ocp.studies.bands import continuity_jumps
+    from esail_ocp.studies.maps import eq5_rows, map_grids
+
+    out = [MAP_BEGIN]
+    total = 0
+    paragraphs, row_tables = [], []
+    for name in MAPS:
+        folder = REPO / "results" / "studies" / name
+        if not (folder / "summary.csv").exists():
+            continue
+        records = read_summary(folder)
+        total += len(records)
+        y_column = "target_radius_au" if name.endswith("radius") else "alpha_max_deg"
+        grids = map_grids(records, y_column)
+        rows = eq5_rows(grids)
+        ok = [r for r in records if r["status"] == "ok"]
+        unverified = [r for r in records if r["status"] == "unverified"]
+        chattering = [r for r in unverified if (r["coast_arcs"] or 0) > Heuristics().max_arcs // 2]
+        failed = [r for r in records if r["status"] not in ("ok", "unverified")]
+        budget = [r for r in failed if "MAX_" in (r["reason"] or "")]
+        repaired = [r for r in records if r.get("t_f_before_repair_days") is not None]
+        gain = max((r["t_f_before_repair_days"] - r["t_f_days"] for r in repaired), default=0.0)
+        left = len(monotonicity_violations(records)) + len(monotonicity_violations(records, axis="alpha_max"))
+        jumps = continuity_jumps(records)
+        holds = sum(abs(r["thrust_ratio_eq5"] - 1.0) <= 1e-4 for r in ok)
+        values = sorted({r["a_c_mm_s2"] for r in records})
+        spacing = (values[-1] / values[0]) ** (1.0 / (len(values) - 1)) - 1.0
+        ys = sorted({r[y_column] for r in records})
+        what = ("target radius" if y_column == "target_radius_au" else "alpha_max")
+        unit = "AU" if y_column == "target_radius_au" else "deg"
+        problems = sorted({r["problem"] for r in records})
+        paragraphs.append(
+            f"**`{name}`** ({', '.join(problems)}): {len(values)} a_c from {values[0]:g} to {values[-1]:g} mm/s^2 "
+            f"({100 * spacing:.1f} % apart) against {len(ys)} values of {what} from {ys[0]:g} to {ys[-1]:g} {unit}, "
+            f"{len(records)} cases: {len(ok)} verified, {len(unverified)} unverified"
+            + (f" ({len(chattering)} of them with more than {Heuristics().max_arcs // 2} coast arcs: a chattering "
+               "or singular throttle, not bang-coast, whose collocated trajectory the re-integration does not "
+               "reproduce)" if chattering else "")
+            + f", {len(failed)} not solved"
+            + (f" ({len(budget)} refused by the budget before any solve: an Eq. (5) thrust time beyond "
+               "MAX_FLIGHT_TIME or more than MAX_REVOLUTIONS)" if budget else "")
+            + f". Eq. (5) holds (|ratio - 1| <= 1e-4) in {holds} of the {len(ok)} verified cases "
+            f"({100 * holds / max(len(ok), 1):.0f} %). Monotonicity: {len(repaired)} cases whose t_f grew with "
+            f"a_c{' or alpha_max' if y_column == 'alpha_max_deg' else ''} were re-solved from the better neighbour "
+            f"and improved, by up to {gain:.2f} d; {left} violations are left. Continuity: "
+            + (f"{len(jumps)} triples of neighbours with one structure (coast arcs, whole revolutions, Eq. (5) "
+               "verdict) have log-log slopes of t_f that differ by more than 50 %"
+               + (" (largest " + f"{max(j[3] for j in jumps):.2f}" + ")" if jumps else "")
+               if jumps else "t_f is smooth (log-log secant slopes within 50 %) wherever the structure "
+                             "(coast arcs, whole revolutions, Eq. (5) verdict) does not change")
+            + f". Wall time: {_wall_times(name)}. Figures: [design chart]({link_prefix}{name}/map_flight_time.png), "
+            f"[thrust ratio]({link_prefix}{name}/map_thrust_ratio.png), "
+            f"[coast fraction]({link_prefix}{name}/map_coast_fraction.png), "
+            f"[revolutions]({link_prefix}{name}/map_revolutions.png); data: [map.csv]({link_prefix}{name}/map.csv), "
+            f"[eq5_rows.csv]({link_prefix}{name}/eq5_rows.csv).")
+        if tables:
+            head = "r_f [AU]" if y_column == "target_radius_au" else "alpha_max [deg]"
+            lines = [f"| target | {head} | verified | Eq. (5) holds | holds below a_c | sampled a_c where it fails "
+                     "[mm/s^2] | largest ratio at a_c | unverified | not solved |",
+                     "|---|---:|---:|---:|---:|---|---|---:|---:|"]
+            for row in rows:
+                lines.append(f"| {row['problem']} | {row['y']:g} | {_row_text(row)} |")
+            row_tables.append("\n".join(lines))
+    out.insert(1, f"*Written by `python scripts/write_findings.py` from `results/studies/eq5-map-radius` and "
+                  f"`eq5-map-alpha` ({total} cases).*")
+    out += ["", *sum(([p, ""] for p in paragraphs), []), *sum(([t, ""] for t in row_tables), []), MAP_END]
+    return "\n".join(out)
+
+
 def studies_table() -> str:
     """The table of the committed study folders: cases, outcome, solve time, solver version."""
     lines = [TABLE_BEGIN, "| study | cases | ok | not ok | sum of case solve times | package | solver source |",
@@ -187,6 +285,8 @@ def main() -> int:
     _replace(REPO / "README.md", solve_table(), SOLVE_BEGIN, SOLVE_END)
     _replace(REPO / "results" / "studies" / "README.md", findings("eq5-bands/"))
     _replace(REPO / "results" / "studies" / "README.md", studies_table(), TABLE_BEGIN, TABLE_END)
+    _replace(REPO / "README.md", map_findings("results/studies/", tables=False), MAP_BEGIN, MAP_END)
+    _replace(REPO / "results" / "studies" / "README.md", map_findings("", tables=True), MAP_BEGIN, MAP_END)
     for name in STUDY_TABLES:
         _replace(REPO / "results" / "studies" / "README.md", study_table(name), f"<!-- table:{name}:begin -->",
                  f"<!-- table:{name}:end -->")

@@ -184,3 +184,20 @@ def crossing_solve(problem, warm_start):
 
 
 crossing_solve.result_type = FakeResult
+
+ALPHA_BAD = (0.15 * MM_PER_S2, math.radians(25.0))
+"""alpha_bad_solve: at this (a_c, alpha_max) a solve not started from a smaller alpha_max ends 300 days high."""
+
+
+def alpha_bad_solve(problem, warm_start):
+    """fake_solve with one bad local optimum along alpha_max, escaped only from a narrower pitch bound's solution."""
+    result = fake_solve(problem, warm_start)
+    here = (math.isclose(problem.characteristic_acceleration, ALPHA_BAD[0])
+            and math.isclose(problem.alpha_max, ALPHA_BAD[1]))
+    from_narrower = warm_start is not None and warm_start.problem.alpha_max < problem.alpha_max
+    if here and not from_narrower:
+        return replace(result, flight_time=result.flight_time + 300 * DAY)
+    return result
+
+
+alpha_bad_solve.result_type = FakeResult

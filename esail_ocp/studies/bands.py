@@ -29,8 +29,8 @@ from typing import Any
 from esail_ocp.studies.refine import Refinement, eq5_bands, lines
 from esail_ocp.studies.store import atomic_write_text
 
-__all__ = ["BAND_COLUMNS", "MONOTONE_AXES", "MONOTONE_TOLERANCE", "band_rows", "edge_text", "monotonicity_violations",
-           "write_band_table"]
+__all__ = ["BAND_COLUMNS", "CONTINUITY_TOLERANCE", "MONOTONE_AXES", "MONOTONE_TOLERANCE", "band_rows",
+           "continuity_jumps", "edge_text", "monotonicity_violations", "write_band_table"]
 
 MONOTONE_TOLERANCE = 1e-6
 """Relative growth of t_f with a_c that counts as a violation: three orders above the solver's accuracy
@@ -148,3 +148,41 @@ def monotonicity_violations(records: Iterable[Mapping[str, Any]], tolerance: flo
             if worse["t_f_days"] > better["t_f_days"] * (1.0 + tolerance):
                 out.append((better, worse))
     return out
+
+
+CONTINUITY_TOLERANCE = 0.5
+"""Relative change of the log-log slope d ln t_f / d ln a_c between neighbouring secants that counts as a
+jump: on a grid 10 % apart in a_c a jump of t_f by ~4 % or more (t_f ~ a_c^-0.9 gives slopes near -0.9)."""
+
+
+def continuity_jumps(records: Iterable[Mapping[str, Any]], tolerance: float = CONTINUITY_TOLERANCE,
+                     ) -> list[tuple[Mapping[str, Any], Mapping[str, Any], Mapping[str, Any], float]]:
+    """Triples of verified neighbours along a_c with one structure whose t_f is not smooth.
+
+    For three neighbours ``a, b, c`` of a line (all ``ok``, the same number of coast arcs and of
+    whole revolutions, the same verdict on Eq. (5) at the ratio tolerance 1e-4), the log-log
+    secant slopes of t_f over ``a-b`` and ``b-c`` must agree to ``tolerance`` (relative to the larger):
+    where the structure does not change, t_f should be a smooth function of a_c.  Returns
+    ``(a, b, c, relative change)`` for each triple that does not.
+    """
+    refinement = Refinement(axis="characteristic_acceleration")
+    out = []
+    for line in lines(records, refinement).values():
+        ok = [r for r in line if r.get("status") == "ok" and isinstance(r.get("t_f_days"), float)
+              and isinstance(r.get("thrust_ratio_eq5"), float)]
+
+        def same(x: Mapping[str, Any], y: Mapping[str, Any]) -> bool:
+            return (x.get("coast_arcs") == y.get("coast_arcs")
+                    and math.floor(x.get("revolutions") or 0.0) == math.floor(y.get("revolutions") or 0.0)
+                    and (abs(x["thrust_ratio_eq5"] - 1) <= 1e-4) == (abs(y["thrust_ratio_eq5"] - 1) <= 1e-4))
+
+        for a, b, c in zip(ok[:-2], ok[1:-1], ok[2:]):
+            if not (same(a, b) and same(b, c)):
+                continue
+            s1 = math.log(b["t_f_days"] / a["t_f_days"]) / math.log(b["a_c_mm_s2"] / a["a_c_mm_s2"])
+            s2 = math.log(c["t_f_days"] / b["t_f_days"]) / math.log(c["a_c_mm_s2"] / b["a_c_mm_s2"])
+            change = abs(s1 - s2) / max(abs(s1), abs(s2), 1e-12)
+            if change > tolerance:
+                out.append((a, b, c, change))
+    return out
+

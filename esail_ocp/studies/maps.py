@@ -6,7 +6,8 @@ chart of t_f, the thrust ratio to Eq. (5) with the region where Eq. (5) holds
 outlined, the coast fraction and the revolutions.  Each cell is one case of the
 grid; a failed or unverified case is drawn as such (hatched) and never
 interpolated over: contour lines stop at it.  The data of every map is written
-beside the figures as ``map.csv``, one row per cell.
+beside the figures as ``map.csv``, one row per cell, and where Eq. (5) holds
+along each row of a map as ``eq5_rows.csv`` (:func:`eq5_rows`).
 
 References
 ----------
@@ -28,9 +29,9 @@ import numpy as np
 
 from esail_ocp.studies.store import atomic_write_text
 
-__all__ = ["MAP_CSV_COLUMNS", "MAP_Y_COLUMNS", "MapGrid", "map_axis", "map_grids", "plot_coast_fraction_map",
-           "plot_flight_time_map", "plot_revolutions_map", "plot_thrust_ratio_map", "write_map_csv",
-           "write_map_figures"]
+__all__ = ["EQ5_ROW_COLUMNS", "EQ5_TOLERANCE", "MAP_CSV_COLUMNS", "MAP_Y_COLUMNS", "MapGrid", "eq5_rows", "map_axis",
+           "map_grids", "plot_coast_fraction_map", "plot_flight_time_map", "plot_revolutions_map",
+           "plot_thrust_ratio_map", "write_eq5_rows", "write_map_csv", "write_map_figures"]
 
 MAP_Y_COLUMNS: tuple[str, ...] = ("target_radius_au", "alpha_max_deg")
 """Record columns that can be the second axis of a map (a_c is always the first)."""
@@ -113,6 +114,9 @@ def map_axis(records: Sequence[Mapping[str, Any]]) -> str | None:
 def map_grids(records: Iterable[Mapping[str, Any]], y_column: str) -> list[MapGrid]:
     """One :class:`MapGrid` per base problem, over every a_c and ``y_column`` value its records have.
 
+    The axes are the values found in the records: a finished study has a record (ok or not)
+    for every case of its grid, so no column or row is missing there.
+
     Refined cases (``refinement_round`` > 0, off the grid) are left out: a cell is one grid case.
     """
     if y_column not in MAP_Y_COLUMNS:
@@ -178,8 +182,11 @@ def _frame(ax, grid: MapGrid) -> tuple[np.ndarray, np.ndarray]:
                 ax.axhline(r, color="0.35", lw=0.6, ls=":")
                 ax.annotate(name, (xe[-1], r), xytext=(3, 0), textcoords="offset points", va="center",
                             fontsize=8, color="0.25", annotation_clip=False)
+        from matplotlib.ticker import NullFormatter
+
         ax.set_yticks([0.4, 0.5, 0.7, 1.0, 1.5, 2, 3, 5])
         ax.set_yticklabels(["0.4", "0.5", "0.7", "1", "1.5", "2", "3", "5"])
+        ax.yaxis.set_minor_formatter(NullFormatter())
     ax.set_xlim(xe[0], xe[-1])
     ax.set_ylim(ye[0], ye[-1])
     ax.set_xlabel("characteristic acceleration a_c [mm/s^2]")
@@ -255,7 +262,8 @@ def plot_thrust_ratio_map(grids: Sequence[MapGrid], tolerance: float = EQ5_TOLER
     """The thrust time over the Eq. (5) thrust time, |ratio - 1| in log colour, the Eq. (5) region outlined.
 
     Cells with ``|ratio - 1| <= tolerance`` are where the optimum is bang-coast at
-    |alpha| = alpha_max with the thrust time of Eq. (5); the thick line bounds them.
+    |alpha| = alpha_max with the thrust time of Eq. (5); the thick line runs along the
+    cell edges between them and the verified cells where it fails.
     """
     from matplotlib.colors import LogNorm
     from matplotlib.lines import Line2D
@@ -269,14 +277,31 @@ def plot_thrust_ratio_map(grids: Sequence[MapGrid], tolerance: float = EQ5_TOLER
         dev = np.abs(grid.values("thrust_ratio_eq5") - 1.0)
         mesh = ax.pcolormesh(xe, ye, np.ma.masked_invalid(np.clip(dev, 1e-9, 1.0)), norm=norm, cmap="magma_r",
                              shading="flat")
-        holds = np.where(np.isfinite(dev), (dev <= tolerance).astype(float), np.nan)
-        if np.isfinite(holds).sum() >= 4 and 0 < np.nansum(holds) < np.isfinite(holds).sum():
-            ax.contour(grid.a_c, grid.y, np.ma.masked_invalid(holds), levels=[0.5], colors="k", linewidths=2.0)
+        _outline(ax, np.where(np.isfinite(dev), dev <= tolerance, np.nan), xe, ye)
         handles = handles[:1] + (_not_ok(ax, grid, xe, ye) or handles[1:])
     if mesh is not None:
         fig.colorbar(mesh, ax=axes, label="|thrust time / Eq. (5) thrust time - 1|")
     _legend(fig, handles)
     return fig, axes
+
+
+def _outline(ax, inside: np.ndarray, xe: np.ndarray, ye: np.ndarray) -> None:
+    """Draw the cell edges between neighbouring cells of which one is ``inside`` (1) and the other not (0).
+
+    Cells that are NaN (not ok) have no verdict: no edge is drawn against them.
+    """
+    from matplotlib.collections import LineCollection
+
+    segments = []
+    ny, nx = inside.shape
+    for i in range(ny):
+        for j in range(nx):
+            if j + 1 < nx and np.isfinite(inside[i, j] + inside[i, j + 1]) and inside[i, j] != inside[i, j + 1]:
+                segments.append([(xe[j + 1], ye[i]), (xe[j + 1], ye[i + 1])])
+            if i + 1 < ny and np.isfinite(inside[i, j] + inside[i + 1, j]) and inside[i, j] != inside[i + 1, j]:
+                segments.append([(xe[j], ye[i + 1]), (xe[j + 1], ye[i + 1])])
+    if segments:
+        ax.add_collection(LineCollection(segments, colors="k", linewidths=1.6))
 
 
 def _scalar_map(grids: Sequence[MapGrid], column: str, title: str, label: str, cmap: str, log: bool,
@@ -317,6 +342,61 @@ def plot_revolutions_map(grids: Sequence[MapGrid]):
                        "revolutions", "plasma", True, (1, 2, 3, 5, 10, 20, 50), lambda v: f"{v:g} rev")
 
 
+# --------------------------------------------------------------------------- where Eq. (5) holds, per row
+
+
+EQ5_ROW_COLUMNS: tuple[str, ...] = (
+    "problem", "y_column", "y", "cells", "ok", "unverified", "failed", "eq5_holds", "holds_below_mm_s2",
+    "fails_at_mm_s2", "largest_ratio", "largest_ratio_at_mm_s2",
+)
+"""Columns of ``eq5_rows.csv``: one row of a map (fixed target radius or alpha_max) each.
+
+``holds_below_mm_s2`` is the first sampled a_c (from below) where Eq. (5) fails, empty if it holds at
+every verified sample; ``fails_at_mm_s2`` lists the runs of sampled a_c where it fails (``lo-hi`` each,
+``;``-separated), a run broken by a cell that is not ok."""
+
+
+def eq5_rows(grids: Sequence[MapGrid], tolerance: float = EQ5_TOLERANCE) -> list[dict[str, Any]]:
+    """Where Eq. (5) holds along a_c in every row of the maps, at the grid's resolution."""
+    rows = []
+    for grid in grids:
+        ratio = grid.values("thrust_ratio_eq5")
+        for i, y in enumerate(grid.y):
+            fails = [j for j in range(len(grid.a_c)) if np.isfinite(ratio[i, j]) and abs(ratio[i, j] - 1) > tolerance]
+            runs: list[list[int]] = []
+            for j in fails:
+                if runs and runs[-1][-1] == j - 1:
+                    runs[-1].append(j)
+                else:
+                    runs.append([j])
+            finite = np.isfinite(ratio[i])
+            worst = int(np.nanargmax(ratio[i])) if finite.any() else None
+            counts = {s: int(np.count_nonzero(grid.status[i] == s)) for s in _STATUSES}
+            rows.append({
+                "problem": grid.label, "y_column": grid.y_column, "y": float(y), "cells": len(grid.a_c),
+                "ok": counts["ok"], "unverified": counts["unverified"], "failed": counts["failed"] + counts["missing"],
+                "eq5_holds": int(finite.sum()) - len(fails),
+                "holds_below_mm_s2": float(grid.a_c[fails[0]]) if fails else None,
+                "fails_at_mm_s2": "; ".join(f"{grid.a_c[r[0]]:.4g}-{grid.a_c[r[-1]]:.4g}" if len(r) > 1
+                                            else f"{grid.a_c[r[0]]:.4g}" for r in runs),
+                "largest_ratio": None if worst is None else float(ratio[i, worst]),
+                "largest_ratio_at_mm_s2": None if worst is None else float(grid.a_c[worst]),
+            })
+    return rows
+
+
+def write_eq5_rows(grids: Sequence[MapGrid], path: str | os.PathLike, tolerance: float = EQ5_TOLERANCE) -> Path:
+    """:func:`eq5_rows` as CSV (:data:`EQ5_ROW_COLUMNS`); returns the path."""
+    out = io.StringIO()
+    writer = csv.DictWriter(out, fieldnames=EQ5_ROW_COLUMNS, lineterminator="\n")
+    writer.writeheader()
+    for row in eq5_rows(grids, tolerance):
+        writer.writerow({k: _cell(v) for k, v in row.items()})
+    path = Path(path)
+    atomic_write_text(path, out.getvalue())
+    return path
+
+
 # --------------------------------------------------------------------------- files
 
 
@@ -354,7 +434,13 @@ def write_map_csv(grids: Sequence[MapGrid], path: str | os.PathLike, tolerance: 
 
 def write_map_figures(records: Sequence[Mapping[str, Any]], directory: str | os.PathLike,
                       dpi: int = 120) -> list[Path]:
-    """The four maps as PNG and ``map.csv`` in ``directory``, if the records form a map; returns the paths."""
+    """The four maps as PNG, ``map.csv`` and ``eq5_rows.csv`` in ``directory``, if the records form a map.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files written (none if the records are not a map: no second axis varies with a_c).
+    """
     import matplotlib.pyplot as plt
 
     y_column = map_axis(records)
@@ -362,7 +448,7 @@ def write_map_figures(records: Sequence[Mapping[str, Any]], directory: str | os.
         return []
     grids = map_grids(records, y_column)
     directory = Path(directory)
-    paths = [write_map_csv(grids, directory / "map.csv")]
+    paths = [write_map_csv(grids, directory / "map.csv"), write_eq5_rows(grids, directory / "eq5_rows.csv")]
     for name, plot in (("map_flight_time", plot_flight_time_map), ("map_thrust_ratio", plot_thrust_ratio_map),
                        ("map_coast_fraction", plot_coast_fraction_map), ("map_revolutions", plot_revolutions_map)):
         fig, _ = plot(grids)

@@ -1,0 +1,88 @@
+"""Wall time of a shipped study on a local process pool or a Dask LocalCluster, and its agreement with a reference.
+
+    python benchmarks/bench_maps.py eq5-map-alpha --out /tmp/pool                      # 2 worker processes
+    python benchmarks/bench_maps.py eq5-map-alpha --out /tmp/dask --dask               # LocalCluster, 2 workers
+    python benchmarks/bench_maps.py eq5-map-alpha --out /tmp/dask --dask --compare results/studies/eq5-map-alpha
+
+Not a test: it solves the whole study (thousands of cases, tens of minutes) into a fresh folder and prints
+the wall time, the cases solved, their outcome and, with ``--compare``, the largest difference of t_f, of the
+thrust ratio and of the coast-arc count against another run of the same study (the numbers must not depend
+on the executor).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from esail_ocp.registry import get_study  # noqa: E402
+from esail_ocp.studies import read_summary, run_study  # noqa: E402
+
+
+def compare(rows: list[dict], reference: Path) -> str:
+    """One line: how the table differs from the reference folder's, case by case (by case_id)."""
+    ref = {r["case_id"]: r for r in read_summary(reference)}
+    common = [r for r in rows if r["case_id"] in ref]
+    status = sum(r["status"] != ref[r["case_id"]]["status"] for r in common)
+    both = [(r, ref[r["case_id"]]) for r in common if r["status"] == "ok" == ref[r["case_id"]]["status"]]
+    d_tf = max((abs(a["t_f_days"] - b["t_f_days"]) for a, b in both), default=math.nan)
+    d_ratio = max((abs(a["thrust_ratio_eq5"] - b["thrust_ratio_eq5"]) for a, b in both), default=math.nan)
+    arcs = sum(a["coast_arcs"] != b["coast_arcs"] for a, b in both)
+    only = len(rows) - len(common) + len(ref) - len(common)
+    return (f"against {reference}: {len(common)} common cases, {only} in one table only, {status} of another "
+            f"status; largest |dt_f| {d_tf:.3g} d, |d ratio| {d_ratio:.3g}, {arcs} with other coast arcs")
+
+
+def main() -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("study")
+    parser.add_argument("--out", required=True, type=Path, help="a fresh output folder")
+    parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--dask", action="store_true", help="on a dask.distributed LocalCluster (processes)")
+    parser.add_argument("--compare", type=Path, help="a folder of the same study to compare the table with")
+    parser.add_argument("--record", type=Path, help="append the measurement as one JSON line to this file "
+                        "(results/studies/wall_times.jsonl is what scripts/write_findings.py quotes)")
+    args = parser.parse_args()
+    study = get_study(args.study)
+    executor, cluster = None, None
+    if args.dask:
+        from dask.distributed import Client, LocalCluster
+
+        cluster = LocalCluster(n_workers=args.workers, threads_per_worker=1, processes=True,
+                               dashboard_address=None)
+        executor = Client(cluster)
+    tic = time.perf_counter()
+    try:
+        result = run_study(study, args.out, executor=executor, workers=args.workers, progress=True)
+    finally:
+        if cluster is not None:
+            executor.close()
+            cluster.close()
+    wall = time.perf_counter() - tic
+    rows = list(result.records)
+    counts = {s: sum(r["status"] == s for r in rows) for s in sorted({r["status"] for r in rows})}
+    solve_sum = sum(r["wall_time_s"] or 0.0 for r in rows)
+    where = "Dask LocalCluster" if args.dask else "process pool"
+    print(f"{study.name}: {len(rows)} cases ({counts}), {result.solved_now} solved now, {result.repaired} repaired, "
+          f"on a {where} of {args.workers} workers: wall {wall:.1f} s (sum of case solve times {solve_sum:.1f} s)")
+    line = compare(rows, args.compare) if args.compare else ""
+    if line:
+        print(line)
+    if args.record:
+        entry = {"study": study.name, "executor": where, "workers": args.workers, "wall_s": round(wall, 1),
+                 "cases": len(rows), "solved_now": result.solved_now, "repaired": result.repaired,
+                 "statuses": counts, "sum_of_case_solve_times_s": round(solve_sum, 1),
+                 "date": time.strftime("%Y-%m-%d"), "comparison": line}
+        with args.record.open("a") as f:
+            f.write(json.dumps(entry) + "\n")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
