@@ -29,12 +29,15 @@ import numpy as np
 
 from esail_ocp.studies.store import atomic_write_text
 
-__all__ = ["EQ5_ROW_COLUMNS", "EQ5_TOLERANCE", "MAP_CSV_COLUMNS", "MAP_Y_COLUMNS", "MapGrid", "eq5_rows", "map_axis",
-           "map_grids", "plot_coast_fraction_map", "plot_flight_time_map", "plot_revolutions_map",
-           "plot_thrust_ratio_map", "write_eq5_rows", "write_map_csv", "write_map_figures"]
+__all__ = ["EQ5_ROW_COLUMNS", "EQ5_TOLERANCE", "MAP_CSV_COLUMNS", "MAP_MIN_ROWS", "MAP_Y_COLUMNS", "MapGrid",
+           "eq5_rows", "map_axis", "map_grids", "plot_coast_fraction_map", "plot_flight_time_map",
+           "plot_revolutions_map", "plot_thrust_ratio_map", "write_eq5_rows", "write_map_csv", "write_map_figures"]
 
 MAP_Y_COLUMNS: tuple[str, ...] = ("target_radius_au", "alpha_max_deg")
 """Record columns that can be the second axis of a map (a_c is always the first)."""
+
+MAP_MIN_ROWS = 4
+"""Values of the second axis from which a study's figures are maps rather than one line per value."""
 
 EQ5_TOLERANCE = 1e-4
 """Eq. (5) holds in a cell when ``|thrust_ratio_eq5 - 1| <= EQ5_TOLERANCE`` (the tolerance of the

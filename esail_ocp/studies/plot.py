@@ -199,8 +199,9 @@ def plot_flight_time_vs_phase(records: Sequence[Record], ax=None):
 def write_study_figures(records: Sequence[Record], directory: str | os.PathLike, dpi: int = 120) -> list[Path]:
     """Write the figures that the study's swept axes call for, as PNG in ``directory``.
 
-    A study over a_c and a second axis (target radius or alpha_max) gets the maps of
-    :func:`esail_ocp.studies.maps.write_map_figures` (and their ``map.csv``) instead of lines.
+    A study over a_c and a second axis (target radius or alpha_max) of at least
+    :data:`~esail_ocp.studies.maps.MAP_MIN_ROWS` values gets the maps of
+    :func:`esail_ocp.studies.maps.write_map_figures` (and their CSV) instead of lines.
 
     Returns
     -------
@@ -212,10 +213,11 @@ def write_study_figures(records: Sequence[Record], directory: str | os.PathLike,
     records = list(records)
     if not any(r.get("status") == "ok" for r in records):
         return []
-    from esail_ocp.studies.maps import map_axis, write_map_figures
+    from esail_ocp.studies.maps import MAP_MIN_ROWS, map_axis, write_map_figures
 
-    if map_axis(records) is not None:  # a_c against a second axis: maps, not dozens of lines
-        return write_map_figures(records, directory, dpi)
+    y_column = map_axis(records)
+    if y_column is not None and len({r.get(y_column) for r in records}) >= MAP_MIN_ROWS:
+        return write_map_figures(records, directory, dpi)  # a_c against a second axis: maps, not many lines
     chosen = []
     if _varying(records, "a_c_mm_s2"):
         chosen += [("flight_time_vs_ac", plot_flight_time_vs_ac), ("thrust_ratio_vs_ac", plot_thrust_ratio_vs_ac),

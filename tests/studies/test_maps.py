@@ -45,20 +45,20 @@ def test_monotonicity_axis_is_checked():
 
 def test_maps_draw_every_cell_and_mark_the_failed_one(tmp_path):
     study = Study("rmap", "earth-mars", characteristic_acceleration=ac_values(0.1, 0.2, FAIL_AC * 1e3, 0.5),
-                  target_radius=tuple(r * AU for r in (0.72, 1.3, 1.524)), refine=REPAIRS_ONLY)
+                  target_radius=tuple(r * AU for r in (0.72, 1.3, 1.524, 2.0)), refine=REPAIRS_ONLY)
     result = run_study(study, tmp_path, solve_case=fake_solve, executor="serial", progress=False, plots=True)
     assert map_axis(result.records) == "target_radius_au"
     (grid,) = map_grids(result.records, "target_radius_au")
-    assert grid.status.shape == (3, 4) and grid.counts() == {"ok": 9, "unverified": 0, "failed": 3, "missing": 0}
+    assert grid.status.shape == (4, 4) and grid.counts() == {"ok": 12, "unverified": 0, "failed": 4, "missing": 0}
     t_f = grid.values("t_f_days")
     assert np.isnan(t_f[:, 2]).all() and np.isfinite(np.delete(t_f, 2, axis=1)).all()
     names = {p.name for p in result.figures}
     assert {"map.csv", "map_flight_time.png", "map_thrust_ratio.png", "map_coast_fraction.png",
             "map_revolutions.png"} <= names and "flight_time_vs_ac.png" not in names
     rows = list(csv.DictReader((tmp_path / "map.csv").open()))
-    assert len(rows) == 12
+    assert len(rows) == 16
     failed = [r for r in rows if r["status"] == "failed"]
-    assert len(failed) == 3 and all(r["t_f_days"] == "" and r["eq5_holds"] == "" for r in failed)
+    assert len(failed) == 4 and all(r["t_f_days"] == "" and r["eq5_holds"] == "" for r in failed)
     ok = next(r for r in rows if r["status"] == "ok")
     record = next(r for r in result.records if r["case_id"] == ok["case_id"])
     assert float(ok["t_f_days"]) == record["t_f_days"]
@@ -78,7 +78,8 @@ def test_eq5_rows_say_where_eq5_fails_along_each_row(tmp_path):
 
     study = Study("rows", "earth-mars", characteristic_acceleration=ac_values(0.1, 0.19, 0.2, FAIL_AC * 1e3, 0.5),
                   target_radius=tuple(r * AU for r in (1.3, 1.524)), refine=REPAIRS_ONLY)
-    result = run_study(study, tmp_path, solve_case=band_solve, executor="serial", progress=False, plots=True)
+    result = run_study(study, tmp_path, solve_case=band_solve, executor="serial", progress=False, plots=False)
+    assert write_map_figures(result.records, tmp_path)  # two rows: lines by default, maps when asked
     rows = eq5_rows(map_grids(result.records, "target_radius_au"))
     assert [r["y"] for r in rows] == [1.3, 1.524]
     for row in rows:  # band_solve: Eq. (5) fails inside (0.1873, 0.2411) mm/s^2; 0.3 mm/s^2 fails to solve
