@@ -23,6 +23,13 @@ STUDY = REPO / "results" / "studies" / "eq5-bands"
 BEGIN, END = "<!-- eq5-findings:begin -->", "<!-- eq5-findings:end -->"
 
 
+def _repairs(records: list[dict]) -> tuple[list[dict], list[dict]]:
+    """The cases a re-solve from a neighbour changed: (faster optima found, failures repaired)."""
+    changed = [r for r in records if r.get("t_f_before_repair_days") is not None or r.get("status_before_repair")]
+    rescued = [r for r in changed if r.get("status_before_repair") in ("failed", "unverified", "error")]
+    return [r for r in changed if r not in rescued and r.get("t_f_before_repair_days") is not None], rescued
+
+
 def findings(link_prefix: str) -> str:
     """The Markdown block: what the refined study shows, with its resolution."""
     study = get_study("eq5-bands")
@@ -32,7 +39,7 @@ def findings(link_prefix: str) -> str:
     grid = [r for r in records if r["refinement_round"] == 0]
     values = sorted({r["a_c_mm_s2"] for r in grid})
     spacing = (values[-1] / values[0]) ** (1.0 / (len(values) - 1)) - 1.0
-    repaired = [r for r in records if r.get("t_f_before_repair_days") is not None]
+    repaired, rescued = _repairs(records)
     gain = max((r["t_f_before_repair_days"] - r["t_f_days"] for r in repaired), default=0.0)
     rows = band_rows(records, refinement)
     violations = monotonicity_violations(records)
@@ -52,6 +59,8 @@ def findings(link_prefix: str) -> str:
         f"local optima), and every case whose t_f grew with a_c was re-solved from its neighbour: "
         f"{len(repaired)} cases improved, by up to {gain:.2f} d; {len(violations)} monotonicity violations "
         f"(beyond 1e-6 relative) are left."
+        + (f" {len(rescued)} case(s) that failed or did not verify from their continuation start were solved "
+           "and verified from a verified neighbour." if rescued else "")
         + (f" {len(bad)} case(s) failed verification and are drawn as such, not interpolated over "
            f"(a_c = {bad_values} mm/s^2)." if bad else ""),
         "",
@@ -137,7 +146,7 @@ def map_findings(link_prefix: str, tables: bool) -> str:
         chattering = [r for r in unverified if (r["coast_arcs"] or 0) > Heuristics().max_arcs // 2]
         failed = [r for r in records if r["status"] not in ("ok", "unverified")]
         budget = [r for r in failed if "MAX_" in (r["reason"] or "")]
-        repaired = [r for r in records if r.get("t_f_before_repair_days") is not None]
+        repaired, rescued = _repairs(records)
         gain = max((r["t_f_before_repair_days"] - r["t_f_days"] for r in repaired), default=0.0)
         left = len(monotonicity_violations(records)) + len(monotonicity_violations(records, axis="alpha_max"))
         jumps = continuity_jumps(records)
@@ -161,7 +170,10 @@ def map_findings(link_prefix: str, tables: bool) -> str:
             + f". Eq. (5) holds (|ratio - 1| <= 1e-4) in {holds} of the {len(ok)} verified cases "
             f"({100 * holds / max(len(ok), 1):.0f} %). Monotonicity: {len(repaired)} cases whose t_f grew with "
             f"a_c{' or alpha_max' if y_column == 'alpha_max_deg' else ''} were re-solved from the better neighbour "
-            f"and improved, by up to {gain:.2f} d; {left} violations are left. Continuity: "
+            f"and improved, by up to {gain:.2f} d; {left} violations are left"
+            + (f"; {len(rescued)} cases that failed or did not verify from their continuation start were solved and "
+               "verified from a verified neighbour along a_c" if rescued else "")
+            + ". Continuity: "
             + (f"{len(jumps)} triples of neighbours with one structure (coast arcs, whole revolutions, Eq. (5) "
                "verdict) have log-log slopes of t_f that differ by more than 50 %"
                + (" (largest " + f"{max(j[3] for j in jumps):.2f}" + ")" if jumps else "")

@@ -201,3 +201,24 @@ def alpha_bad_solve(problem, warm_start):
 
 
 alpha_bad_solve.result_type = FakeResult
+
+FLAKY_AC = 0.15 * MM_PER_S2
+"""flaky_solve: here a solve not started from a weaker sail's solution is not verified."""
+REFUSED_AC = 0.08 * MM_PER_S2
+"""flaky_solve: here the solver refuses the case before any solve, as the budget does."""
+
+
+def flaky_solve(problem, warm_start):
+    """fake_solve with one case that verifies only from its weaker neighbour, and one the budget refuses."""
+    a_c = problem.characteristic_acceleration
+    if math.isclose(a_c, REFUSED_AC):
+        raise ValueError("needs an Eq. (5) thrust time of 120 years: more than MAX_FLIGHT_TIME = 100 years")
+    result = fake_solve(problem, warm_start)
+    from_weaker = warm_start is not None and warm_start.problem.characteristic_acceleration < a_c
+    if math.isclose(a_c, FLAKY_AC) and not from_weaker:
+        miss = FakeVerification(1e9, 1.0, 1e12, False, "re-integration EXCEEDS tolerance")
+        return replace(result, verification=miss, flight_time=result.flight_time * 0.9)
+    return result
+
+
+flaky_solve.result_type = FakeResult

@@ -135,6 +135,7 @@ class AdaptiveRounds:
                 better = old.get("status") != "ok" or record["t_f_days"] < old["t_f_days"] * (1.0 - 1e-9)
                 if record["status"] == "ok" and better:
                     record["t_f_before_repair_days"] = old.get("t_f_before_repair_days") or old.get("t_f_days")
+                    record["status_before_repair"] = old.get("status_before_repair") or old.get("status")
                     record["refinement_round"] = old.get("refinement_round", 0)
                     self.store.write_record(record, solution)
                     self.records[case_id] = record
@@ -179,3 +180,25 @@ class AdaptiveRounds:
             if not improved:
                 break
         return repaired
+
+    def repair_failed(self, executor: Any, workers: int | None) -> int:
+        """Re-solve each failed or unverified case from its nearest verified neighbours; returns how many now verify.
+
+        Continuation hands a case the solution of one neighbour; where that start
+        leads Ipopt astray, the neighbour on the other side (or a farther one
+        past a run of failures) may not.  Cases the budget refused before any
+        solve (their reason names a ``MAX_`` limit) are left as they are.
+        """
+        from esail_ocp.studies.refine import lines
+
+        pairs = []
+        for line in lines(self.ordered(), self.study.refine).values():
+            ok = [k for k, r in enumerate(line) if r.get("status") == "ok"]
+            for k, r in enumerate(line):
+                if r.get("status") == "ok" or "MAX_" in str(r.get("reason") or ""):
+                    continue
+                left = [j for j in ok if j < k]
+                right = [j for j in ok if j > k]
+                pairs += [(line[j], r) for j in (left[-1:] + right[:1])]
+        return self.improve(executor, workers, pairs)
+

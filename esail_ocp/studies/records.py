@@ -37,6 +37,8 @@ CASE_COLUMNS: dict[str, str] = {
     "refinement_round": "0 for a case of the study's grid, k for one added by the k-th round of Study.refine",
     "t_f_before_repair_days": "t_f of the first solve [days] where a re-solve from a neighbour (cross-solve at a "
                               "change of structure, or monotonicity in a_c) found a faster optimum",
+    "status_before_repair": "status of that first solve: 'ok' where the re-solve found a faster optimum, "
+                            "'failed' or 'unverified' where a re-solve from a verified neighbour repaired it",
 }
 """The study's columns of a case record, with a one-line description each."""
 
@@ -60,7 +62,7 @@ RECORD_COLUMNS: tuple[str, ...] = (
     # provenance
     "package_version", "solver_source_hash",
     # adaptive refinement (esail_ocp.studies.refine) and monotonicity repair (esail_ocp.studies.bands)
-    "refinement_round", "t_f_before_repair_days",
+    "refinement_round", "t_f_before_repair_days", "status_before_repair",
 )
 """Columns of the summary table, in order; also the keys of every case record.
 
@@ -78,7 +80,7 @@ TIMING_COLUMNS: tuple[str, ...] = ("wall_time_s",)
 
 _TEXT_COLUMNS = frozenset({
     "study", "case_id", "problem", "warm_start_from", "start", "status", "reason", "solver_status",
-    "constant_pitch_note", "solver", "package_version", "solver_source_hash",
+    "constant_pitch_note", "solver", "package_version", "solver_source_hash", "status_before_repair",
 })
 """Read back as text even where they look like numbers (a version "1.0", an all-digit hash)."""
 

@@ -79,6 +79,11 @@ class Refinement:
         with alpha_max, against its neighbour from that neighbour's solution
         (:func:`esail_ocp.studies.bands.monotonicity_violations`), along each
         of the two that the study sweeps.
+    repair_failed : bool
+        After the rounds, re-solve every case that failed or was not verified
+        from the nearest verified case on each side along the axis, keeping a
+        verified answer (a case the budget refused before any solve is left
+        as it is: it would be refused again).
     cross_solve : bool
         After the rounds, solve both cases of every change of structure from
         each other's solution and keep the faster: continuation follows one
@@ -96,6 +101,7 @@ class Refinement:
     slope_tolerance: float = 0.5
     max_rounds: int = 12
     repair_monotone: bool = True
+    repair_failed: bool = True
     cross_solve: bool = True
     passes: int = 3
 
@@ -113,7 +119,7 @@ class Refinement:
             if isinstance(value, bool) or not isinstance(value, (int, float)) or not (math.isfinite(value)
                                                                                      and value > 0.0):
                 raise ValueError(f"refine.{name} must be a finite number > 0, got {value!r}")
-        for name in ("repair_monotone", "cross_solve"):
+        for name in ("repair_monotone", "repair_failed", "cross_solve"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"refine.{name} must be True or False, got {getattr(self, name)!r}")
         if isinstance(self.passes, bool) or not isinstance(self.passes, int) or not 1 <= self.passes <= 10:

@@ -202,6 +202,8 @@ def run_study(
                 improved = run.cross_solve(executor, workers) if study.refine.cross_solve else 0
                 if study.refine.repair_monotone:
                     improved += run.repair_monotone(executor, workers)
+                if study.refine.repair_failed:
+                    improved += run.repair_failed(executor, workers)
                 repaired += improved
                 if not improved:
                     break

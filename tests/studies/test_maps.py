@@ -87,3 +87,26 @@ def test_eq5_rows_say_where_eq5_fails_along_each_row(tmp_path):
         assert row["holds_below_mm_s2"] == pytest.approx(0.19) and row["fails_at_mm_s2"] == "0.19-0.2"
         assert row["largest_ratio"] == pytest.approx(1.02)
     assert (tmp_path / "eq5_rows.csv").read_text().count("\n") == 3
+
+
+def test_failed_and_unverified_cases_are_re_solved_from_their_verified_neighbours(tmp_path):
+    from tests._fakes import FLAKY_AC, REFUSED_AC, flaky_solve
+
+    study = Study("flaky", "earth-mars", characteristic_acceleration=ac_values(0.06, 0.08, 0.1, 0.15, 0.2, 0.25),
+                  chain_length=6, refine=REPAIRS_ONLY)
+    plain = run_study(study.with_overrides(refine=Refinement(indicators=(), cross_solve=False, repair_failed=False)),
+                      tmp_path / "plain", solve_case=flaky_solve, executor="serial", progress=False, plots=False)
+    status = {round(r["a_c_mm_s2"], 4): r["status"] for r in plain.records}
+    assert status[FLAKY_AC * 1e3] == "unverified" and status[REFUSED_AC * 1e3] == "error"
+    fixed = run_study(study, tmp_path / "fixed", solve_case=flaky_solve, executor="serial", progress=False,
+                      plots=False)
+    by_ac = {round(r["a_c_mm_s2"], 4): r for r in fixed.records}
+    repaired = by_ac[round(FLAKY_AC * 1e3, 4)]
+    assert repaired["status"] == "ok" and repaired["status_before_repair"] == "unverified"
+    assert repaired["warm_start_from"] == by_ac[0.1]["case_id"]  # the weaker neighbour's solution
+    refused = by_ac[round(REFUSED_AC * 1e3, 4)]
+    assert refused["status"] == "error" and refused["status_before_repair"] is None
+    assert fixed.repaired == 1
+    again = run_study(study, tmp_path / "fixed", solve_case=flaky_solve, executor="serial", progress=False,
+                      plots=False)
+    assert again.solved_now == 0  # the neighbour solves are remembered across runs
