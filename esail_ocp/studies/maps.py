@@ -218,7 +218,7 @@ def _not_ok(ax, grid: MapGrid, xe: np.ndarray, ye: np.ndarray) -> list:
 
 def _legend(fig, handles: list) -> None:
     if handles:
-        fig.legend(handles=handles, loc="outside lower center", ncols=min(len(handles), 4), fontsize=8,
+        fig.legend(handles=handles, loc="outside lower center", ncols=min(len(handles), 2), fontsize=8,
                    frameon=False)
 
 
@@ -335,8 +335,10 @@ def _scalar_map(grids: Sequence[MapGrid], column: str, title: str, label: str, c
 
 def plot_coast_fraction_map(grids: Sequence[MapGrid]):
     """The fraction of t_f spent coasting over the (a_c, y) plane."""
+    # no contour lines: the fraction oscillates from cell to cell with where in its last revolution the spiral
+    # arrives, and lines through that would be noise
     return _scalar_map(grids, "coast_fraction", "Coast fraction of the minimum-time transfer", "coast time / t_f",
-                       "cividis", False, (0.01, 0.05, 0.1, 0.2, 0.3, 0.5), lambda v: f"{v:g}")
+                       "cividis", False, (), lambda v: f"{v:g}")
 
 
 def plot_revolutions_map(grids: Sequence[MapGrid]):
