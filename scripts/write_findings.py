@@ -98,6 +98,9 @@ def findings(link_prefix: str) -> str:
 
 
 MAP_BEGIN, MAP_END = "<!-- map-findings:begin -->", "<!-- map-findings:end -->"
+CHATTER_COASTS = 10
+"""An unverified case with this many coast arcs or more is counted as a chattering throttle (the bang-coast
+optima of the maps have at most a few coast arcs per revolution)."""
 MAPS = ("eq5-map-radius", "eq5-map-alpha")
 WALL_TIMES = REPO / "results" / "studies" / "wall_times.jsonl"
 
@@ -114,6 +117,39 @@ def _wall_times(name: str) -> str:
     return "; ".join(parts) if parts else "not measured"
 
 
+def _beyond_critical(records: list[dict]) -> int:
+    """How many of the (circle-to-circle, raising) cases have sqrt(mu r_f) above h* of Eq. (13) at +alpha_max."""
+    import math
+
+    from esail_ocp.constants import AU, MM_PER_S2, MU_SUN
+    from esail_ocp.dynamics.analytic import critical_angular_momentum
+
+    count = 0
+    for r in records:
+        alpha = math.radians(r["alpha_max_deg"])
+        h_star = critical_angular_momentum(r["a_c_mm_s2"] * MM_PER_S2, alpha, alpha_max=alpha)
+        count += math.sqrt(MU_SUN * r["target_radius_au"] * AU) > h_star
+    return count
+
+
+def _critical_text(records: list[dict]) -> str:
+    """A sentence on the raising cases whose target lies beyond h* of Eq. (13), from their records."""
+    beyond = [r for r in records if r["target_radius_au"] > r["initial_radius_au"] and r["status"] != "error"
+              and _beyond_critical([r])]
+    if not beyond:
+        return ""
+    ok = [r for r in beyond if r["status"] == "ok"]
+    holds = sum(abs(r["thrust_ratio_eq5"] - 1.0) <= 1e-4 for r in ok)
+    arcs = max((r["coast_arcs"] for r in ok), default=0)
+    return (f" Beyond the critical angular momentum of Eq. (13) (sqrt(mu r_f) > h*: the constant-pitch spiral at "
+            f"alpha_max escapes before it reaches r_f; {len(beyond)} cases, far targets at large a_c) the optimum "
+            f"breaks the thrust into many arcs: {len(ok)} of them verify (Eq. (5) holds in {holds}, with up to "
+            f"{arcs} coast arcs), and the other {len(beyond) - len(ok)} are the unverified corner, where the "
+            "single-phase solution's throttle chatters from mesh interval to mesh interval and the multi-phase "
+            "re-solve of its arcs failed or was skipped (more than 100 arcs), so the result there is an "
+            "approximate t_f, not a verified optimum.")
+
+
 def _row_text(row: dict) -> str:
     fails = row["fails_at_mm_s2"] or "nowhere"
     below = "every sample" if row["holds_below_mm_s2"] is None else f"{row['holds_below_mm_s2']:.4g}"
@@ -125,7 +161,6 @@ def map_findings(link_prefix: str, tables: bool) -> str:
     """The Markdown block on the two 2-D maps: sampling, outcome, repairs, where Eq. (5) holds (per row if
     ``tables``)."""
 
-    from esail_ocp.mintime.problem import Heuristics
     from esail_ocp.studies.bands import continuity_jumps
     from esail_ocp.studies.maps import eq5_rows, map_grids
 
@@ -143,7 +178,7 @@ def map_findings(link_prefix: str, tables: bool) -> str:
         rows = eq5_rows(grids)
         ok = [r for r in records if r["status"] == "ok"]
         unverified = [r for r in records if r["status"] == "unverified"]
-        chattering = [r for r in unverified if (r["coast_arcs"] or 0) > Heuristics().max_arcs // 2]
+        chattering = [r for r in unverified if (r["coast_arcs"] or 0) >= CHATTER_COASTS]
         failed = [r for r in records if r["status"] not in ("ok", "unverified")]
         budget = [r for r in failed if "MAX_" in (r["reason"] or "")]
         repaired, rescued = _repairs(records)
@@ -161,16 +196,19 @@ def map_findings(link_prefix: str, tables: bool) -> str:
             f"**`{name}`** ({', '.join(problems)}): {len(values)} a_c from {values[0]:g} to {values[-1]:g} mm/s^2 "
             f"({100 * spacing:.1f} % apart) against {len(ys)} values of {what} from {ys[0]:g} to {ys[-1]:g} {unit}, "
             f"{len(records)} cases: {len(ok)} verified, {len(unverified)} unverified"
-            + (f" ({len(chattering)} of them with more than {Heuristics().max_arcs // 2} coast arcs: a chattering "
-               "or singular throttle, not bang-coast, whose collocated trajectory the re-integration does not "
-               "reproduce)" if chattering else "")
+            + (f" ({len(chattering)} of them with {CHATTER_COASTS} to {max(r['coast_arcs'] for r in chattering)} "
+               f"coast arcs, all at {what} >= {min(r[y_column] for r in chattering):g} {unit} and a_c >= "
+               f"{min(r['a_c_mm_s2'] for r in chattering):.3g} mm/s^2)" if chattering else "")
             + f", {len(failed)} not solved"
             + (f" ({len(budget)} refused by the budget before any solve: an Eq. (5) thrust time beyond "
                "MAX_FLIGHT_TIME or more than MAX_REVOLUTIONS)" if budget else "")
             + f". Eq. (5) holds (|ratio - 1| <= 1e-4) in {holds} of the {len(ok)} verified cases "
-            f"({100 * holds / max(len(ok), 1):.0f} %). Monotonicity: {len(repaired)} cases whose t_f grew with "
-            f"a_c{' or alpha_max' if y_column == 'alpha_max_deg' else ''} were re-solved from the better neighbour "
-            f"and improved, by up to {gain:.2f} d; {left} violations are left"
+            f"({100 * holds / max(len(ok), 1):.0f} %)." + _critical_text(records)
+            + f" Monotonicity (t_f cannot grow with a_c{' or alpha_max' if y_column == 'alpha_max_deg' else ''}): "
+            + (f"{len(repaired)} cases whose t_f grew against a neighbour were re-solved from it and improved, by up "
+               f"to {gain:.2f} d" if repaired else "no verified case's t_f grew against its neighbour (beyond 1e-6 "
+                                                   "relative), so none needed a re-solve")
+            + f"; {left} violations are left"
             + (f"; {len(rescued)} cases that failed or did not verify from their continuation start were solved and "
                "verified from a verified neighbour along a_c" if rescued else "")
             + ". Continuity: "
