@@ -113,8 +113,21 @@ def _wall_times(name: str) -> str:
         return "not measured"
     entries = [json.loads(line) for line in WALL_TIMES.read_text().splitlines() if line.strip()]
     parts = [f"{e['wall_s'] / 60:.1f} min on a {e['executor']} of {e['workers']} workers ({e['solved_now']} "
-             f"solves{', ' + e['note'] if e.get('note') else ''})" for e in entries if e["study"] == name]
+             f"solves{_agreement(e.get('comparison', ''))})" for e in entries if e["study"] == name]
     return "; ".join(parts) if parts else "not measured"
+
+
+def _agreement(comparison: str) -> str:
+    """What ``bench_maps.py --compare`` found, in a few words ("" if it did not compare)."""
+    found = re.search(r"(\d+) in one table only, (\d+) of another status; largest \|dt_f\| (\S+) d, "
+                      r"\|d ratio\| (\S+), (\d+) with other coast arcs", comparison)
+    if not found:
+        return ""
+    only, status, d_tf, d_ratio, arcs = found.groups()
+    if (only, status, d_tf, d_ratio, arcs) == ("0", "0", "0", "0", "0"):
+        return ", the same status, t_f, thrust ratio and coast arcs in every case as the committed table, bit for bit"
+    return (f"; against the committed table: {status} of another status, largest |dt_f| {d_tf} d, "
+            f"{arcs} with other coast arcs")
 
 
 def _beyond_critical(records: list[dict]) -> int:
@@ -130,6 +143,29 @@ def _beyond_critical(records: list[dict]) -> int:
         h_star = critical_angular_momentum(r["a_c_mm_s2"] * MM_PER_S2, alpha, alpha_max=alpha)
         count += math.sqrt(MU_SUN * r["target_radius_au"] * AU) > h_star
     return count
+
+
+def _where_text(rows: list[dict], y_column: str, unit: str) -> str:
+    """Where Eq. (5) holds at every verified sample, from the rows of the maps (``eq5_rows``)."""
+    if y_column == "alpha_max_deg":
+        parts = []
+        for problem in sorted({r["problem"] for r in rows}):
+            mine = sorted((r for r in rows if r["problem"] == problem), key=lambda r: r["y"])
+            clean = [r["y"] for r in mine if r["holds_below_mm_s2"] is None]
+            upto = next((r["y"] for r in mine if r["holds_below_mm_s2"] is not None), None)
+            first = clean[-1] if upto is None else max((v for v in clean if v < upto), default=None)
+            if first is not None:
+                parts.append(f"{problem}: every alpha_max up to {first:g} deg"
+                             + ("" if upto is None else f" (it first fails at {upto:g} deg)"))
+        return (" It holds at every verified a_c for " + "; ".join(parts) + ".") if parts else ""
+    failing = [r for r in rows if r["holds_below_mm_s2"] is not None]
+    everywhere = [r for r in rows if r["holds_below_mm_s2"] is None]
+    if not failing:
+        return " It holds at every verified sample."
+    low = min(failing, key=lambda r: r["holds_below_mm_s2"])
+    return (f" Along every row it holds at each verified a_c below {low['holds_below_mm_s2']:.3g} mm/s^2 (the "
+            f"lowest first failure, at r_f = {low['y']:g} {unit}); {len(everywhere)} of the {len(rows)} rows hold it "
+            "at every verified sample.")
 
 
 def _critical_text(records: list[dict]) -> str:
@@ -203,7 +239,7 @@ def map_findings(link_prefix: str, tables: bool) -> str:
             + (f" ({len(budget)} refused by the budget before any solve: an Eq. (5) thrust time beyond "
                "MAX_FLIGHT_TIME or more than MAX_REVOLUTIONS)" if budget else "")
             + f". Eq. (5) holds (|ratio - 1| <= 1e-4) in {holds} of the {len(ok)} verified cases "
-            f"({100 * holds / max(len(ok), 1):.0f} %)." + _critical_text(records)
+            f"({100 * holds / max(len(ok), 1):.0f} %)." + _where_text(rows, y_column, unit) + _critical_text(records)
             + f" Monotonicity (t_f cannot grow with a_c{' or alpha_max' if y_column == 'alpha_max_deg' else ''}): "
             + (f"{len(repaired)} cases whose t_f grew against a neighbour were re-solved from it and improved, by up "
                f"to {gain:.2f} d" if repaired else "no verified case's t_f grew against its neighbour (beyond 1e-6 "
