@@ -177,13 +177,17 @@ def _critical_text(records: list[dict]) -> str:
     ok = [r for r in beyond if r["status"] == "ok"]
     holds = sum(abs(r["thrust_ratio_eq5"] - 1.0) <= 1e-4 for r in ok)
     arcs = max((r["coast_arcs"] for r in ok), default=0)
-    return (f" Beyond the critical angular momentum of Eq. (13) (sqrt(mu r_f) > h*: the constant-pitch spiral at "
-            f"alpha_max escapes before it reaches r_f; {len(beyond)} cases, far targets at large a_c) the optimum "
-            f"breaks the thrust into many arcs: {len(ok)} of them verify (Eq. (5) holds in {holds}, with up to "
-            f"{arcs} coast arcs), and the other {len(beyond) - len(ok)} are the unverified corner, where the "
-            "single-phase solution's throttle chatters from mesh interval to mesh interval and the multi-phase "
-            "re-solve of its arcs failed or was skipped (more than 100 arcs), so the result there is an "
-            "approximate t_f, not a verified optimum.")
+    verified = (f"{len(ok)} of them verify (Eq. (5) holds in {holds}, with up to {arcs} coast arcs)" if ok
+                else "none of them verifies")
+    many = " the optimum breaks the thrust into many arcs:" if arcs >= CHATTER_COASTS else ":"
+    return (f" Beyond the critical angular momentum of Eq. (13) (sqrt(mu r_f) > h*, where the constant-pitch "
+            f"spiral at alpha_max escapes before it reaches r_f: {len(beyond)} cases, far targets at large a_c)"
+            f"{many} {verified}, {len(beyond) - len(ok)} are unverified.")
+
+
+def _near_whole(triple: tuple) -> bool:
+    """Whether a revolution count of the triple (a, b, c, change) lies within 0.15 of a whole number."""
+    return any(abs(r["revolutions"] - round(r["revolutions"])) < 0.15 for r in triple[:3])
 
 
 def _row_text(row: dict) -> str:
@@ -233,8 +237,11 @@ def map_findings(link_prefix: str, tables: bool) -> str:
             f"({100 * spacing:.1f} % apart) against {len(ys)} values of {what} from {ys[0]:g} to {ys[-1]:g} {unit}, "
             f"{len(records)} cases: {len(ok)} verified, {len(unverified)} unverified"
             + (f" ({len(chattering)} of them with {CHATTER_COASTS} to {max(r['coast_arcs'] for r in chattering)} "
-               f"coast arcs, all at {what} >= {min(r[y_column] for r in chattering):g} {unit} and a_c >= "
-               f"{min(r['a_c_mm_s2'] for r in chattering):.3g} mm/s^2)" if chattering else "")
+               f"coast arcs, all at {what} from {min(r[y_column] for r in chattering):g} to "
+               f"{max(r[y_column] for r in chattering):g} {unit} and a_c >= "
+               f"{min(r['a_c_mm_s2'] for r in chattering):.3g} mm/s^2: the single-phase solution's throttle chatters "
+               "from mesh interval to mesh interval and the multi-phase re-solve of its arcs failed or was skipped "
+               "(more than 100 arcs), so t_f there is approximate, not a verified optimum)" if chattering else "")
             + f", {len(failed)} not solved"
             + (f" ({len(budget)} refused by the budget before any solve: an Eq. (5) thrust time beyond "
                "MAX_FLIGHT_TIME or more than MAX_REVOLUTIONS)" if budget else "")
@@ -249,8 +256,12 @@ def map_findings(link_prefix: str, tables: bool) -> str:
                "verified from a verified neighbour along a_c" if rescued else "")
             + ". Continuity: "
             + (f"{len(jumps)} triples of neighbours with one structure (coast arcs, whole revolutions, Eq. (5) "
-               "verdict) have log-log slopes of t_f that differ by more than 50 %"
-               + (" (largest " + f"{max(j[3] for j in jumps):.2f}" + ")" if jumps else "")
+               "verdict) have log-log slopes of t_f that differ by more than 50 % ("
+               + "; ".join(f"{b['problem']} at a_c = {b['a_c_mm_s2']:.4g} mm/s^2, {what} = {b[y_column]:g} {unit}: "
+                           f"{change:.2f}, revolutions {a['revolutions']:.2f} to {c['revolutions']:.2f}"
+                           for a, b, c, change in jumps[:4]) + ")"
+               + ("; in each the revolutions come within 0.15 of a whole number, where the arrival moves into the "
+                  "next revolution" if all(_near_whole(j) for j in jumps) else "")
                if jumps else "t_f is smooth (log-log secant slopes within 50 %) wherever the structure "
                              "(coast arcs, whole revolutions, Eq. (5) verdict) does not change")
             + f". Wall time: {_wall_times(name)}. Figures: [design chart]({link_prefix}{name}/map_flight_time.png), "
