@@ -190,6 +190,23 @@ def _near_whole(triple: tuple) -> bool:
     return any(abs(r["revolutions"] - round(r["revolutions"])) < 0.15 for r in triple[:3])
 
 
+def _write_display(path: Path, rows: list[dict], y_column: str) -> None:
+    """The rows of ``eq5_rows.csv`` rounded for reading (the docs' table), as CSV."""
+    import csv
+    import io
+
+    out = io.StringIO()
+    writer = csv.writer(out, lineterminator="\n")
+    head = "r_f [AU]" if y_column == "target_radius_au" else "alpha_max [deg]"
+    writer.writerow(["target", head, "verified", "Eq. (5) holds", "holds below a_c [mm/s^2]",
+                     "sampled a_c where it fails [mm/s^2]", "unverified", "not solved"])
+    for r in rows:
+        below = "" if r["holds_below_mm_s2"] is None else f"{r['holds_below_mm_s2']:.4g}"
+        writer.writerow([r["problem"], f"{r['y']:g}", r["ok"], r["eq5_holds"], below, r["fails_at_mm_s2"],
+                         r["unverified"], r["failed"]])
+    path.write_text(out.getvalue())
+
+
 def _row_text(row: dict) -> str:
     fails = row["fails_at_mm_s2"] or "nowhere"
     below = "every sample" if row["holds_below_mm_s2"] is None else f"{row['holds_below_mm_s2']:.4g}"
@@ -269,6 +286,7 @@ def map_findings(link_prefix: str, tables: bool) -> str:
             f"[coast fraction]({link_prefix}{name}/map_coast_fraction.png), "
             f"[revolutions]({link_prefix}{name}/map_revolutions.png); data: [map.csv]({link_prefix}{name}/map.csv), "
             f"[eq5_rows.csv]({link_prefix}{name}/eq5_rows.csv).")
+        _write_display(folder / "eq5_rows_display.csv", rows, y_column)
         if tables:
             head = "r_f [AU]" if y_column == "target_radius_au" else "alpha_max [deg]"
             lines = [f"| target | {head} | verified | Eq. (5) holds | holds below a_c | sampled a_c where it fails "
