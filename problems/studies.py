@@ -118,7 +118,7 @@ EARTH_CIRCULAR = EARTH_MARS.with_overrides(name="earth-circular")
 """Circle-to-circle rendezvous from 1 AU, its target radius set by the study (the base of ``eq5-map-radius``)."""
 
 MAP_AC_POINTS = 40
-"""a_c values of the 2-D maps: log-spaced over 0.02-1 mm/s^2, 10.5 % apart."""
+"""a_c values of the 2-D maps: log-spaced over 0.02-1 mm/s^2, 10.6 % apart."""
 
 MAP_RADII_AU: tuple[float, ...] = tuple(sorted(
     {float(f"{v:.4g}") for v in np.geomspace(0.387, 0.93, 13)} | {0.723}
@@ -137,7 +137,7 @@ EQ5_MAP_RADIUS = Study(
 )
 """The design map: 40 a_c x 30 target radii (Mercury to Jupiter, raising and lowering), alpha_max = 30 deg.
 
-No bisection (``Refinement(indicators=())``): the grid is the resolution, 10.5 % in a_c and 7.6 %
+No bisection (``Refinement(indicators=())``): the grid is the resolution, 10.6 % in a_c and 7.6 %
 (inside 1 AU) or 12 % (outside) in r; every case whose t_f grows with a_c is re-solved from its neighbour.
 """
 
