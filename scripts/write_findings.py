@@ -17,6 +17,7 @@ from pathlib import Path
 from esail_ocp.registry import get_study
 from esail_ocp.studies import read_summary
 from esail_ocp.studies.bands import band_rows, edge_text, monotonicity_violations
+from esail_ocp.studies.maps import EQ5_TOLERANCE
 
 REPO = Path(__file__).resolve().parents[1]
 STUDY = REPO / "results" / "studies" / "eq5-bands"
@@ -130,19 +131,16 @@ def _agreement(comparison: str) -> str:
             f"{arcs} with other coast arcs")
 
 
-def _beyond_critical(records: list[dict]) -> int:
-    """How many of the (circle-to-circle, raising) cases have sqrt(mu r_f) above h* of Eq. (13) at +alpha_max."""
+def _beyond_critical(record: dict) -> bool:
+    """Whether a circle-to-circle case's sqrt(mu r_f) lies above h* of Eq. (13) at +alpha_max."""
     import math
 
     from esail_ocp.constants import AU, MM_PER_S2, MU_SUN
     from esail_ocp.dynamics.analytic import critical_angular_momentum
 
-    count = 0
-    for r in records:
-        alpha = math.radians(r["alpha_max_deg"])
-        h_star = critical_angular_momentum(r["a_c_mm_s2"] * MM_PER_S2, alpha, alpha_max=alpha)
-        count += math.sqrt(MU_SUN * r["target_radius_au"] * AU) > h_star
-    return count
+    alpha = math.radians(record["alpha_max_deg"])
+    h_star = critical_angular_momentum(record["a_c_mm_s2"] * MM_PER_S2, alpha, alpha_max=alpha)
+    return math.sqrt(MU_SUN * record["target_radius_au"] * AU) > h_star
 
 
 def _where_text(rows: list[dict], y_column: str, unit: str) -> str:
@@ -171,11 +169,11 @@ def _where_text(rows: list[dict], y_column: str, unit: str) -> str:
 def _critical_text(records: list[dict]) -> str:
     """A sentence on the raising cases whose target lies beyond h* of Eq. (13), from their records."""
     beyond = [r for r in records if r["target_radius_au"] > r["initial_radius_au"] and r["status"] != "error"
-              and _beyond_critical([r])]
+              and _beyond_critical(r)]
     if not beyond:
         return ""
     ok = [r for r in beyond if r["status"] == "ok"]
-    holds = sum(abs(r["thrust_ratio_eq5"] - 1.0) <= 1e-4 for r in ok)
+    holds = sum(abs(r["thrust_ratio_eq5"] - 1.0) <= EQ5_TOLERANCE for r in ok)
     arcs = max((r["coast_arcs"] for r in ok), default=0)
     verified = (f"{len(ok)} of them verify (Eq. (5) holds in {holds}, with up to {arcs} coast arcs)" if ok
                 else "none of them verifies")
@@ -190,28 +188,26 @@ def _near_whole(triple: tuple) -> bool:
     return any(abs(r["revolutions"] - round(r["revolutions"])) < 0.15 for r in triple[:3])
 
 
-def _write_display(path: Path, rows: list[dict], y_column: str) -> None:
-    """The rows of ``eq5_rows.csv`` rounded for reading (the docs' table), as CSV."""
+def _display_table(rows: list[dict], y_column: str) -> list[list[str]]:
+    """The rows of ``eq5_rows.csv`` rounded for reading, header first: the docs' CSV and the README's table."""
+    head = "r_f [AU]" if y_column == "target_radius_au" else "alpha_max [deg]"
+    table = [["target", head, "verified", "Eq. (5) holds", "holds below a_c [mm/s^2]",
+              "sampled a_c where it fails [mm/s^2]", "largest ratio at a_c [mm/s^2]", "unverified", "not solved"]]
+    for r in rows:
+        below = "every sample" if r["holds_below_mm_s2"] is None else f"{r['holds_below_mm_s2']:.4g}"
+        ratio = "" if r["largest_ratio"] is None else f"{r['largest_ratio']:.4f} at {r['largest_ratio_at_mm_s2']:.4g}"
+        table.append([r["problem"], f"{r['y']:g}", str(r["ok"]), str(r["eq5_holds"]), below,
+                      r["fails_at_mm_s2"] or "nowhere", ratio, str(r["unverified"]), str(r["failed"])])
+    return table
+
+
+def _write_csv(path: Path, table: list[list[str]]) -> None:
     import csv
     import io
 
     out = io.StringIO()
-    writer = csv.writer(out, lineterminator="\n")
-    head = "r_f [AU]" if y_column == "target_radius_au" else "alpha_max [deg]"
-    writer.writerow(["target", head, "verified", "Eq. (5) holds", "holds below a_c [mm/s^2]",
-                     "sampled a_c where it fails [mm/s^2]", "unverified", "not solved"])
-    for r in rows:
-        below = "" if r["holds_below_mm_s2"] is None else f"{r['holds_below_mm_s2']:.4g}"
-        writer.writerow([r["problem"], f"{r['y']:g}", r["ok"], r["eq5_holds"], below, r["fails_at_mm_s2"],
-                         r["unverified"], r["failed"]])
+    csv.writer(out, lineterminator="\n").writerows(table)
     path.write_text(out.getvalue())
-
-
-def _row_text(row: dict) -> str:
-    fails = row["fails_at_mm_s2"] or "nowhere"
-    below = "every sample" if row["holds_below_mm_s2"] is None else f"{row['holds_below_mm_s2']:.4g}"
-    ratio = "" if row["largest_ratio"] is None else f"{row['largest_ratio']:.4f} at {row['largest_ratio_at_mm_s2']:.4g}"
-    return f"{row['ok']} | {row['eq5_holds']} | {below} | {fails} | {ratio} | {row['unverified']} | {row['failed']}"
 
 
 def map_findings(link_prefix: str, tables: bool) -> str:
@@ -242,7 +238,7 @@ def map_findings(link_prefix: str, tables: bool) -> str:
         gain = max((r["t_f_before_repair_days"] - r["t_f_days"] for r in repaired), default=0.0)
         left = len(monotonicity_violations(records)) + len(monotonicity_violations(records, axis="alpha_max"))
         jumps = continuity_jumps(records)
-        holds = sum(abs(r["thrust_ratio_eq5"] - 1.0) <= 1e-4 for r in ok)
+        holds = sum(r["eq5_holds"] for r in rows)
         values = sorted({r["a_c_mm_s2"] for r in records})
         spacing = (values[-1] / values[0]) ** (1.0 / (len(values) - 1)) - 1.0
         ys = sorted({r[y_column] for r in records})
@@ -262,7 +258,7 @@ def map_findings(link_prefix: str, tables: bool) -> str:
             + f", {len(failed)} not solved"
             + (f" ({len(budget)} refused by the budget before any solve: an Eq. (5) thrust time beyond "
                "MAX_FLIGHT_TIME or more than MAX_REVOLUTIONS)" if budget else "")
-            + f". Eq. (5) holds (|ratio - 1| <= 1e-4) in {holds} of the {len(ok)} verified cases "
+            + f". Eq. (5) holds (|ratio - 1| <= {EQ5_TOLERANCE:g}) in {holds} of the {len(ok)} verified cases "
             f"({100 * holds / max(len(ok), 1):.0f} %)." + _where_text(rows, y_column, unit) + _critical_text(records)
             + f" Monotonicity (t_f cannot grow with a_c{' or alpha_max' if y_column == 'alpha_max_deg' else ''}): "
             + (f"{len(repaired)} cases whose t_f grew against a neighbour were re-solved from it and improved, by up "
@@ -286,15 +282,11 @@ def map_findings(link_prefix: str, tables: bool) -> str:
             f"[coast fraction]({link_prefix}{name}/map_coast_fraction.png), "
             f"[revolutions]({link_prefix}{name}/map_revolutions.png); data: [map.csv]({link_prefix}{name}/map.csv), "
             f"[eq5_rows.csv]({link_prefix}{name}/eq5_rows.csv).")
-        _write_display(folder / "eq5_rows_display.csv", rows, y_column)
+        table = _display_table(rows, y_column)
+        _write_csv(folder / "eq5_rows_display.csv", table)
         if tables:
-            head = "r_f [AU]" if y_column == "target_radius_au" else "alpha_max [deg]"
-            lines = [f"| target | {head} | verified | Eq. (5) holds | holds below a_c | sampled a_c where it fails "
-                     "[mm/s^2] | largest ratio at a_c | unverified | not solved |",
-                     "|---|---:|---:|---:|---:|---|---|---:|---:|"]
-            for row in rows:
-                lines.append(f"| {row['problem']} | {row['y']:g} | {_row_text(row)} |")
-            row_tables.append("\n".join(lines))
+            lines = ["| " + " | ".join(table[0]) + " |", "|---|---:|---:|---:|---:|---|---|---:|---:|"]
+            row_tables.append("\n".join(lines + ["| " + " | ".join(r) + " |" for r in table[1:]]))
     out.insert(1, f"*Written by `python scripts/write_findings.py` from `results/studies/eq5-map-radius` and "
                   f"`eq5-map-alpha` ({total} cases).*")
     out += ["", *sum(([p, ""] for p in paragraphs), []), *sum(([t, ""] for t in row_tables), []), MAP_END]

@@ -160,7 +160,7 @@ def continuity_jumps(records: Iterable[Mapping[str, Any]], tolerance: float = CO
     """Triples of verified neighbours along a_c with one structure whose t_f is not smooth.
 
     For three neighbours ``a, b, c`` of a line (all ``ok``, the same number of coast arcs and of
-    whole revolutions, the same verdict on Eq. (5) at the ratio tolerance 1e-4), the log-log
+    whole revolutions, the same verdict on Eq. (5) at ``Refinement.ratio_tolerance``), the log-log
     secant slopes of t_f over ``a-b`` and ``b-c`` must agree to ``tolerance`` (relative to the larger):
     where the structure does not change, t_f should be a smooth function of a_c.  Returns
     ``(a, b, c, relative change)`` for each triple that does not.
@@ -171,10 +171,13 @@ def continuity_jumps(records: Iterable[Mapping[str, Any]], tolerance: float = CO
         ok = [r for r in line if r.get("status") == "ok" and isinstance(r.get("t_f_days"), float)
               and isinstance(r.get("thrust_ratio_eq5"), float)]
 
+        def holds(x: Mapping[str, Any]) -> bool:
+            return abs(x["thrust_ratio_eq5"] - 1.0) <= refinement.ratio_tolerance
+
         def same(x: Mapping[str, Any], y: Mapping[str, Any]) -> bool:
             return (x.get("coast_arcs") == y.get("coast_arcs")
                     and math.floor(x.get("revolutions") or 0.0) == math.floor(y.get("revolutions") or 0.0)
-                    and (abs(x["thrust_ratio_eq5"] - 1) <= 1e-4) == (abs(y["thrust_ratio_eq5"] - 1) <= 1e-4))
+                    and holds(x) == holds(y))
 
         for a, b, c in zip(ok[:-2], ok[1:-1], ok[2:]):
             if not (same(a, b) and same(b, c)):

@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 
+from esail_ocp.studies.refine import Refinement
 from esail_ocp.studies.store import atomic_write_text
 
 __all__ = ["EQ5_ROW_COLUMNS", "EQ5_TOLERANCE", "MAP_CSV_COLUMNS", "MAP_MIN_ROWS", "MAP_Y_COLUMNS", "MapGrid",
@@ -39,7 +40,7 @@ MAP_Y_COLUMNS: tuple[str, ...] = ("target_radius_au", "alpha_max_deg")
 MAP_MIN_ROWS = 4
 """Values of the second axis from which a study's figures are maps rather than one line per value."""
 
-EQ5_TOLERANCE = 1e-4
+EQ5_TOLERANCE = Refinement.ratio_tolerance
 """Eq. (5) holds in a cell when ``|thrust_ratio_eq5 - 1| <= EQ5_TOLERANCE`` (the tolerance of the
 band table, :class:`esail_ocp.studies.refine.Refinement`: four orders above the solver's noise)."""
 
@@ -446,21 +447,15 @@ def write_map_figures(records: Sequence[Mapping[str, Any]], directory: str | os.
     list of pathlib.Path
         The files written (none if the records are not a map: no second axis varies with a_c).
     """
-    import matplotlib.pyplot as plt
-
     y_column = map_axis(records)
     if y_column is None:
         return []
     grids = map_grids(records, y_column)
+    from esail_ocp.studies.plot import save_png
+
     directory = Path(directory)
     paths = [write_map_csv(grids, directory / "map.csv"), write_eq5_rows(grids, directory / "eq5_rows.csv")]
     for name, plot in (("map_flight_time", plot_flight_time_map), ("map_thrust_ratio", plot_thrust_ratio_map),
                        ("map_coast_fraction", plot_coast_fraction_map), ("map_revolutions", plot_revolutions_map)):
-        fig, _ = plot(grids)
-        path = directory / f"{name}.png"
-        tmp = directory / f".{name}.tmp.png"
-        fig.savefig(tmp, dpi=dpi)
-        os.replace(tmp, path)
-        plt.close(fig)
-        paths.append(path)
+        paths.append(save_png(plot(grids)[0], directory, name, dpi))
     return paths

@@ -24,7 +24,7 @@ from typing import Any
 __all__ = [
     "plot_coast_fraction_vs_ac", "plot_constant_pitch_error_vs_ac", "plot_flight_time_vs_ac",
     "plot_flight_time_vs_alpha_max", "plot_flight_time_vs_phase", "plot_thrust_ratio_vs_ac",
-    "write_study_figures",
+    "save_png", "write_study_figures",
 ]
 
 Record = dict[str, Any]
@@ -208,8 +208,6 @@ def write_study_figures(records: Sequence[Record], directory: str | os.PathLike,
     list of pathlib.Path
         The files written (none if no case is ok).
     """
-    import matplotlib.pyplot as plt
-
     records = list(records)
     if not any(r.get("status") == "ok" for r in records):
         return []
@@ -227,14 +225,16 @@ def write_study_figures(records: Sequence[Record], directory: str | os.PathLike,
         chosen.append(("flight_time_vs_alpha_max", plot_flight_time_vs_alpha_max))
     if _varying(records, "target_phase_deg"):
         chosen.append(("flight_time_vs_phase", plot_flight_time_vs_phase))
+    return [save_png(plot(records)[0], directory, name, dpi) for name, plot in chosen]
+
+
+def save_png(fig: Any, directory: str | os.PathLike, name: str, dpi: int = 120) -> Path:
+    """Write ``fig`` as ``directory/name.png`` atomically (through a temporary file), close it, return the path."""
+    import matplotlib.pyplot as plt
+
     directory = Path(directory)
-    paths = []
-    for name, plot in chosen:
-        fig, _ = plot(records)
-        path = directory / f"{name}.png"
-        tmp = directory / f".{name}.tmp.png"
-        fig.savefig(tmp, dpi=dpi)
-        os.replace(tmp, path)
-        plt.close(fig)
-        paths.append(path)
-    return paths
+    path, tmp = directory / f"{name}.png", directory / f".{name}.tmp.png"
+    fig.savefig(tmp, dpi=dpi)
+    os.replace(tmp, path)
+    plt.close(fig)
+    return path
