@@ -23,6 +23,7 @@ LGR defects and the costate estimate ``lambda_k = -nu_k / w_k``.
 
 from __future__ import annotations
 
+import functools
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -34,7 +35,27 @@ from esail_ocp.collocation.cache import SOLVER_CACHE, SolverCache
 from esail_ocp.collocation.transcription import Mesh, _diff_matrix, _lgr
 from esail_ocp.interrupts import interrupts_reraised
 
-__all__ = ["Phase", "PhaseGuess", "PhaseSolution", "Solution", "MultiPhaseCollocation", "SolverCache", "SOLVER_CACHE"]
+__all__ = ["Phase", "PhaseGuess", "PhaseSolution", "Solution", "MultiPhaseCollocation", "SolverCache", "SOLVER_CACHE",
+           "linear_solver_available"]
+
+_NOT_STARTED = ("Invalid_Option", "Invalid_Problem_Definition", "Not_Enough_Degrees_Of_Freedom")
+"""Ipopt statuses of a solve that never iterated: CasADi's ``iter_count`` is then not set (read as garbage)."""
+
+
+@functools.lru_cache(maxsize=None)
+def linear_solver_available(name: str) -> bool:
+    """Whether this Ipopt build can use the linear solver ``name`` (one tiny solve, once per process).
+
+    Ipopt accepts the name of every solver it knows (``"ma27"``, ``"pardiso"``...) but fails each solve with
+    ``Invalid_Option`` when the library behind it (HSL, Pardiso) is not installed.
+    """
+    x = ca.SX.sym("x")
+    solver = ca.nlpsol("probe", "ipopt", {"x": x, "f": (x - 1.0) ** 2},
+                       {"print_time": False, "ipopt.print_level": 0, "ipopt.sb": "yes",
+                        "ipopt.linear_solver": name})
+    with interrupts_reraised():
+        solver(x0=0.0)
+    return solver.stats().get("return_status") not in _NOT_STARTED
 
 
 @dataclass(frozen=True)
@@ -395,7 +416,7 @@ class MultiPhaseCollocation:
             # only a full convergence counts: "Solved_To_Acceptable_Level" is not presented as an optimum
             success=bool(stats.get("success", False)) and status == "Solve_Succeeded",
             status=status,
-            iterations=int(stats.get("iter_count", 0)),
+            iterations=0 if status in _NOT_STARTED else int(stats.get("iter_count", 0)),
             objective=float(out["f"]),
             phases=tuple(phases),
             final_multipliers=nu_f,

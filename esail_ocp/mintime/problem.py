@@ -200,6 +200,12 @@ class Heuristics:
     continuation_max_iter : int
         Iterations of a continuation attempt: a neighbour's structure that persists re-solves in <= 21 on the
         a_c sweeps (15 % steps); failed attempts spent 26-60 at 60.
+    continuation_warm_barrier : bool
+        Start a continuation attempt with the warm-start barrier (``mu_init`` 1e-6, bound push 1e-9) although
+        the neighbour's optimum is infeasible here: over 80 cases of two a_c lines (Earth-Mars and Earth-Venus,
+        40 per decade) its first solve took 11.5 iterations on average where the structure persisted, against
+        20.6 with Ipopt's ordinary barrier, and the structure persisted in 63 cases against 58
+        (``benchmarks/bench_continuation.py``).
     continuation_recentres : int
         Re-centrings of a continuation attempt that converges with an arc on its trust-region bound: the arcs
         of a neighbour move by more than the trust region.
@@ -240,6 +246,7 @@ class Heuristics:
     bound_tolerance: float = 1e-6
     warm_max_iter: int = 400
     continuation_max_iter: int = 30
+    continuation_warm_barrier: bool = True
     continuation_recentres: int = 2
     structure_retries: int = 2
     max_insertions: int = 2
@@ -254,6 +261,8 @@ class Heuristics:
 
     def __post_init__(self) -> None:
         set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731
+        if not isinstance(self.continuation_warm_barrier, bool):
+            raise ValueError(f"continuation_warm_barrier must be True or False, got {self.continuation_warm_barrier!r}")
         for name, (low, high) in _HEURISTIC_COUNTS.items():
             set_(name, _integer(name, getattr(self, name), low, high))
         for name, (low, low_open, high, high_open) in _HEURISTIC_REALS.items():

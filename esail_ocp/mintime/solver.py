@@ -49,6 +49,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
+from esail_ocp.collocation.nlp import linear_solver_available
 from esail_ocp.collocation.transcription import Mesh
 from esail_ocp.constants import DAY, SUN_AU
 from esail_ocp.dynamics.model import N_STATES
@@ -75,6 +76,9 @@ def _check_inputs(problem, options, initial_guess) -> Collocation:
     if not isinstance(options, Collocation):
         raise ValueError(f"options must be an esail_ocp.mintime.problem.Collocation or None, "
                          f"got {type(options).__name__}")
+    if not linear_solver_available(options.linear_solver):
+        raise ValueError(f"linear_solver {options.linear_solver!r} is not available in this Ipopt build (its library, "
+                         f"e.g. HSL or Pardiso, is not installed); 'mumps' always is")
     if initial_guess is not None:
         for name in ("t", "states", "controls"):
             if not hasattr(initial_guess, name):
@@ -269,7 +273,8 @@ def warm_structure(ctx: SolveContext, guess: GuessLike, log: SolveLog,
     """
     h = ctx.heuristics
     arcs = [a for a in guess.arcs if a.end > a.start]
-    # the optimum of another problem is infeasible here: start with Ipopt's ordinary barrier
+    # the optimum of another problem is infeasible here, yet near enough for the warm barrier to pay
+    # (Heuristics.continuation_warm_barrier)
     own = getattr(guess, "problem", None) == ctx.problem
     local = log.branch()
     att = resolve_structure(ctx, None, guess, arcs, AttemptPolicy.continuation(h, own), local, meshes)

@@ -100,8 +100,10 @@ class AttemptPolicy:
 
     @classmethod
     def continuation(cls, h: Heuristics, own: bool) -> AttemptPolicy:
-        """A neighbour's structure: left early if it does not persist; ``own`` if the guess solved this problem."""
-        return cls("warm phases", own, 0, h.continuation_max_iter, h.continuation_recentres)
+        """A neighbour's structure: left early if it does not persist; ``own`` if the guess solved this problem
+        (warm barrier then, else as ``Heuristics.continuation_warm_barrier`` says)."""
+        return cls("warm phases", own or h.continuation_warm_barrier, 0, h.continuation_max_iter,
+                   h.continuation_recentres)
 
 
 @dataclass(frozen=True)

@@ -119,9 +119,11 @@ class Study:
         (the default: for a_c, from the short easy transfers to the long
         many-revolution ones).
     chain_length : int
-        Largest number of cases in one continuation chain; longer lines of the
-        grid are cut into near-equal chains that run in parallel (1: every
-        case cold).
+        Cases per continuation chain on average: a line of ``n`` cases of the
+        grid is cut into ``ceil(n / chain_length)`` chains that run in
+        parallel, of near-equal estimated work rather than equal length
+        (:func:`esail_ocp.studies.balance.case_cost`), so the chains of the
+        many-revolution end of an a_c line are shorter (1: every case cold).
     compare_cold : bool
         Solve every warm-started case cold as well and keep the lower t_f (and
         continue the chain from it).  Continuation follows one branch of local
@@ -262,6 +264,8 @@ class Study:
         return self._assign_chains(cases, base_of)
 
     def _assign_chains(self, cases: list[Case], base_of: list[int]) -> tuple[Case, ...]:
+        from esail_ocp.studies.balance import balanced_cuts, case_cost
+
         axis = self.sweep_axis
         if axis is None:
             return tuple(replace(c, chain=k) for k, c in enumerate(cases))
@@ -277,8 +281,7 @@ class Study:
         chain = 0
         for line in lines.values():
             line.sort(key=lambda c: getattr(c.problem, axis), reverse=self.descending)
-            pieces = math.ceil(len(line) / self.chain_length)
-            bounds = [round(k * len(line) / pieces) for k in range(pieces + 1)]
+            bounds = balanced_cuts([case_cost(c.problem) for c in line], math.ceil(len(line) / self.chain_length))
             for a, b in zip(bounds[:-1], bounds[1:]):
                 for position, c in enumerate(line[a:b]):
                     out[c.index] = replace(c, chain=chain, chain_position=position)

@@ -18,11 +18,13 @@ whose JSON round trip keeps the warm-start caches of a restart, and
 module defining the solver by default; see :mod:`esail_ocp.studies.provenance`).
 
 Parallelism is over continuation *chains*: the cases of one line of the grid
-(all axes fixed but the continuation axis) are cut into chains of at most
-``Study.chain_length`` consecutive cases; a chain runs in sweep order, its
-first case cold, and distinct chains run at the same time.  The cut depends on
-the study only, never on the executor or the number of workers, so the numbers
-are the same whichever runs them.
+(all axes fixed but the continuation axis) are cut into chains of consecutive
+cases of near-equal estimated work (about ``Study.chain_length`` cases each,
+:mod:`esail_ocp.studies.balance`); a chain runs in sweep order, its first case
+cold, and distinct chains run at the same time, the one with the most
+estimated work left first.  The cut depends on the study only, never on the
+executor or the number of workers, so the numbers are the same whichever runs
+them.
 
 References
 ----------
@@ -43,6 +45,7 @@ from typing import Any
 
 from esail_ocp.mintime.record import constant_pitch_comparison
 from esail_ocp.studies.adaptive import AdaptiveRounds
+from esail_ocp.studies.balance import case_cost
 from esail_ocp.studies.definition import AXES, Case, Study
 from esail_ocp.studies.executors import ProgressBar, SerialExecutor, resolve_executor, usable_cores
 from esail_ocp.studies.provenance import solver_source_hash
@@ -142,7 +145,7 @@ def run_study(
         :class:`concurrent.futures.Executor` (left open), a
         ``distributed.Client`` (left open), or a Dask scheduler address
         ``"tcp://HOST:PORT"`` (a client is opened and closed here).  A local pool lives for the whole
-        call (grid and refinement rounds): its workers keep their solver caches; longest chains go first.
+        call (grid and refinement rounds): its workers keep their solver caches; the chains with the most estimated work go first.
         The numbers do not depend on the executor (a cached NLP answers bit for bit as a fresh one).
     workers : int, optional
         Size of the local process pool; all cores by default.
@@ -280,8 +283,10 @@ class _StudyRun(AdaptiveRounds):
         solved_now = 0
         last_summary = time.monotonic()
         try:
-            # longest open chain first, so that the last chain to finish is not also the last to start
-            pending = [sum(c.case_id not in self.records for c in chain) for chain in self.chains]
+            # the open chain with the most estimated work first, so that the last to finish is not also the last
+            # to start
+            pending = [sum(case_cost(c.problem) for c in chain if c.case_id not in self.records)
+                       for chain in self.chains]
             for k in sorted(range(len(self.chains)), key=lambda k: -pending[k]):
                 self._submit_next(pool, k)
             while self.in_flight:

@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from esail_ocp.constants import ALPHA_MAX_DEFAULT, AU, MM_PER_S2
-from esail_ocp.mintime.problem import Collocation, Transfer
+from esail_ocp.mintime.problem import Collocation, Heuristics, Transfer
 from esail_ocp.problems import EARTH_MARS, EARTH_VENUS, PROBLEMS, get_problem
 
 
@@ -99,3 +99,21 @@ def test_any_valid_transfer_constructs(r0, rf, ac, alpha):
                  alpha_max=math.radians(alpha))
     assert p.raising == (rf > r0)
     assert Transfer(**p.to_dict()) == p
+
+
+def test_an_unavailable_linear_solver_is_refused_before_any_solve():
+    from esail_ocp.collocation.nlp import linear_solver_available
+    from esail_ocp.mintime.solver import solve_min_time
+    from esail_ocp.registry import get_problem
+
+    assert linear_solver_available("mumps")
+    missing = next((n for n in ("ma27", "ma57", "pardiso") if not linear_solver_available(n)), None)
+    if missing is None:
+        pytest.skip("every probed linear solver is installed here")
+    with pytest.raises(ValueError, match=f"linear_solver '{missing}' is not available.*'mumps'"):
+        solve_min_time(get_problem("earth-mars"), Collocation(linear_solver=missing))
+
+
+def test_continuation_warm_barrier_must_be_a_bool():
+    with pytest.raises(ValueError, match="continuation_warm_barrier must be True or False"):
+        Heuristics(continuation_warm_barrier=1)

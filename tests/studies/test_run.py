@@ -49,12 +49,13 @@ def test_grid_cases_and_chains():
     assert len(cases) == 12 and [c.index for c in cases] == list(range(12))
     assert cases[0].problem.name == "earth-mars" and cases[6].problem.name == "earth-venus"
     chains = study.chains()
-    assert len(chains) == 4 and all(len(ch) == 3 for ch in chains)
+    # two chains per problem (6 cases, chain_length 3), cut by estimated work: the small-a_c chain is shorter
+    assert [len(ch) for ch in chains] == [4, 2, 4, 2]
     for chain in chains:  # descending a_c, one problem per chain
         acs = [c.problem.characteristic_acceleration for c in chain]
         assert acs == sorted(acs, reverse=True)
         assert len({c.problem.name for c in chain}) == 1
-        assert [c.chain_position for c in chain] == [0, 1, 2]
+        assert [c.chain_position for c in chain] == list(range(len(chain)))
     assert len({c.case_id for c in cases}) == 12
 
 

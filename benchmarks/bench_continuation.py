@@ -1,0 +1,95 @@
+"""What a continuation attempt costs with Ipopt's ordinary barrier and with the warm-start barrier.
+
+    python benchmarks/bench_continuation.py                       # Earth-Mars and Earth-Venus, 40 a_c per decade
+    python benchmarks/bench_continuation.py --radii 0.387 0.6 1.524 3.3 5.2 --ac 0.02 1 --points 40
+
+Every line of the grid is one continuation chain, solved in this process from the largest a_c down (as a
+study runs it), once per setting of ``Heuristics.continuation_warm_barrier``.  Printed per setting: the wall
+time, the Ipopt iterations, how many warm cases kept their neighbour's arc structure (and the mean
+iterations of that first solve), how many fell back to the full pipeline, how many verified, and, between
+the two settings, the largest difference of t_f over the cases verified under both.  With ``--radii`` the
+lines are those of ``eq5-map-radius`` (base ``EARTH_CIRCULAR``, alpha_max = 30 deg) at the given target radii.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+
+from esail_ocp.constants import AU, DAY, MM_PER_S2  # noqa: E402
+from esail_ocp.mintime.problem import Collocation, Heuristics  # noqa: E402
+from esail_ocp.mintime.solver import solve_min_time  # noqa: E402
+from esail_ocp.problems.studies import EARTH_CIRCULAR  # noqa: E402
+from esail_ocp.registry import get_problem  # noqa: E402
+
+
+def run(lines, warm_barrier: bool) -> dict:
+    options = Collocation(heuristics=dataclasses.replace(Heuristics(), continuation_warm_barrier=warm_barrier))
+    out = {"wall": 0.0, "iterations": 0, "kept": 0, "kept_first": 0, "fell_back": 0, "verified": 0, "t_f": [],
+           "refused": 0}
+    for problems in lines:
+        previous = None
+        for problem in problems:
+            tic = time.perf_counter()
+            try:
+                result = solve_min_time(problem, options, initial_guess=previous)
+            except ValueError:  # refused by the budget (MAX_FLIGHT_TIME, ...): no solve, the chain starts again
+                out["refused"] += 1
+                out["t_f"].append(np.nan)
+                previous = None
+                continue
+            out["wall"] += time.perf_counter() - tic
+            out["iterations"] += sum(s.iterations for s in result.stages)
+            if previous is not None:
+                if "arc structure of the initial guess kept" in result.message:
+                    out["kept"] += 1
+                    out["kept_first"] += result.stages[0].iterations
+                else:
+                    out["fell_back"] += 1
+            ok = bool(result.success and result.verification is not None and result.verification.ok)
+            out["verified"] += ok
+            out["t_f"].append(result.flight_time / DAY if ok else np.nan)
+            previous = result if result.success else None
+    return out
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("--ac", nargs=2, type=float, default=(0.1, 1.0), metavar=("LOW", "HIGH"),
+                        help="a_c range [mm/s^2], log-spaced (default 0.1 1)")
+    parser.add_argument("--points", type=int, default=40, help="a_c values per line (default 40)")
+    parser.add_argument("--radii", nargs="+", type=float, help="target radii [AU] of eq5-map-radius lines")
+    args = parser.parse_args(argv)
+    acs = np.geomspace(args.ac[1], args.ac[0], args.points)  # descending, as a study runs a chain
+    if args.radii:
+        base = EARTH_CIRCULAR
+        bases = [base.with_overrides(target_radius=r * AU) for r in args.radii]
+        names = [f"r_f = {r:g} AU" for r in args.radii]
+    else:
+        bases = [get_problem("earth-mars"), get_problem("earth-venus")]
+        names = [b.name for b in bases]
+    lines = [[b.with_overrides(characteristic_acceleration=float(a) * MM_PER_S2) for a in acs] for b in bases]
+    print(f"{len(lines)} lines ({', '.join(names)}) x {args.points} a_c, {args.ac[1]:g} down to {args.ac[0]:g} "
+          f"mm/s^2, one chain each, in this process", flush=True)
+    rows = {flag: run(lines, flag) for flag in (False, True)}
+    print(f"{'barrier':>9s} {'wall [s]':>8s} {'Ipopt it':>8s} {'kept':>5s} {'it/first':>8s} {'fell back':>9s} "
+          f"{'verified':>8s} {'refused':>7s}")
+    for flag, r in rows.items():
+        print(f"{'warm' if flag else 'ordinary':>9s} {r['wall']:8.1f} {r['iterations']:8d} {r['kept']:5d} "
+              f"{r['kept_first'] / max(r['kept'], 1):8.1f} {r['fell_back']:9d} {r['verified']:5d}/{len(acs) * len(lines)} {r['refused']:7d}")
+    diff = np.abs(np.array(rows[True]["t_f"]) - np.array(rows[False]["t_f"]))
+    both = np.isfinite(diff)
+    print(f"verified under both: {both.sum()}; largest |t_f(warm) - t_f(ordinary)|: {np.max(diff[both]):.3g} d; "
+          f"cases differing by more than 1e-5 d: {int(np.sum(diff[both] > 1e-5))}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
