@@ -7,10 +7,11 @@ joined by state continuity, plus a Mayer objective and final constraints on
 ``(x_f, t_f)``.  :mod:`esail_ocp.mintime.solver` uses it for the E-sail, and the
 Bryson-Ho maximum-radius transfer test uses it unchanged.
 
-The NLP is built from SX expressions once per structure (mesh degrees, phase
-functions, final constraints, Ipopt options) and kept in a per-process
-:class:`SolverCache`; the problem's numbers, the mesh breaks and all bounds
-are passed to Ipopt at solve time.
+The NLP is built once per structure (mesh degrees, phase functions, final
+constraints, Ipopt options), as an MX graph with the Jacobian and Hessian
+assembled node by node (:mod:`esail_ocp.collocation.derivatives`), and kept in
+a per-process :class:`SolverCache`; the problem's numbers, the mesh breaks and
+all bounds are passed to Ipopt at solve time.
 Decision variables and constraints are unpacked by name (``Solution``), not
 by strides into the flat vector.
 
@@ -32,6 +33,7 @@ import casadi as ca
 import numpy as np
 
 from esail_ocp.collocation.cache import SOLVER_CACHE, SolverCache
+from esail_ocp.collocation.derivatives import PhaseSymbols, nlp_derivatives
 from esail_ocp.collocation.transcription import Mesh, _diff_matrix, _lgr
 from esail_ocp.interrupts import interrupts_reraised
 
@@ -161,16 +163,23 @@ class _Built:
 
 
 _SYM = ca.MX
-"""MX, not SX: MX differentiates each mapped phase function once, so an NLP builds in ~0.03 s instead of
-~0.13 s (Earth-Mars, 245 nodes); its Ipopt iterations cost ~30 % more (benchmarks/bench_mintime.py)."""
-_EXPAND: tuple[str, ...] = ()
-"""Derivatives to expand to SX ("jac", "hess"): as fast to evaluate as SX at half the SX build time, but the
-changed rounding sent one fragile case (a_c = 1 mm/s^2 to 2.5 AU) into Ipopt's restoration; off."""
+"""MX, not SX: the NLP's expression graph maps each phase function over its nodes, so it builds in time
+linear in the nodes (an SX graph of Earth-Mars's 245 nodes took ~0.13 s, superlinear in the nodes)."""
+_ASSEMBLED = True
+"""Give Ipopt the Jacobian and Hessian assembled node by node (:mod:`esail_ocp.collocation.derivatives`)
+instead of CasADi's derivatives of the whole MX graph (False: the construction of issue 9's first round)."""
 
 
 def _defect_matrix(mesh: Mesh) -> ca.DM:
     """Sparse transpose of :meth:`Mesh.collocation_matrices`' ``D`` (built without the dense ``n^2`` matrix,
     which for a 5000-node mesh took most of the construction time)."""
+    rows, cols, vals = _defect_triplets(mesh)
+    n = mesh.n_nodes
+    return ca.DM.triplet(cols.tolist(), rows.tolist(), vals.tolist(), n, n - 1)
+
+
+def _defect_triplets(mesh: Mesh) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Nonzeros ``(i, j, D_ij)`` of the block-diagonal LGR differentiation matrix ``D`` (n-1 x n)."""
     rows, cols, vals = [], [], []
     for off, deg in zip(mesh.offsets, mesh.degrees):
         block = _diff_matrix(deg)
@@ -178,9 +187,7 @@ def _defect_matrix(mesh: Mesh) -> ca.DM:
         rows.append(r + off)
         cols.append(c + off)
         vals.append(block[r, c])
-    n = mesh.n_nodes
-    return ca.DM.triplet(np.concatenate(cols).tolist(), np.concatenate(rows).tolist(),
-                         np.concatenate(vals).tolist(), n, n - 1)
+    return np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
 
 
 def _half_weights(mesh: Mesh) -> tuple[np.ndarray, np.ndarray]:
@@ -210,6 +217,8 @@ def _build(phases: Sequence[Phase], nx: int, n_p: int, n_q: int, final: ca.Funct
     nw = ng = 0
     t_start = _SYM(0.0)
     x_prev_end = None
+    symbols: list[PhaseSymbols] = []
+    x_index_prev = None
     for k, ph in enumerate(phases):
         n = ph.mesh.n_nodes
         nv = ph.n_controls
@@ -241,6 +250,13 @@ def _build(phases: Sequence[Phase], nx: int, n_p: int, n_q: int, final: ca.Funct
             ng += gp.numel()
         else:
             g_path.append(None)
+        x_index = np.arange(*idx["X"]).reshape(n - first, nx).T
+        if x_index_prev is not None:
+            x_index = np.hstack([x_index_prev[:, -1:], x_index])
+        symbols.append(PhaseSymbols(ph, X, V, T, half, x_index, np.arange(*idx["V"]).reshape(n - 1, nv).T,
+                                    idx["T"][0], g_defect[-1][0], g_path[-1][0] if g_path[-1] else None,
+                                    _defect_triplets(ph.mesh)))
+        x_index_prev = x_index
         x_prev_end = X[:, -1]
         t_start = t_start + T
 
@@ -258,19 +274,10 @@ def _build(phases: Sequence[Phase], nx: int, n_p: int, n_q: int, final: ca.Funct
     ng += g_final.numel()
     J = objective(x_prev_end, t_start, q) if objective.n_in() == 3 else objective(x_prev_end, t_start)
     nlp = {"x": x_all, "p": p_all, "f": J, "g": ca.vertcat(*g)}
-    if _SYM is ca.MX:
-        # MX differentiates each mapped phase function once (cheap to build); expanding the derivatives
-        # to SX makes them as fast to evaluate as an all-SX NLP, at a third of its construction time
-        lam_f, lam_g = ca.MX.sym("lam_f"), ca.MX.sym("lam_g", ng)
-        if "jac" in _EXPAND:
-            jac_g = ca.Function("nlp_jac_g", [x_all, p_all], [nlp["g"], ca.jacobian(nlp["g"], x_all)],
-                                ["x", "p"], ["g", "jac_g_x"]).expand()
-            opts = dict(opts, jac_g=jac_g)
-        if "hess" in _EXPAND:
-            hess = ca.triu(ca.hessian(lam_f * J + ca.dot(lam_g, nlp["g"]), x_all)[0])
-            hess_lag = ca.Function("nlp_hess_l", [x_all, p_all, lam_f, lam_g], [hess],
-                                   ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"]).expand()
-            opts = dict(opts, hess_lag=hess_lag)
+    if _ASSEMBLED:
+        jac_g, hess_lag = nlp_derivatives(symbols, nx, x_all, p_all, p, q, nlp["g"], nw, g_fin[0],
+                                          symbols[-1].x_index[:, -1], x_prev_end, t_start, final, objective)
+        opts = dict(opts, jac_g=jac_g, hess_lag=hess_lag)
     solver = ca.nlpsol("lgr_collocation", "ipopt", nlp, opts)
     return _Built(solver, ca.Function("g", [x_all, p_all], [nlp["g"]]), final_costate, tuple(w_index),
                   tuple(g_defect), tuple(g_path), g_fin, nw, ng)

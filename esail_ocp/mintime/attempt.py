@@ -35,6 +35,10 @@ _STATE_LOWER = np.array([0.05, -1e4, -10.0, 0.05])  # canonical; keeps r, h away
 _STATE_UPPER = np.array([100.0, 1e4, 10.0, 100.0])
 # A warm start from a converged solution must not be pushed off its active bounds by the barrier.
 _WARM = {"mu_init": 1e-6, "bound_push": 1e-9, "bound_frac": 1e-9}
+# MUMPS orders the KKT matrix by QAMD, which detects the quasi-dense rows of the phase durations (each T
+# multiplies every defect of its phase); MUMPS's automatic choice took 2.7 s of symbolic analysis on a
+# 12 801-node mesh against 0.08 s for QAMD (benchmarks/bench_revolutions.py).
+_MUMPS = {"mumps_pivot_order": 6}
 
 
 @dataclass(frozen=True)
@@ -125,7 +129,8 @@ def solve_phases(problem: Transfer, options: Collocation, kinds: Sequence[str], 
         final, np.zeros(n_final), np.zeros(n_final), objective,
         {"tol": options.ipopt_tol, "linear_solver": options.linear_solver,
          "max_iter": min(options.max_iterations, cap) if len(kinds) > 1 else options.max_iterations,
-         "print_level": 5 if options.verbose else 0, **(_WARM if warm else {})},
+         "print_level": 5 if options.verbose else 0, **(_WARM if warm else {}),
+         **(_MUMPS if options.linear_solver == "mumps" else {})},
         final_parameters=_final_parameters(problem, phase_turns),
     )
     sol = ocp.solve([c.phase_guess(guess, s, d, m) for c, s, d, m in zip(sets, starts, durations, meshes)])

@@ -88,14 +88,27 @@ def test_warm_start_from_a_result_reaches_the_same_optimum(earth_mars):
 
 
 def test_warm_start_with_a_wrong_structure_falls_back_to_the_full_solve(earth_mars):
-    # measured: from the a_c = 0.1 optimum, the kept 5-arc structure converges at a_c = 0.105 to 1593.07 d
-    # with an arc duration on its trust-region bound; the cold solve finds 1588.98 d
-    problem = EARTH_MARS.with_overrides(characteristic_acceleration=0.105 * MM_PER_S2)
+    # measured: the 5-arc optimum of a_c = 0.1 has 3 arcs at a_c = 0.11 (1526.77 d); its structure does not
+    # re-solve there in Heuristics.continuation_max_iter iterations, and the full solve finds the cold optimum
+    problem = EARTH_MARS.with_overrides(characteristic_acceleration=0.11 * MM_PER_S2)
     warm = solve_min_time(problem, initial_guess=earth_mars)
     cold = solve_min_time(problem)
     assert warm.success and cold.success and warm.verification.ok
-    assert abs(warm.flight_time - cold.flight_time) / DAY < 0.01
+    assert len(earth_mars.arcs) == 5 and len(warm.arcs) == len(cold.arcs) == 3
+    assert abs(warm.flight_time - cold.flight_time) / DAY < 1e-6
     assert "full solve" in warm.message
+
+
+def test_a_persisting_structure_re_solves_to_the_cold_optimum(earth_mars):
+    # a_c = 0.105 keeps the 5 arcs; with Ipopt's ordinary barrier the continuation attempt stopped at
+    # 1593.07 d with a duration on its trust-region bound (then the full solve ran); with the warm barrier
+    # it re-centres once and lands on the cold optimum, 1588.98 d
+    problem = EARTH_MARS.with_overrides(characteristic_acceleration=0.105 * MM_PER_S2)
+    warm = solve_min_time(problem, initial_guess=earth_mars)
+    cold = solve_min_time(problem)
+    assert warm.success and warm.verification.ok and "arc structure of the initial guess kept" in warm.message
+    assert len(warm.arcs) == len(cold.arcs) == 5
+    assert abs(warm.flight_time - cold.flight_time) / DAY < 1e-5
 
 
 def test_costates_satisfy_the_necessary_conditions(earth_mars):
