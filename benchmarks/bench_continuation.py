@@ -43,6 +43,7 @@ def run(lines, warm_barrier: bool) -> dict:
             except ValueError:  # refused by the budget (MAX_FLIGHT_TIME, ...): no solve, the chain starts again
                 out["refused"] += 1
                 out["t_f"].append(np.nan)
+                out.setdefault("arcs", []).append(0)
                 previous = None
                 continue
             out["wall"] += time.perf_counter() - tic
@@ -56,6 +57,7 @@ def run(lines, warm_barrier: bool) -> dict:
             ok = bool(result.success and result.verification is not None and result.verification.ok)
             out["verified"] += ok
             out["t_f"].append(result.flight_time / DAY if ok else np.nan)
+            out.setdefault("arcs", []).append(len(result.arcs))
             previous = result if result.success else None
     return out
 
@@ -83,11 +85,17 @@ def main(argv: list[str] | None = None) -> int:
           f"{'verified':>8s} {'refused':>7s}")
     for flag, r in rows.items():
         print(f"{'warm' if flag else 'ordinary':>9s} {r['wall']:8.1f} {r['iterations']:8d} {r['kept']:5d} "
-              f"{r['kept_first'] / max(r['kept'], 1):8.1f} {r['fell_back']:9d} {r['verified']:5d}/{len(acs) * len(lines)} {r['refused']:7d}")
+              f"{r['kept_first'] / max(r['kept'], 1):8.1f} {r['fell_back']:9d} "
+              f"{r['verified']:5d}/{len(acs) * len(lines)} {r['refused']:7d}")
     diff = np.abs(np.array(rows[True]["t_f"]) - np.array(rows[False]["t_f"]))
     both = np.isfinite(diff)
     print(f"verified under both: {both.sum()}; largest |t_f(warm) - t_f(ordinary)|: {np.max(diff[both]):.3g} d; "
           f"cases differing by more than 1e-5 d: {int(np.sum(diff[both] > 1e-5))}")
+    labels = [f"{name}, a_c = {a:.4g} mm/s^2" for name in names for a in acs]
+    for i in np.nonzero(both & (np.nan_to_num(diff) > 1e-5))[0]:
+        w, o = rows[True], rows[False]
+        print(f"  {labels[i]}: t_f {w['t_f'][i]:.4f} d ({w['arcs'][i]} arcs) with the warm barrier, "
+              f"{o['t_f'][i]:.4f} d ({o['arcs'][i]} arcs) with the ordinary one")
     return 0
 
 

@@ -3,11 +3,15 @@
 Targets (issue 2): the whole Fig. 4 grid (10 a_c values x 8 pitch angles, ten-year
 integrations at 1e-12) in under 10 s on a 2-core machine; the analytic functions
 over 10^6 points in well under a second.  Run:  python benchmarks/bench_foundation.py
+(``--record results/benchmarks/foundation.json`` also writes the rows, for ``scripts/write_speed_table.py``).
 """
 
 from __future__ import annotations
 
+import argparse
+import json
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -26,7 +30,7 @@ def best_of(fn, repeat=3):
     return min(times), out
 
 
-def main() -> None:
+def measure() -> list[tuple[str, float]]:
     ac, alpha = 0.1 * MM_PER_S2, np.radians(30)
     t = np.linspace(0.0, 10 * YEAR, 1_000_000)
     rows = []
@@ -49,6 +53,18 @@ def main() -> None:
     print(f"{'case':<{width}}  wall [s]")
     for name, sec in rows:
         print(f"{name:<{width}}  {sec:8.3f}")
+    return rows
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--record", help="write the rows to this JSON file")
+    args = parser.parse_args()
+    rows = measure()
+    if args.record:
+        Path(args.record).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.record).write_text(json.dumps({"benchmark": "bench_foundation.py", "date": time.strftime("%Y-%m-%d"),
+                                                 "rows": [{"case": n, "wall_s": s} for n, s in rows]}, indent=1) + "\n")
 
 
 if __name__ == "__main__":

@@ -3,6 +3,7 @@
     python benchmarks/bench_mintime.py            # timings, control forms, convergence
     python benchmarks/bench_mintime.py --quick    # timings only
     python benchmarks/bench_mintime.py --profile  # only where the time goes (fresh processes)
+    python benchmarks/bench_mintime.py --profile --record results/benchmarks/mintime.json
 
 Reports, for Earth-Mars (a_c = 0.1 mm/s^2, alpha_max = 30 deg):
 
@@ -72,12 +73,16 @@ _PROFILE = r"""
 import sys, time
 t0 = time.perf_counter()
 import casadi as ca
+import json
 import esail_ocp.collocation.nlp as nlp
+import esail_ocp.mintime.attempt as attempt
 import esail_ocp.mintime.solution as solution
 from esail_ocp.problems import get_problem
 from esail_ocp.mintime.solver import solve_min_time
 if sys.argv[1] == "before":  # the formulation before issue 9: SX, every NLP built
-    nlp._SYM, nlp.SOLVER_CACHE.maxsize = ca.SX, 0
+    nlp._SYM, nlp.SOLVER_CACHE.maxsize, nlp._ASSEMBLED, attempt._MUMPS = ca.SX, 0, False, {}
+if sys.argv[1] == "graph":  # issue 9's first round: MX, cached, CasADi's derivatives of the whole graph
+    nlp._ASSEMBLED, attempt._MUMPS = False, {}
 spent = [0.0]
 verify = solution.verify_controls
 def timed(*a, **k):
@@ -99,20 +104,45 @@ for label in ("cold", "second"):
     print(f"{sys.argv[1]:>6s} {label:>6s} {wall:7.3f} {build:9.3f} {ipopt:7.3f} {spent[0]:7.3f} "
           f"{wall - build - ipopt - spent[0]:6.3f} {c.hits - h0:3d}/{c.misses - m0:<3d} {r.iterations:5d} "
           f"{r.flight_time / 86400:.9f} {r.verification.ok} (imports {imports:.2f} s)", flush=True)
+    print("JSON " + json.dumps({"formulation": sys.argv[1], "solve": label, "wall_s": wall, "build_s": build,
+                                "ipopt_s": ipopt, "verify_s": spent[0], "hits": c.hits - h0, "misses": c.misses - m0,
+                                "iterations": r.iterations, "t_f_days": r.flight_time / 86400,
+                                "verified": bool(r.verification.ok)}), flush=True)
 """
 
 
-def profile(repeat: int) -> None:
-    """Earth-Mars cold in a fresh process, then again in the same process: where the time goes."""
+def profile(repeat: int, record: str | None = None) -> None:
+    """Earth-Mars cold in a fresh process, then again in the same process: where the time goes.
+
+    With ``record``, the best (least wall time) of the ``repeat`` runs of each formulation and solve is
+    written there as JSON, for ``scripts/write_findings.py``'s speed table.
+    """
+    import json
     import subprocess
 
     print(f"\n== where the time goes: Earth-Mars, fresh process each ({repeat} runs per formulation) ==")
-    print("before = SX NLPs, none kept (the formulation before issue 9); after = MX NLPs, parametric, cached")
+    print("before = SX NLPs, none kept (the formulation before issue 9); graph = MX NLPs, parametric, cached, "
+          "CasADi's derivatives of the whole graph; after = the same with the Jacobian and Hessian assembled node by "
+          "node and MUMPS ordering by QAMD")
     print(f"{'':>6s} {'solve':>6s} {'wall[s]':>7s} {'build[s]':>9s} {'Ipopt':>7s} {'verify':>7s} {'rest':>6s} "
           f"{'hit/miss':>8s} {'it':>5s} {'t_f [d]':>14s} verified")
+    best: dict[str, dict] = {}
     for _ in range(repeat):
-        for which in ("before", "after"):
-            subprocess.run([sys.executable, "-c", _PROFILE, which], check=True)
+        for which in ("before", "graph", "after"):
+            out = subprocess.run([sys.executable, "-c", _PROFILE, which], check=True, capture_output=True, text=True)
+            for line in out.stdout.splitlines():
+                if line.startswith("JSON "):
+                    row = json.loads(line[5:])
+                    key = f"{row['formulation']} {row['solve']}"
+                    if key not in best or row["wall_s"] < best[key]["wall_s"]:
+                        best[key] = row
+                else:
+                    print(line, flush=True)
+    if record:
+        Path(record).parent.mkdir(parents=True, exist_ok=True)
+        Path(record).write_text(json.dumps({"benchmark": "bench_mintime.py --profile", "repeat": repeat,
+                                            "date": time.strftime("%Y-%m-%d"), "best": best}, indent=1) + "\n")
+        print(f"best of {repeat} written to {record}")
 
 
 def control_forms() -> None:
@@ -144,8 +174,9 @@ def main() -> int:
     parser.add_argument("--repeat", type=int, default=3)
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--profile", action="store_true", help="only the fresh-process profile")
+    parser.add_argument("--record", help="write the profile's best runs to this JSON file")
     args = parser.parse_args()
-    profile(args.repeat)
+    profile(args.repeat, args.record)
     if args.profile:
         return 0
     pipeline(args.repeat)

@@ -2,6 +2,8 @@
 
     python benchmarks/bench_revolutions.py            # both tables (a few minutes)
     python benchmarks/bench_revolutions.py --quick    # the short transfers and the mesh table only
+    python benchmarks/bench_revolutions.py --record results/benchmarks/revolutions.json
+    python benchmarks/bench_revolutions.py --build   # NLP construction against nodes only (about a minute)
 
 Revolutions: circle-to-circle transfers from 1 AU to Mars, Venus and Mercury at
 smaller and smaller a_c and alpha_max, each solved cold (the default pipeline,
@@ -45,9 +47,16 @@ def _timed(problem, options=None):
     return r, wall, c.build_seconds - b0, c.solve_seconds - s0
 
 
+ROWS: list[dict] = []
+
+
 def _row(label, r, wall, build, ipopt):
     last = r.stages[-1]
     node_it = sum(s.nodes * s.iterations for s in r.stages)
+    ROWS.append({"case": label, "revolutions": r.revolutions, "t_f_days": r.flight_time / DAY, "nodes": last.nodes,
+                 "iterations": r.iterations, "wall_s": wall, "build_s": build, "ipopt_s": ipopt,
+                 "us_per_node_iteration": 1e6 * ipopt / max(node_it, 1),
+                 "verified": bool(r.success and r.verification.ok)})
     print(f"{label:28s} {r.revolutions:6.1f} {r.flight_time / DAY:9.1f} {last.nodes:6d} {r.iterations:6d} "
           f"{wall:8.2f} {build:7.2f} {ipopt:7.2f} {wall - build - ipopt:6.2f} "
           f"{1e6 * ipopt / max(node_it, 1):9.2f} {str(r.success and r.verification.ok):>8s}", flush=True)
@@ -74,12 +83,59 @@ def mesh_size() -> None:
         _row(f"{n} x 4", *_timed(EARTH_MARS, o))
 
 
+def build_scaling() -> None:
+    """NLP construction and one Ipopt iteration on uniform meshes of 100 to 3200 intervals x 4, with the
+    Jacobian and Hessian assembled node by node and with CasADi's derivatives of the whole graph."""
+    import esail_ocp.mintime.attempt as attempt
+    from esail_ocp.collocation.transcription import Mesh
+    from esail_ocp.mintime.guess import analytic_guess, eq5_thrust_time
+
+    print("\n== NLP construction against nodes (Earth-Mars, one uniform N x 4 mesh, one Ipopt iteration) ==")
+    print(f"{'intervals':>9s} {'nodes':>6s} {'assembled: build [s]':>21s} {'1st iteration [s]':>17s} "
+          f"{'CasADi graph: build [s]':>23s} {'1st iteration [s]':>17s}")
+    guess = analytic_guess(EARTH_MARS)
+    options = Collocation(max_iterations=1)
+    saved = nlp._ASSEMBLED, dict(attempt._MUMPS)
+    try:
+        for n in (100, 200, 400, 800, 1600, 3200):
+            mesh, row = Mesh.uniform(n, 4), []
+            for assembled in (True, False):
+                nlp._ASSEMBLED = assembled
+                attempt._MUMPS.clear()
+                attempt._MUMPS.update(saved[1] if assembled else {})
+                nlp.SOLVER_CACHE.clear()
+                tic = time.perf_counter()
+                attempt.solve_phases(EARTH_MARS, options, ("sector",), (mesh,), guess, (0.0,), (float(guess.t[-1]),),
+                                     None, eq5_thrust_time(EARTH_MARS))
+                wall = time.perf_counter() - tic
+                build = nlp.SOLVER_CACHE.build_seconds
+                row += [build, wall - build]
+            print(f"{n:9d} {mesh.n_nodes:6d} {row[0]:21.2f} {row[1]:17.2f} {row[2]:23.2f} {row[3]:17.2f}", flush=True)
+    finally:
+        nlp._ASSEMBLED = saved[0]
+        attempt._MUMPS.clear()
+        attempt._MUMPS.update(saved[1])
+        nlp.SOLVER_CACHE.clear()
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true")
+    parser.add_argument("--record", help="write the rows to this JSON file (for scripts/write_speed_table.py)")
+    parser.add_argument("--build", action="store_true", help="only the NLP construction against nodes")
     args = parser.parse_args()
+    if args.build:
+        build_scaling()
+        return 0
     revolutions(args.quick)
     mesh_size()
+    if args.record:
+        import json
+
+        Path(args.record).parent.mkdir(parents=True, exist_ok=True)
+        name = "bench_revolutions.py" + (" --quick" if args.quick else "")
+        Path(args.record).write_text(json.dumps({"benchmark": name, "date": time.strftime("%Y-%m-%d"), "rows": ROWS},
+                                                indent=1) + "\n")
     print("nodes: of the last Ipopt solve; us/node/it: Ipopt seconds over the sum of nodes x iterations of all solves")
     return 0
 

@@ -5,12 +5,14 @@ Usage::
     python benchmarks/bench_study.py                 # 1 and 2 workers
     python benchmarks/bench_study.py --cold          # also all cases cold (no continuation)
     python benchmarks/bench_study.py --workers 1 2 --cases 20 --ac 0.1 1.0
+    python benchmarks/bench_study.py --cold --record results/benchmarks/study.json
 
 Each run solves every case from scratch (``resume=False``) in its own
 temporary folder.  One worker runs in this process; more run in a local
 process pool.  The sweep is cut into continuation chains of
-``--chain-length`` cases (10 by default: two chains, one per core), the same
-for every worker count, so every run computes the same numbers.  The one-worker
+about ``--chain-length`` cases (10 by default: two chains, one per core) of
+near-equal estimated work (:mod:`esail_ocp.studies.balance`), the same for
+every worker count, so every run computes the same numbers.  The one-worker
 runs (in this process) also print where the time goes: NLP construction, Ipopt
 and the rest (verification, mesh error, records), and the solver cache's hits
 and misses.  Targets (issue 9, on an otherwise idle 2-core machine):
@@ -43,9 +45,11 @@ def bench(study: Study, workers: int, label: str) -> dict:
         result = run_study(study, tmp, workers=workers, resume=False, progress=False, plots=False)
         wall = time.perf_counter() - start
     after = cache.stats()
+    profile = {}
     if workers == 1:  # solved in this process: its solver cache saw every NLP
         build, ipopt = (after[k] - before[k] for k in ("build_seconds", "solve_seconds"))
         hits, misses = (after[k] - before[k] for k in ("hits", "misses"))
+        profile = {"build_s": build, "ipopt_s": ipopt, "hits": hits, "misses": misses}
         print(f"  {label}, 1 worker: {wall:.2f} s wall = NLP construction {build:.2f} s + Ipopt {ipopt:.2f} s + "
               f"verification and the rest {wall - build - ipopt:.2f} s; solver cache {hits} hits / {misses} misses",
               flush=True)
@@ -59,6 +63,7 @@ def bench(study: Study, workers: int, label: str) -> dict:
         "iter_warm": np.mean([r["iterations"] or 0 for r in warm]) if warm else float("nan"),
         "case_wall": sum(r["wall_time_s"] or 0 for r in records),
         "t_f": [r["t_f_days"] for r in records],
+        **profile,
     }
 
 
@@ -70,6 +75,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--workers", nargs="+", type=int, default=[1, 2])
     parser.add_argument("--chain-length", type=int, default=10)
     parser.add_argument("--cold", action="store_true", help="also run every case cold (chain length 1)")
+    parser.add_argument("--record", help="write the runs to this JSON file (for scripts/write_speed_table.py)")
     args = parser.parse_args(argv)
     acs = tuple(float(v) * MM_PER_S2 for v in np.geomspace(args.ac[0], args.ac[1], args.cases))
     study = Study("bench-ac-sweep", "earth-mars", characteristic_acceleration=acs, chain_length=args.chain_length)
@@ -92,6 +98,16 @@ def main(argv: list[str] | None = None) -> int:
     if args.cold:
         diff = np.nanmax(np.abs(np.array(rows[-1]["t_f"]) - np.array(rows[0]["t_f"])))
         print(f"largest |t_f(cold) - t_f(continuation)|: {diff:.3g} days")
+    if args.record:
+        import json
+
+        Path(args.record).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.record).write_text(json.dumps({
+            "benchmark": "bench_study.py" + (" --cold" if args.cold else ""), "cases": args.cases,
+            "ac_mm_s2": list(args.ac), "chains": len(study.chains()), "date": time.strftime("%Y-%m-%d"),
+            "same_t_f_across_workers": bool(same),
+            "runs": [{k: v for k, v in r.items() if k != "t_f"} for r in rows]}, indent=1) + "\n")
+        print(f"written to {args.record}")
     return 0
 
 

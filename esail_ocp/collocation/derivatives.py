@@ -106,7 +106,7 @@ def _node_functions(phase, nx: int, n_p_ode: int, n_p_path: int):
     nu = ca.SX.sym("nu", nx)
     phi = -T * h * ca.dot(nu, f)
     jac_f, jr, jc = _nonzeros(-T * h * ca.jacobian(f, z))
-    inputs, names = [x, v, p_ode, p_path, T, h], ["x", "v", "p", "pp", "T", "h"]
+    inputs = [x, v, p_ode, p_path, T, h]
     outputs, layout = [jac_f, -h * f], {"jac_f": (jr, jc)}
     if phase.path is not None:
         g = phase.path(x, v, p_path)

@@ -44,7 +44,7 @@ _NOT_STARTED = ("Invalid_Option", "Invalid_Problem_Definition", "Not_Enough_Degr
 """Ipopt statuses of a solve that never iterated: CasADi's ``iter_count`` is then not set (read as garbage)."""
 
 
-@functools.lru_cache(maxsize=None)
+@functools.cache
 def linear_solver_available(name: str) -> bool:
     """Whether this Ipopt build can use the linear solver ``name`` (one tiny solve, once per process).
 

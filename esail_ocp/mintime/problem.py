@@ -201,11 +201,13 @@ class Heuristics:
         Iterations of a continuation attempt: a neighbour's structure that persists re-solves in <= 21 on the
         a_c sweeps (15 % steps); failed attempts spent 26-60 at 60.
     continuation_warm_barrier : bool
-        Start a continuation attempt with the warm-start barrier (``mu_init`` 1e-6, bound push 1e-9) although
-        the neighbour's optimum is infeasible here: over 80 cases of two a_c lines (Earth-Mars and Earth-Venus,
-        40 per decade) its first solve took 11.5 iterations on average where the structure persisted, against
-        20.6 with Ipopt's ordinary barrier, and the structure persisted in 63 cases against 58
-        (``benchmarks/bench_continuation.py``).
+        Start a continuation attempt with the warm-start barrier (``mu_init`` 1e-6, bound push 1e-9) rather
+        than Ipopt's ordinary one, although the neighbour's optimum is infeasible here.  Off by default
+        (``benchmarks/bench_continuation.py``): on two a_c lines of 40 per decade (Earth-Mars, Earth-Venus) it
+        keeps the neighbour's structure more often (63 of 78 warm cases against 58) and cuts the Ipopt
+        iterations by 23 %, with the same t_f everywhere; on three lines of the radius map (0.387, 1.524 and
+        3.3 AU, 35 a_c 10.6 % apart) it cuts them by 11 % but keeps, at 3.3 AU and 0.438 mm/s^2, a 3-arc
+        extremal 40.2 d slower than the 5-arc optimum the ordinary barrier's full solve finds.
     continuation_recentres : int
         Re-centrings of a continuation attempt that converges with an arc on its trust-region bound: the arcs
         of a neighbour move by more than the trust region.
@@ -246,7 +248,7 @@ class Heuristics:
     bound_tolerance: float = 1e-6
     warm_max_iter: int = 400
     continuation_max_iter: int = 30
-    continuation_warm_barrier: bool = True
+    continuation_warm_barrier: bool = False
     continuation_recentres: int = 2
     structure_retries: int = 2
     max_insertions: int = 2

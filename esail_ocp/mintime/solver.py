@@ -273,8 +273,8 @@ def warm_structure(ctx: SolveContext, guess: GuessLike, log: SolveLog,
     """
     h = ctx.heuristics
     arcs = [a for a in guess.arcs if a.end > a.start]
-    # the optimum of another problem is infeasible here, yet near enough for the warm barrier to pay
-    # (Heuristics.continuation_warm_barrier)
+    # the optimum of another problem is infeasible here: Ipopt's ordinary barrier unless
+    # Heuristics.continuation_warm_barrier asks for the warm one
     own = getattr(guess, "problem", None) == ctx.problem
     local = log.branch()
     att = resolve_structure(ctx, None, guess, arcs, AttemptPolicy.continuation(h, own), local, meshes)

@@ -145,7 +145,8 @@ def run_study(
         :class:`concurrent.futures.Executor` (left open), a
         ``distributed.Client`` (left open), or a Dask scheduler address
         ``"tcp://HOST:PORT"`` (a client is opened and closed here).  A local pool lives for the whole
-        call (grid and refinement rounds): its workers keep their solver caches; the chains with the most estimated work go first.
+        call (grid and refinement rounds): its workers keep their solver caches; the chains with the most
+        estimated work go first.
         The numbers do not depend on the executor (a cached NLP answers bit for bit as a fresh one).
     workers : int, optional
         Size of the local process pool; all cores by default.

@@ -18,10 +18,10 @@ from esail_ocp.collocation.cache import SolverCache
 from esail_ocp.collocation.transcription import Mesh
 from esail_ocp.constants import MM_PER_S2
 from esail_ocp.mintime import attempt
-from esail_ocp.mintime.controls_huo import phase_kinds
 from esail_ocp.mintime.controls import control_set
+from esail_ocp.mintime.controls_huo import phase_kinds
 from esail_ocp.problems import EARTH_MARS, get_problem
-from tests.collocation.test_bryson_ho import MASS_FLOW, THRUST, T_FINAL, _ode, _unit_disc
+from tests.collocation.test_bryson_ho import MASS_FLOW, T_FINAL, THRUST, _ode, _unit_disc
 
 
 def _esail(problem, kinds, meshes, durations):

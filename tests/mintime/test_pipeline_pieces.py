@@ -251,10 +251,10 @@ def test_solve_log_and_policies():
     assert branch.stages is log.stages and log.message("converged") == "converged"
     assert branch.message() == "tentative"
     h = Heuristics(continuation_max_iter=7)
-    assert AttemptPolicy.continuation(h, own=False) == AttemptPolicy("warm phases", True, 0, 7, 2)
-    ordinary = Heuristics(continuation_max_iter=7, continuation_warm_barrier=False)
-    assert AttemptPolicy.continuation(ordinary, own=False).first_warm is False
-    assert AttemptPolicy.continuation(ordinary, own=True).first_warm is True
+    assert AttemptPolicy.continuation(h, own=False) == AttemptPolicy("warm phases", False, 0, 7, 2)
+    assert AttemptPolicy.continuation(h, own=True).first_warm is True
+    warm = Heuristics(continuation_max_iter=7, continuation_warm_barrier=True)
+    assert AttemptPolicy.continuation(warm, own=False).first_warm is True
     assert AttemptPolicy.refinement(h).max_retries == h.structure_retries
     assert Spent(refinements=1, collapses=1, retries=2).stage_name("phases") == "phases 2 (retry 2)"
 

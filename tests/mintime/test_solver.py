@@ -99,16 +99,20 @@ def test_warm_start_with_a_wrong_structure_falls_back_to_the_full_solve(earth_ma
     assert "full solve" in warm.message
 
 
-def test_a_persisting_structure_re_solves_to_the_cold_optimum(earth_mars):
-    # a_c = 0.105 keeps the 5 arcs; with Ipopt's ordinary barrier the continuation attempt stopped at
-    # 1593.07 d with a duration on its trust-region bound (then the full solve ran); with the warm barrier
+def test_the_warm_barrier_re_solves_a_persisting_structure_to_the_cold_optimum(earth_mars):
+    # a_c = 0.105 keeps the 5 arcs; with Ipopt's ordinary barrier (the default) the continuation attempt stops
+    # at 1593.07 d with a duration on its trust-region bound and the full solve runs; with the warm barrier
     # it re-centres once and lands on the cold optimum, 1588.98 d
     problem = EARTH_MARS.with_overrides(characteristic_acceleration=0.105 * MM_PER_S2)
-    warm = solve_min_time(problem, initial_guess=earth_mars)
+    options = Collocation(heuristics={"continuation_warm_barrier": True})
+    warm = solve_min_time(problem, options, initial_guess=earth_mars)
+    default = solve_min_time(problem, initial_guess=earth_mars)
     cold = solve_min_time(problem)
     assert warm.success and warm.verification.ok and "arc structure of the initial guess kept" in warm.message
-    assert len(warm.arcs) == len(cold.arcs) == 5
+    assert "full solve" in default.message
+    assert len(warm.arcs) == len(cold.arcs) == len(default.arcs) == 5
     assert abs(warm.flight_time - cold.flight_time) / DAY < 1e-5
+    assert abs(default.flight_time - cold.flight_time) / DAY < 1e-6
 
 
 def test_costates_satisfy_the_necessary_conditions(earth_mars):
