@@ -25,18 +25,30 @@ from esail_ocp.registry import get_study  # noqa: E402
 from esail_ocp.studies import read_summary, run_study  # noqa: E402
 
 
+PHYSICS = ("problem", "a_c_mm_s2", "target_radius_au", "alpha_max_deg", "target_phase_deg")
+"""The columns that name a case's physics: two runs are compared case by case on them, not on ``case_id``,
+which also hashes the numerical options (a new Heuristics field gives every case a new id)."""
+
+
+def _physics(record: dict) -> tuple:
+    return tuple(record[k] for k in PHYSICS)
+
+
 def compare(rows: list[dict], reference: Path) -> str:
-    """One line: how the table differs from the reference folder's, case by case (by case_id)."""
-    ref = {r["case_id"]: r for r in read_summary(reference)}
-    common = [r for r in rows if r["case_id"] in ref]
-    status = sum(r["status"] != ref[r["case_id"]]["status"] for r in common)
-    both = [(r, ref[r["case_id"]]) for r in common if r["status"] == "ok" == ref[r["case_id"]]["status"]]
+    """One line: how the table differs from the reference folder's, case by case (by their physics)."""
+    ref = {_physics(r): r for r in read_summary(reference)}
+    common = [r for r in rows if _physics(r) in ref]
+    status = sum(r["status"] != ref[_physics(r)]["status"] for r in common)
+    both = [(r, ref[_physics(r)]) for r in common if r["status"] == "ok" == ref[_physics(r)]["status"]]
     d_tf = max((abs(a["t_f_days"] - b["t_f_days"]) for a, b in both), default=math.nan)
     d_ratio = max((abs(a["thrust_ratio_eq5"] - b["thrust_ratio_eq5"]) for a, b in both), default=math.nan)
     arcs = sum(a["coast_arcs"] != b["coast_arcs"] for a, b in both)
     only = len(rows) - len(common) + len(ref) - len(common)
+    faster = sum(a["t_f_days"] < b["t_f_days"] - 1e-5 for a, b in both)
+    slower = sum(a["t_f_days"] > b["t_f_days"] + 1e-5 for a, b in both)
     return (f"against {reference}: {len(common)} common cases, {only} in one table only, {status} of another "
-            f"status; largest |dt_f| {d_tf:.3g} d, |d ratio| {d_ratio:.3g}, {arcs} with other coast arcs")
+            f"status; largest |dt_f| {d_tf:.3g} d, |d ratio| {d_ratio:.3g}, {arcs} with other coast arcs; "
+            f"t_f more than 1e-5 d shorter in {faster}, longer in {slower}")
 
 
 def main() -> int:

@@ -4,6 +4,7 @@
     python benchmarks/bench_revolutions.py --quick    # the short transfers and the mesh table only
     python benchmarks/bench_revolutions.py --record results/benchmarks/revolutions.json
     python benchmarks/bench_revolutions.py --build   # NLP construction against nodes only (about a minute)
+    python benchmarks/bench_revolutions.py --build --record results/benchmarks/build.json
 
 Revolutions: circle-to-circle transfers from 1 AU to Mars, Venus and Mercury at
 smaller and smaller a_c and alpha_max, each solved cold (the default pipeline,
@@ -111,6 +112,9 @@ def build_scaling() -> None:
                 build = nlp.SOLVER_CACHE.build_seconds
                 row += [build, wall - build]
             print(f"{n:9d} {mesh.n_nodes:6d} {row[0]:21.2f} {row[1]:17.2f} {row[2]:23.2f} {row[3]:17.2f}", flush=True)
+            ROWS.append({"intervals": n, "nodes": mesh.n_nodes, "assembled_build_s": row[0],
+                         "assembled_first_iteration_s": row[1], "graph_build_s": row[2],
+                         "graph_first_iteration_s": row[3]})
     finally:
         nlp._ASSEMBLED = saved[0]
         attempt._MUMPS.clear()
@@ -126,14 +130,14 @@ def main() -> int:
     args = parser.parse_args()
     if args.build:
         build_scaling()
-        return 0
-    revolutions(args.quick)
-    mesh_size()
+    else:
+        revolutions(args.quick)
+        mesh_size()
     if args.record:
         import json
 
         Path(args.record).parent.mkdir(parents=True, exist_ok=True)
-        name = "bench_revolutions.py" + (" --quick" if args.quick else "")
+        name = "bench_revolutions.py" + (" --quick" if args.quick else "") + (" --build" if args.build else "")
         Path(args.record).write_text(json.dumps({"benchmark": name, "date": time.strftime("%Y-%m-%d"), "rows": ROWS},
                                                 indent=1) + "\n")
     print("nodes: of the last Ipopt solve; us/node/it: Ipopt seconds over the sum of nodes x iterations of all solves")

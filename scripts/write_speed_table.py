@@ -6,6 +6,7 @@ Run the benchmarks with ``--record`` on an otherwise idle machine, then this scr
     python benchmarks/bench_mintime.py --profile --record results/benchmarks/mintime.json
     python benchmarks/bench_study.py --cold --record results/benchmarks/study.json
     python benchmarks/bench_revolutions.py --record results/benchmarks/revolutions.json
+    python benchmarks/bench_revolutions.py --build --record results/benchmarks/build.json
     python scripts/write_speed_table.py
 
 The study wall times come from ``results/studies/wall_times.jsonl`` (``benchmarks/bench_maps.py --record``),
@@ -54,10 +55,10 @@ def _mintime_rows(data: dict) -> list[str]:
         f"{split('graph cold')} |",
         f"| the same, SX NLPs built for every solve (before issue 9) | same | {split('before cold')} |",
         f"| Earth-Mars again in the same process (cached NLPs) | same | {second['wall_s']:.2f} s "
-        f"(Ipopt {second['ipopt_s']:.3f} s), {second['hits']} cache hits, t_f {second['t_f_days']:.6f} d; "
-        f"{best['graph second']['wall_s']:.2f} s with CasADi's derivatives |",
-        f"| best of {data['repeat']} fresh processes each, {data['date']} | | cold and second t_f differ by "
-        f"{abs(after['t_f_days'] - second['t_f_days']):.1e} d |",
+        f"(Ipopt {second['ipopt_s']:.3f} s), {second['hits']} cache hits, t_f "
+        f"{abs(after['t_f_days'] - second['t_f_days']):.1e} d from the cold solve's; "
+        f"{best['graph second']['wall_s']:.2f} s with CasADi's derivatives (best of {data['repeat']}, "
+        f"{data['date']}) |",
     ]
 
 
@@ -87,6 +88,18 @@ def _revolution_table(data: dict) -> list[str]:
         lines.append(f"| {r['case']} | {r['revolutions']:.1f} | {r['t_f_days']:.1f} | {r['nodes']} | {r['iterations']} "
                      f"| {r['wall_s']:.2f} | {r['build_s']:.2f} | {r['ipopt_s']:.2f} | "
                      f"{r['us_per_node_iteration']:.2f} | {r['verified']} |")
+    return lines
+
+
+def _build_table(data: dict) -> list[str]:
+    lines = ["", f"NLP construction against nodes (`python benchmarks/{data['benchmark']}`, {data['date']}; Earth-Mars "
+             "on one uniform N x 4 mesh, then one Ipopt iteration):", "",
+             "| intervals | nodes | build, assembled derivatives [s] | first iteration [s] "
+             "| build, CasADi's derivatives of the graph [s] | first iteration [s] |", "|---|---|---|---|---|---|"]
+    for r in data["rows"]:
+        lines.append(f"| {r['intervals']} | {r['nodes']} | {r['assembled_build_s']:.2f} | "
+                     f"{r['assembled_first_iteration_s']:.2f} | {r['graph_build_s']:.2f} | "
+                     f"{r['graph_first_iteration_s']:.2f} |")
     return lines
 
 
@@ -123,6 +136,9 @@ def speed_section() -> str:
     revolutions = _load("revolutions")
     if revolutions is not None:
         lines += _revolution_table(revolutions)
+    build = _load("build")
+    if build is not None:
+        lines += _build_table(build)
     lines += _study_walls()
     return "\n".join(lines + [END])
 

@@ -45,13 +45,16 @@ MAX_RADIUS = 1000.0 * AU
 MAX_FLIGHT_TIME = 100.0 * YEAR
 """Longest Eq. (5) thrust time [s]: a century, beyond any mission (the paper's t* >= 59.2 years is inside)."""
 
-MAX_REVOLUTIONS = 80.0
-"""Most revolutions of the spiral: 16 times the paper's transfers (3-5) and 4 times the widest shipped sweep (18);
-the mesh follows at 12 intervals per revolution, 23 000 variables there."""
+MAX_REVOLUTIONS = 120.0
+"""Most revolutions of the spiral: 24 times the paper's transfers (3-5).  The 86-revolution Mercury spiral (a_c =
+0.05 mm/s^2, alpha_max = 10 deg, about 30 000 variables on its largest mesh) solves and verifies in 30 s, 29 of them in
+811 Ipopt iterations, 0.7 s building its NLPs; the mesh follows at 12 intervals per revolution."""
 
 MAX_NLP_VARIABLES = 100_000
-"""Most variables of one NLP: 4000 intervals of degree 4 took 0.4 GB and 12 s to build (1000: 0.15 GB, 1 s); the
-build time grows with the square of the size (16 000 intervals: 1.3 GB, 5 minutes), and Ipopt's time with it."""
+"""Most variables of one NLP: 4000 intervals of degree 4 (96 000 variables) take 0.36 GB and 0.9 s to build and
+about 0.45 s per Ipopt iteration; 16 000 intervals 1.3 GB, 4.3 s and 2 s per iteration.  The construction is
+linear in the size (the Jacobian and Hessian are assembled node by node), Ipopt's time is not quite, and a solve
+takes hundreds of iterations: beyond this a single solve takes many minutes."""
 
 _UNIT_HINT_BELOW = 1.0e4
 """A radius below this [m] was almost certainly given in AU (1.524 for Mars): the message says so."""
