@@ -113,8 +113,9 @@ def _wall_times(name: str) -> str:
     if not WALL_TIMES.exists():
         return "not measured"
     entries = [json.loads(line) for line in WALL_TIMES.read_text().splitlines() if line.strip()]
-    parts = [f"{e['wall_s'] / 60:.1f} min on a {e['executor']} of {e['workers']} workers ({e['solved_now']} "
-             f"solves{_agreement(e.get('comparison', ''))})" for e in entries if e["study"] == name]
+    parts = [f"{e['wall_s'] / 60:.1f} min on a {e['executor']} of {e['workers']} workers on {e['date']} "
+             f"({e['solved_now']} solves{_agreement(e.get('comparison', ''))})"
+             for e in reversed(entries) if e["study"] == name]  # newest first: the first wrote this table
     return "; ".join(parts) if parts else "not measured"
 
 
@@ -126,8 +127,9 @@ def _agreement(comparison: str) -> str:
         return ""
     only, status, d_tf, d_ratio, arcs = found.groups()
     if (only, status, d_tf, d_ratio, arcs) == ("0", "0", "0", "0", "0"):
-        return ", the same status, t_f, thrust ratio and coast arcs in every case as the committed table, bit for bit"
-    return (f"; against the committed table: {status} of another status, largest |dt_f| {d_tf} d, "
+        return (", the same status, t_f, thrust ratio and coast arcs in every case as the table then committed, "
+                "bit for bit")
+    return (f"; against the table it replaced: {status} of another status, largest |dt_f| {d_tf} d, "
             f"{arcs} with other coast arcs")
 
 

@@ -78,29 +78,30 @@ def _study_rows(data: dict) -> list[str]:
     return rows
 
 
+def _table(caption: str, header: list[str], rows: list[list[str]]) -> list[str]:
+    """A captioned Markdown table, after a blank line."""
+    return ["", caption, "", "| " + " | ".join(header) + " |", "|" + "---|" * len(header),
+            *("| " + " | ".join(row) + " |" for row in rows)]
+
+
 def _revolution_table(data: dict) -> list[str]:
-    rows = [r for r in data["rows"] if " x 4" not in r["case"]]
-    lines = ["", f"Seconds per case against revolutions (`python benchmarks/{data['benchmark']}`, {data['date']}; "
-             "each case cold, the default pipeline):", "",
-             "| case | revolutions | t_f [d] | nodes | Ipopt it | wall [s] | NLP build [s] | Ipopt [s] "
-             "| Ipopt us per node and iteration | verified |", "|---|---|---|---|---|---|---|---|---|---|"]
-    for r in rows:
-        lines.append(f"| {r['case']} | {r['revolutions']:.1f} | {r['t_f_days']:.1f} | {r['nodes']} | {r['iterations']} "
-                     f"| {r['wall_s']:.2f} | {r['build_s']:.2f} | {r['ipopt_s']:.2f} | "
-                     f"{r['us_per_node_iteration']:.2f} | {r['verified']} |")
-    return lines
+    rows = [[r["case"], f"{r['revolutions']:.1f}", f"{r['t_f_days']:.1f}", str(r["nodes"]), str(r["iterations"]),
+             f"{r['wall_s']:.2f}", f"{r['build_s']:.2f}", f"{r['ipopt_s']:.2f}", f"{r['us_per_node_iteration']:.2f}",
+             str(r["verified"])] for r in data["rows"] if " x 4" not in r["case"]]
+    return _table(f"Seconds per case against revolutions (`python benchmarks/{data['benchmark']}`, {data['date']}; "
+                  "each case cold, the default pipeline):",
+                  ["case", "revolutions", "t_f [d]", "nodes", "Ipopt it", "wall [s]", "NLP build [s]", "Ipopt [s]",
+                   "Ipopt us per node and iteration", "verified"], rows)
 
 
 def _build_table(data: dict) -> list[str]:
-    lines = ["", f"NLP construction against nodes (`python benchmarks/{data['benchmark']}`, {data['date']}; Earth-Mars "
-             "on one uniform N x 4 mesh, then one Ipopt iteration):", "",
-             "| intervals | nodes | build, assembled derivatives [s] | first iteration [s] "
-             "| build, CasADi's derivatives of the graph [s] | first iteration [s] |", "|---|---|---|---|---|---|"]
-    for r in data["rows"]:
-        lines.append(f"| {r['intervals']} | {r['nodes']} | {r['assembled_build_s']:.2f} | "
-                     f"{r['assembled_first_iteration_s']:.2f} | {r['graph_build_s']:.2f} | "
-                     f"{r['graph_first_iteration_s']:.2f} |")
-    return lines
+    rows = [[str(r["intervals"]), str(r["nodes"]), f"{r['assembled_build_s']:.2f}",
+             f"{r['assembled_first_iteration_s']:.2f}", f"{r['graph_build_s']:.2f}",
+             f"{r['graph_first_iteration_s']:.2f}"] for r in data["rows"]]
+    return _table(f"NLP construction against nodes (`python benchmarks/{data['benchmark']}`, {data['date']}; "
+                  "Earth-Mars on one uniform N x 4 mesh, then one Ipopt iteration):",
+                  ["intervals", "nodes", "build, assembled derivatives [s]", "first iteration [s]",
+                   "build, CasADi's derivatives of the graph [s]", "first iteration [s]"], rows)
 
 
 def _study_walls() -> list[str]:
@@ -112,17 +113,17 @@ def _study_walls() -> list[str]:
     for e in entries:
         if e["executor"] == "process pool":
             pool.setdefault(e["study"], []).append(e)
-    lines = ["", "Shipped studies on a process pool of 2 workers (`python benchmarks/bench_maps.py NAME --out DIR "
-             "--compare results/studies/NAME --record results/studies/wall_times.jsonl`; the earlier run is the one "
-             "before it in that file):", "",
-             "| study | cases | wall | earlier wall | sum of case solve times | against the table it replaced |",
-             "|---|---|---|---|---|---|"]
+    rows = []
     for name, runs in pool.items():
         last = runs[-1]
         earlier = f"{runs[-2]['wall_s']:.1f} s ({runs[-2]['date']})" if len(runs) > 1 else ""
-        lines.append(f"| {name} | {last['cases']} | {last['wall_s']:.1f} s ({last['date']}) | {earlier} | "
-                     f"{last['sum_of_case_solve_times_s']:.0f} s | {last['comparison'] or '(none)'} |")
-    return lines
+        rows.append([name, str(last["cases"]), f"{last['wall_s']:.1f} s ({last['date']})", earlier,
+                     f"{last['sum_of_case_solve_times_s']:.0f} s", last["comparison"] or "(none)"])
+    return _table("Shipped studies on a process pool of 2 workers (`python benchmarks/bench_maps.py NAME --out DIR "
+                  "--compare results/studies/NAME --record results/studies/wall_times.jsonl`; the earlier run is "
+                  "the one before it in that file):",
+                  ["study", "cases", "wall", "earlier wall", "sum of case solve times",
+                   "against the table it replaced"], rows)
 
 
 def speed_section() -> str:

@@ -21,7 +21,7 @@ and the ``(x_N, t_f)`` Hessian of ``sigma J + nu_f.g_f`` spread over every
 ``T_k``.  Each block is an SX function of one node, mapped over the nodes of
 its phase, and the nonzeros are summed into place by one constant sparse
 matrix: construction and evaluation are linear in the nodes.
-:mod:`tests.collocation.test_derivatives` checks both against CasADi's own
+``tests/collocation/test_derivatives.py`` checks both against CasADi's own
 derivatives of the same NLP.
 """
 
