@@ -167,7 +167,8 @@ _SYM = ca.MX
 linear in the nodes (an SX graph of Earth-Mars's 245 nodes took ~0.13 s, superlinear in the nodes)."""
 _ASSEMBLED = True
 """Give Ipopt the Jacobian and Hessian assembled node by node (:mod:`esail_ocp.collocation.derivatives`)
-instead of CasADi's derivatives of the whole MX graph (False: the construction of issue 9's first round)."""
+instead of CasADi's derivatives of the whole MX graph (False: the construction of issue 9's first round).
+Not part of the solver cache's key: clear :data:`SOLVER_CACHE` after changing it (the benchmarks do)."""
 
 
 def _defect_matrix(mesh: Mesh) -> ca.DM:
