@@ -5,6 +5,7 @@
     python benchmarks/bench_revolutions.py --record results/benchmarks/revolutions.json
     python benchmarks/bench_revolutions.py --build   # NLP construction against nodes only (about a minute)
     python benchmarks/bench_revolutions.py --build --record results/benchmarks/build.json
+    python benchmarks/bench_revolutions.py --barrier # the first mesh's barrier on long spirals, both ways
 
 Revolutions: circle-to-circle transfers from 1 AU to Mars, Venus and Mercury at
 smaller and smaller a_c and alpha_max, each solved cold (the default pipeline,
@@ -122,12 +123,30 @@ def build_scaling() -> None:
         nlp.SOLVER_CACHE.clear()
 
 
+def barrier() -> None:
+    """First-mesh iterations and t_f with ``Heuristics.long_spiral_mu_init`` and with Ipopt's ordinary barrier."""
+    print("\n== the first mesh's barrier (cold, default pipeline): long-spiral mu_init against Ipopt's 0.1 ==")
+    print(f"{'case':28s} {'rev':>6s} {'mesh 0 it':>9s} {'ordinary':>9s} {'wall [s]':>8s} {'ordinary':>9s} "
+          f"{'t_f [d]':>12s} {'ordinary':>12s}")
+    ordinary = Collocation(heuristics={"long_spiral_revolutions": 1e9})
+    for problem, a_c, alpha in CASES:
+        p = problem.with_overrides(characteristic_acceleration=a_c * MM_PER_S2, alpha_max=math.radians(alpha))
+        (r, wall, _, _), (o, wall_o, _, _) = _timed(p), _timed(p, ordinary)
+        print(f"{problem.name + f' {a_c:g} mm/s^2 {alpha:g} deg':28s} {r.revolutions:6.1f} "
+              f"{r.stages[0].iterations:9d} {o.stages[0].iterations:9d} {wall:8.2f} {wall_o:9.2f} "
+              f"{r.flight_time / DAY:12.4f} {o.flight_time / DAY:12.4f}", flush=True)
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true")
     parser.add_argument("--record", help="write the rows to this JSON file (for scripts/write_speed_table.py)")
     parser.add_argument("--build", action="store_true", help="only the NLP construction against nodes")
+    parser.add_argument("--barrier", action="store_true", help="only the first mesh's barrier, both ways")
     args = parser.parse_args()
+    if args.barrier:
+        barrier()
+        return 0
     if args.build:
         build_scaling()
     else:

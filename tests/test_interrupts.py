@@ -36,8 +36,9 @@ ENDLESS_NLP = textwrap.dedent("""
     print("returned", solver.stats()["return_status"], flush=True)
 """)
 
-SLOW_SOLVE = ["solve", "earth-mars", "--ac", "0.03", "--intervals", "300", "--degree", "6", "--no-plots"]
-"""About 10 s on one core, so that the signal lands inside the work."""
+SLOW_SOLVE = ["solve", "earth-mars", "--ac", "0.02", "--intervals", "600", "--degree", "6", "--no-plots"]
+"""About 13 s on one core (the 0.03 mm/s^2, 300-interval solve of earlier rounds now takes 2.3 s), so that the
+signal lands inside the work."""
 
 
 def _default_sigint() -> None:

@@ -106,13 +106,15 @@ def _final_parameters(problem: Transfer, phase_turns: int | None) -> np.ndarray:
 
 def solve_phases(problem: Transfer, options: Collocation, kinds: Sequence[str], meshes: Sequence[Mesh],
                  guess: GuessLike, starts: Sequence[float], durations: Sequence[float], phase_turns: int | None,
-                 thrust_time_eq5: float, warm: bool = False, max_iter: int | None = None) -> Attempt:
+                 thrust_time_eq5: float, warm: bool = False, max_iter: int | None = None,
+                 mu_init: float | None = None) -> Attempt:
     """Solve the NLP with one phase per control set ``kinds[j]`` on ``meshes[j]`` from an SI ``guess``.
 
     ``starts`` and ``durations`` [s] place the phases on the guess; ``warm``
     keeps the barrier off the guess's active bounds; ``max_iter`` caps the
     Ipopt iterations of a multi-phase solve (a single phase gets
-    ``options.max_iterations``).
+    ``options.max_iterations``); ``mu_init`` starts a cold solve's barrier there
+    instead of at Ipopt's 0.1.
     """
     tic = time.perf_counter()
     sets = [control_set(k) for k in kinds]
@@ -129,7 +131,8 @@ def solve_phases(problem: Transfer, options: Collocation, kinds: Sequence[str], 
         final, np.zeros(n_final), np.zeros(n_final), objective,
         {"tol": options.ipopt_tol, "linear_solver": options.linear_solver,
          "max_iter": min(options.max_iterations, cap) if len(kinds) > 1 else options.max_iterations,
-         "print_level": 5 if options.verbose else 0, **(_WARM if warm else {}),
+         "print_level": 5 if options.verbose else 0,
+         **(_WARM if warm else ({"mu_init": mu_init} if mu_init is not None else {})),
          **(_MUMPS if options.linear_solver == "mumps" else {})},
         final_parameters=_final_parameters(problem, phase_turns),
     )

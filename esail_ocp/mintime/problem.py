@@ -217,6 +217,14 @@ class Heuristics:
         Rounds of inserting the arcs the switching function asks for.
     max_collapses : int
         Re-meshes after vanished arcs that do not count against ``Collocation.phase_refinements``.
+    long_spiral_revolutions, long_spiral_mu_init : float
+        The first mesh of a guess with at least ``long_spiral_revolutions`` revolutions starts Ipopt's barrier
+        at ``long_spiral_mu_init`` instead of Ipopt's 0.1: the analytic spiral of a long transfer is close
+        to its optimum, and the ordinary barrier spends most of its iterations walking back to it.  Measured
+        (``benchmarks/bench_revolutions.py --barrier``): at 9.7-44 revolutions the first mesh took 36-45
+        iterations instead of 79-146, to the same t_f; below 5 revolutions the effect is mixed (Earth-Mars
+        at 0.1 mm/s^2: 108 instead of 64), so short transfers keep the ordinary barrier.  Revolutions > 0,
+        mu in (0, 1].
     intervals_per_revolution : int
         Least first-mesh intervals per revolution of the guess: a coarse first mesh of a many-revolution
         transfer wastes Ipopt iterations (Earth-Mars, 3.4 rev, is unaffected).
@@ -253,6 +261,8 @@ class Heuristics:
     structure_retries: int = 2
     max_insertions: int = 2
     max_collapses: int = 4
+    long_spiral_revolutions: float = 5.0
+    long_spiral_mu_init: float = 1e-3
     intervals_per_revolution: int = 6
     phase_intervals_per_revolution: int = 12
     max_arcs: int = 100
@@ -289,6 +299,7 @@ _HEURISTIC_REALS = {  # name: (low, low open, high, high open)
     "arc_freedom_total": (0.0, False, math.inf, True), "bound_tolerance": (0.0, True, 1.0, True),
     "throttle_on": (0.0, True, 1.0, True), "switching_clear": (0.0, False, 1.0, True),
     "insertion_threshold": (0.0, True, 1.0, True), "vanished_arc_fraction": (0.0, False, 1.0, True),
+    "long_spiral_revolutions": (0.0, True, math.inf, True), "long_spiral_mu_init": (0.0, True, 1.0, False),
 }
 
 

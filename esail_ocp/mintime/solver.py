@@ -191,10 +191,13 @@ def first_mesh(ctx: SolveContext, guess: GuessLike, log: SolveLog) -> MeshOutcom
     """
     options, h = ctx.options, ctx.heuristics
     mesh = Mesh.uniform(_intervals_for(options.intervals, guess, h.intervals_per_revolution), options.degree)
+    # a long spiral's guess is close to its optimum: a lower first barrier (Heuristics.long_spiral_mu_init)
+    mu_first = h.long_spiral_mu_init if _revolutions(guess) >= h.long_spiral_revolutions else None
     best: Attempt | None = None
     t_f = float(guess.t[-1])
     for k in range(options.max_refinements + 1):
-        att = ctx.solve((options.control_form,), (mesh,), guess, (0.0,), (t_f,), warm=k > 0)
+        att = ctx.solve((options.control_form,), (mesh,), guess, (0.0,), (t_f,), warm=k > 0,
+                        mu_init=mu_first if k == 0 else None)
         log.stage(f"mesh {k}", att)
         if not (att.solution.success or att.solution.status == "Solved_To_Acceptable_Level"):
             if best is None:
@@ -387,10 +390,14 @@ def _next_mesh(ctx: SolveContext, att: Attempt, arcs: list[Arc], meshes, spent: 
 
 
 # --------------------------------------------------------------------------- helpers
+def _revolutions(guess) -> float:
+    """Revolutions of the guess's polar angle."""
+    return abs(float(np.asarray(guess.states)[-1, 1] - np.asarray(guess.states)[0, 1])) / (2.0 * math.pi)
+
+
 def _intervals_for(intervals: int, guess, per_revolution: int) -> int:
     """At least ``per_revolution`` intervals per revolution of the guess."""
-    revolutions = abs(float(np.asarray(guess.states)[-1, 1] - np.asarray(guess.states)[0, 1])) / (2.0 * math.pi)
-    return max(intervals, int(math.ceil(per_revolution * revolutions)))
+    return max(intervals, int(math.ceil(per_revolution * _revolutions(guess))))
 
 
 def _phase_turns(problem: Transfer, guess) -> int | None:

@@ -121,12 +121,13 @@ class SolveContext:
         return self.options.heuristics
 
     def solve(self, kinds: Sequence[str], meshes: Sequence[Mesh], guess: GuessLike, starts: Sequence[float],
-              durations: Sequence[float], warm: bool, max_iter: int | None = None) -> Attempt:
+              durations: Sequence[float], warm: bool, max_iter: int | None = None,
+              mu_init: float | None = None) -> Attempt:
         """One Ipopt solve of this problem (:func:`esail_ocp.mintime.attempt.solve_phases`), the control sets of
         ``kinds`` taken under the problem's thrust law (:func:`esail_ocp.mintime.controls_huo.phase_kinds`)."""
         kinds = phase_kinds(self.problem, kinds)
         return solve_phases(self.problem, self.options, kinds, meshes, guess, starts, durations, self.turns,
-                            self.thrust_time_eq5, warm, max_iter)
+                            self.thrust_time_eq5, warm, max_iter, mu_init)
 
 
 @dataclass(frozen=True)
