@@ -119,6 +119,34 @@ def _wall_times(name: str) -> str:
     return "; ".join(parts) if parts else "not measured"
 
 
+def _other_optima(name: str, link_prefix: str) -> str:
+    """What ``scripts/compare_runs.py`` found against an earlier run (``other_optima.csv``), or ""."""
+    import csv
+
+    path = REPO / "results" / "studies" / name / "other_optima.csv"
+    if not path.exists():
+        return ""
+    rows = list(csv.DictReader(path.open()))
+    other = next((k[len("t_f_"):-len("_days")] for k in (rows[0] if rows else {}) if k.startswith("t_f_")
+                  and k != "t_f_now_days"), "an earlier run")
+    if not rows:
+        return f". Against the run of {other}, no verified case's t_f differs by more than 0.01 d"
+    flips = [r for r in rows if r["eq5_holds_now"] != r[f"eq5_holds_{other}"]]
+    doubtful = [r for r in flips if (r["shorter_in"] == "now") != (r["eq5_holds_now"] == "True")]
+    radii = sorted(float(r["target_radius_au"]) for r in rows if r["target_radius_au"])
+    span = "" if not radii else f"{radii[0]:g} AU" if radii[0] == radii[-1] else f"{radii[0]:g} to {radii[-1]:g} AU"
+    where = f" (target radius {span})" if span else ""
+    cases = "case" if len(rows) == 1 else "cases"
+    return (f". Local optima: against the previous solver's run ({other}), {len(rows)} verified {cases}{where} "
+            f"{'has' if len(rows) == 1 else 'have'} a t_f that differs by more than 0.01 d, "
+            f"{sum(r['shorter_in'] == 'now' for r in rows)} shorter now and "
+            f"{sum(r['shorter_in'] != 'now' for r in rows)} shorter then, by up to "
+            f"{max(abs(float(r['difference_days'])) for r in rows):.0f} d; the Eq. (5) verdict differs in "
+            f"{len(flips)}, and in {len(doubtful)} of them the verdict shown rests on the longer of the two optima "
+            f"([other_optima.csv]({link_prefix}{name}/other_optima.csv), `scripts/compare_runs.py`): there the map "
+            f"shows a local optimum, and the verdict is uncertain")
+
+
 def _agreement(comparison: str) -> str:
     """What ``bench_maps.py --compare`` found, in a few words ("" if it did not compare)."""
     found = re.search(r"(\d+) in one table only, (\d+) of another status; largest \|dt_f\| (\S+) d, "
@@ -279,6 +307,7 @@ def map_findings(link_prefix: str, tables: bool) -> str:
                   "next revolution" if all(_near_whole(j) for j in jumps) else "")
                if jumps else "t_f is smooth (log-log secant slopes within 50 %) wherever the structure "
                              "(coast arcs, whole revolutions, Eq. (5) verdict) does not change")
+            + _other_optima(name, link_prefix)
             + f". Wall time: {_wall_times(name)}. Figures: [design chart]({link_prefix}{name}/map_flight_time.png), "
             f"[thrust ratio]({link_prefix}{name}/map_thrust_ratio.png), "
             f"[coast fraction]({link_prefix}{name}/map_coast_fraction.png), "
