@@ -223,8 +223,9 @@ class Heuristics:
         to its optimum, and the ordinary barrier spends most of its iterations walking back to it.  Measured
         (``benchmarks/bench_revolutions.py --barrier``): at 9.7-44 revolutions the first mesh took 36-45
         iterations instead of 79-146, to the same t_f; below 5 revolutions the effect is mixed (Earth-Mars
-        at 0.1 mm/s^2: 108 instead of 64), so short transfers keep the ordinary barrier.  Revolutions > 0,
-        mu in (0, 1].
+        at 0.1 mm/s^2: 108 instead of 64), so short transfers keep the ordinary barrier, and so does the
+        straight-line guess beyond Eq. (13)'s critical angular momentum, which is far from the optimum (a_c =
+        0.3 mm/s^2 to 5.2 AU at 10 deg failed to verify with it).  Revolutions > 0, mu in (0, 1].
     intervals_per_revolution : int
         Least first-mesh intervals per revolution of the guess: a coarse first mesh of a many-revolution
         transfer wastes Ipopt iterations (Earth-Mars, 3.4 rev, is unaffected).

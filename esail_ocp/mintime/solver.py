@@ -153,12 +153,14 @@ def solve_min_time(
         guess = analytic_guess(problem)
     except ValueError as exc:  # the target lies beyond t* of Eq. (13): Eq. (6) has no real root there
         note = f"analytic spiral unusable ({exc}); linear initial guess used"
-        return _run(problem, options, linear_guess(problem, eq5_thrust_time(problem)), progress, note)
+        return _run(problem, options, linear_guess(problem, eq5_thrust_time(problem)), progress, note,
+                    near_optimum=False)
     return _run(problem, options, guess, progress)
 
 
 # --------------------------------------------------------------------------- the pipeline
-def _run(problem: Transfer, options: Collocation, guess, progress: bool, note: str | None = None) -> MinTimeResult:
+def _run(problem: Transfer, options: Collocation, guess, progress: bool, note: str | None = None,
+         near_optimum: bool = True) -> MinTimeResult:
     """The stages in order; see the module docstring."""
     tic = time.perf_counter()
     ctx = SolveContext(problem, options, _phase_turns(problem, guess), eq5_thrust_time(problem))
@@ -172,7 +174,7 @@ def _run(problem: Transfer, options: Collocation, guess, progress: bool, note: s
         warm = warm_structure(ctx, guess, log, meshes)
         if warm is not None:
             return assemble(problem, options, warm, log.stages, tic, True, log.message())
-    first = first_mesh(ctx, guess, log)
+    first = first_mesh(ctx, guess, log, near_optimum)
     if first.best is None:
         return assemble(problem, options, first.last, log.stages, tic, False, log.message())
     best = refine_structure(ctx, first, log) if options.refine_structure and problem.coasting else first.best
@@ -183,16 +185,21 @@ def _run(problem: Transfer, options: Collocation, guess, progress: bool, note: s
     return assemble(problem, options, best, log.stages, tic, best.solution.success, log.message("converged"))
 
 
-def first_mesh(ctx: SolveContext, guess: GuessLike, log: SolveLog) -> MeshOutcome:
+def first_mesh(ctx: SolveContext, guess: GuessLike, log: SolveLog, near_optimum: bool = True) -> MeshOutcome:
     """Single-phase solve on a uniform first mesh, then mesh refinement while the error estimate is too large.
 
     An "acceptable" (not fully converged) iterate may seed the next mesh but
     never ends the solve; a failed refinement keeps the previous mesh.
+    ``near_optimum`` (the analytic spiral or a neighbour's optimum, not the
+    straight-line guess) lets a long spiral start Ipopt's barrier at
+    ``Heuristics.long_spiral_mu_init``.
     """
     options, h = ctx.options, ctx.heuristics
     mesh = Mesh.uniform(_intervals_for(options.intervals, guess, h.intervals_per_revolution), options.degree)
-    # a long spiral's guess is close to its optimum: a lower first barrier (Heuristics.long_spiral_mu_init)
-    mu_first = h.long_spiral_mu_init if _revolutions(guess) >= h.long_spiral_revolutions else None
+    # a long spiral's analytic (or neighbour's) guess is close to its optimum: a lower first barrier
+    # (Heuristics.long_spiral_mu_init); not for the straight-line guess beyond Eq. (13)'s critical h
+    long = near_optimum and _revolutions(guess) >= h.long_spiral_revolutions
+    mu_first = h.long_spiral_mu_init if long else None
     best: Attempt | None = None
     t_f = float(guess.t[-1])
     for k in range(options.max_refinements + 1):
