@@ -47,8 +47,9 @@ MAX_FLIGHT_TIME = 100.0 * YEAR
 
 MAX_REVOLUTIONS = 120.0
 """Most revolutions of the spiral: 24 times the paper's transfers (3-5).  The 86-revolution Mercury spiral (a_c =
-0.05 mm/s^2, alpha_max = 10 deg, about 30 000 variables on its largest mesh) solves and verifies in 30 s, 29 of them in
-811 Ipopt iterations, 0.7 s building its NLPs; the mesh follows at 12 intervals per revolution."""
+0.05 mm/s^2, alpha_max = 10 deg, about 30 000 variables on its largest mesh) solves and verifies in 8 s, in 166
+Ipopt iterations, 0.6 s of it building its NLPs (``benchmarks/bench_revolutions.py``); the mesh follows at 12
+intervals per revolution."""
 
 MAX_NLP_VARIABLES = 100_000
 """Most variables of one NLP: 4000 intervals of degree 4 (96 000 variables) take 0.36 GB and 0.9 s to build and
