@@ -23,14 +23,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from esail_ocp.registry import get_study  # noqa: E402
 from esail_ocp.studies import read_summary, run_study  # noqa: E402
-
-PHYSICS = ("problem", "a_c_mm_s2", "target_radius_au", "alpha_max_deg", "target_phase_deg")
-"""The columns that name a case's physics: two runs are compared case by case on them, not on ``case_id``,
-which also hashes the numerical options (a new Heuristics field gives every case a new id)."""
+from esail_ocp.studies.records import PHYSICS_COLUMNS  # noqa: E402
 
 
 def _physics(record: dict) -> tuple:
-    return tuple(record[k] for k in PHYSICS)
+    return tuple(record[k] for k in PHYSICS_COLUMNS)
 
 
 def compare(rows: list[dict], reference: Path) -> str:

@@ -24,8 +24,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from esail_ocp.studies.maps import EQ5_TOLERANCE  # noqa: E402
-
-PHYSICS = ("problem", "a_c_mm_s2", "target_radius_au", "alpha_max_deg", "target_phase_deg")
+from esail_ocp.studies.records import PHYSICS_COLUMNS as PHYSICS  # noqa: E402
 
 
 def _rows(text: str) -> dict[tuple, dict]:
@@ -47,7 +46,7 @@ def main(argv: list[str] | None = None) -> int:
     before = _rows(subprocess.run(["git", "show", f"{args.rev}:{path}"], cwd=REPO, check=True, capture_output=True,
                                   text=True).stdout)
     now = _rows((REPO / path).read_text())
-    out = []
+    out: list[dict] = []
     for key in sorted(set(before) & set(now), key=lambda k: (k[0], float(k[2] or 0), float(k[1]))):
         b, n = before[key], now[key]
         d = float(n["t_f_days"]) - float(b["t_f_days"])
@@ -57,14 +56,16 @@ def main(argv: list[str] | None = None) -> int:
                         "ratio_now": n["thrust_ratio_eq5"], f"ratio_{args.rev}": b["thrust_ratio_eq5"],
                         "eq5_holds_now": _holds(n), f"eq5_holds_{args.rev}": _holds(b),
                         "coast_arcs_now": n["coast_arcs"], f"coast_arcs_{args.rev}": b["coast_arcs"],
-                        "revolutions_now": n["revolutions"]})
+                        "revolutions_now": n["revolutions"],
+                        # the verdicts differ and the run that says "holds" has the longer t_f
+                        "holds_rests_on_longer": _holds(n) != _holds(b) and (d < 0) != _holds(n)})
     args.out.parent.mkdir(parents=True, exist_ok=True)
     with args.out.open("w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(out[0]) if out else list(PHYSICS))
         writer.writeheader()
         writer.writerows(out)
     flips = [r for r in out if r["eq5_holds_now"] != r[f"eq5_holds_{args.rev}"]]
-    flips_on_longer = [r for r in flips if (r["shorter_in"] == "now") != r["eq5_holds_now"]]
+    flips_on_longer = [r for r in out if r["holds_rests_on_longer"]]
     print(f"{args.study}: {len(set(before) & set(now))} cases verified in both runs; {len(out)} differ by more than "
           f"{args.threshold:g} d ({sum(r['shorter_in'] == 'now' for r in out)} shorter now, "
           f"{sum(r['shorter_in'] != 'now' for r in out)} shorter in {args.rev}); the Eq. (5) verdict differs in "

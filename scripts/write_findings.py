@@ -132,7 +132,7 @@ def _other_optima(name: str, link_prefix: str) -> str:
     if not rows:
         return f". Against the run of {other}, no verified case's t_f differs by more than 0.01 d"
     flips = [r for r in rows if r["eq5_holds_now"] != r[f"eq5_holds_{other}"]]
-    doubtful = [r for r in flips if (r["shorter_in"] == "now") != (r["eq5_holds_now"] == "True")]
+    doubtful = [r for r in rows if r["holds_rests_on_longer"] == "True"]
     radii = sorted(float(r["target_radius_au"]) for r in rows if r["target_radius_au"])
     span = "" if not radii else f"{radii[0]:g} AU" if radii[0] == radii[-1] else f"{radii[0]:g} to {radii[-1]:g} AU"
     where = f" (target radius {span})" if span else ""

@@ -125,10 +125,6 @@ def _node_functions(phase, nx: int, n_p_ode: int, n_p_path: int):
     return jac, hess, layout
 
 
-def _first(p, n: int):
-    return p[:n]
-
-
 def nlp_derivatives(phases: Sequence[PhaseSymbols], nx: int, w: ca.MX, params: ca.MX, p: ca.MX, q: ca.MX,
                     g: ca.MX, n_w: int, final_row: int, x_end_index: np.ndarray, x_end: ca.MX, t_f: ca.MX,
                     final: ca.Function, objective: ca.Function) -> tuple[ca.Function, ca.Function]:
@@ -145,7 +141,7 @@ def nlp_derivatives(phases: Sequence[PhaseSymbols], nx: int, w: ca.MX, params: c
         n_p_path = 0 if phase.path is None else phase.path.size1_in(2) * phase.path.size2_in(2)
         node_jac, node_hess, layout = _node_functions(phase, nx, n_p_ode, n_p_path)
         xs, vs = ph.X[:, :-1], ph.V if nv else ca.MX(0, n - 1)
-        args = [xs, vs, _first(p, n_p_ode), _first(p, n_p_path), ph.T, ph.half]
+        args = [xs, vs, p[:n_p_ode], p[:n_p_path], ph.T, ph.half]  # a function may read only a prefix of p
         out = node_jac.map(n - 1)(*args)
         nodes = np.arange(n - 1)
         z_index = np.vstack([ph.x_index[:, :-1], ph.v_index]) if nv else ph.x_index[:, :-1]  # (nz, n-1)

@@ -18,7 +18,12 @@ from typing import Any
 
 from esail_ocp.mintime.record import RESULT_COLUMNS, problem_record, result_record
 
-__all__ = ["CASE_COLUMNS", "RECORD_COLUMNS", "TIMING_COLUMNS", "case_record", "read_summary", "summary_csv"]
+__all__ = ["CASE_COLUMNS", "PHYSICS_COLUMNS", "RECORD_COLUMNS", "TIMING_COLUMNS", "case_record", "read_summary",
+           "summary_csv"]
+
+PHYSICS_COLUMNS: tuple[str, ...] = ("problem", "a_c_mm_s2", "target_radius_au", "alpha_max_deg", "target_phase_deg")
+"""The summary columns that name a case's physics: two runs of a study are matched case by case on them, not on
+``case_id``, which also hashes the numerical options (a new Heuristics field gives every case a new id)."""
 
 CASE_COLUMNS: dict[str, str] = {
     "study": "name of the study",
