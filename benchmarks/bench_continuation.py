@@ -1,14 +1,23 @@
-"""What a continuation attempt costs with Ipopt's ordinary barrier and with the warm-start barrier.
+"""What continuation costs and buys: against all cold, with and without its guards, with the warm barrier.
 
     python benchmarks/bench_continuation.py                       # Earth-Mars and Earth-Venus, 40 a_c per decade
     python benchmarks/bench_continuation.py --radii 0.387 0.6 1.524 3.3 5.2 --ac 0.02 1 --points 40
+    python benchmarks/bench_continuation.py --settings continuation cold   # a subset of the settings
 
 Every line of the grid is one continuation chain, solved in this process from the largest a_c down (as a
-study runs it), once per setting of ``Heuristics.continuation_warm_barrier``.  Printed per setting: the wall
-time, the Ipopt iterations, how many warm cases kept their neighbour's arc structure (and the mean
-iterations of that first solve), how many fell back to the full pipeline, how many verified, and, between
-the two settings, the largest difference of t_f over the cases verified under both.  With ``--radii`` the
-lines are those of ``eq5-map-radius`` (base ``EARTH_CIRCULAR``, alpha_max = 30 deg) at the given target radii.
+study runs it), once per setting:
+
+- ``continuation``: the defaults (each case warm-started from its solved neighbour);
+- ``cold``: every case from the analytic guess (a study with ``chain_length=1``);
+- ``no-dual-limit``: continuation without ``Heuristics.continuation_dual_limit`` (a diverging attempt runs on
+  to ``continuation_max_iter``);
+- ``warm-barrier``: continuation with ``Heuristics.continuation_warm_barrier``.
+
+Printed per setting: the wall time, the Ipopt iterations, how many warm cases kept their neighbour's arc
+structure (and the mean iterations of that first solve), how many fell back to the full pipeline, how many
+verified, and, against the first setting, the largest difference of t_f over the cases verified under both
+(with every case that differs by more than 1e-5 d).  With ``--radii`` the lines are those of
+``eq5-map-radius`` (base ``EARTH_CIRCULAR``, alpha_max = 30 deg) at the given target radii.
 """
 
 from __future__ import annotations
@@ -30,8 +39,17 @@ from esail_ocp.problems.studies import EARTH_CIRCULAR  # noqa: E402
 from esail_ocp.registry import get_problem  # noqa: E402
 
 
-def run(lines, warm_barrier: bool) -> dict:
-    options = Collocation(heuristics=dataclasses.replace(Heuristics(), continuation_warm_barrier=warm_barrier))
+SETTINGS = {  # name: (Heuristics overrides, warm-start from the neighbour)
+    "continuation": ({}, True),
+    "cold": ({}, False),
+    "no-dual-limit": ({"continuation_dual_limit": 1e300}, True),
+    "warm-barrier": ({"continuation_warm_barrier": True}, True),
+}
+
+
+def run(lines, setting: str) -> dict:
+    overrides, neighbour = SETTINGS[setting]
+    options = Collocation(heuristics=dataclasses.replace(Heuristics(), **overrides))
     out = {"wall": 0.0, "iterations": 0, "kept": 0, "kept_first": 0, "fell_back": 0, "verified": 0, "t_f": [],
            "refused": 0}
     for problems in lines:
@@ -58,7 +76,7 @@ def run(lines, warm_barrier: bool) -> dict:
             out["verified"] += ok
             out["t_f"].append(result.flight_time / DAY if ok else np.nan)
             out.setdefault("arcs", []).append(len(result.arcs))
-            previous = result if result.success else None
+            previous = result if result.success and neighbour else None
     return out
 
 
@@ -68,6 +86,8 @@ def main(argv: list[str] | None = None) -> int:
                         help="a_c range [mm/s^2], log-spaced (default 0.1 1)")
     parser.add_argument("--points", type=int, default=40, help="a_c values per line (default 40)")
     parser.add_argument("--radii", nargs="+", type=float, help="target radii [AU] of eq5-map-radius lines")
+    parser.add_argument("--settings", nargs="+", choices=list(SETTINGS), default=["continuation", "cold",
+                                                                                  "no-dual-limit"])
     args = parser.parse_args(argv)
     acs = np.geomspace(args.ac[1], args.ac[0], args.points)  # descending, as a study runs a chain
     if args.radii:
@@ -80,22 +100,28 @@ def main(argv: list[str] | None = None) -> int:
     lines = [[b.with_overrides(characteristic_acceleration=float(a) * MM_PER_S2) for a in acs] for b in bases]
     print(f"{len(lines)} lines ({', '.join(names)}) x {args.points} a_c, {args.ac[1]:g} down to {args.ac[0]:g} "
           f"mm/s^2, one chain each, in this process", flush=True)
-    rows = {flag: run(lines, flag) for flag in (False, True)}
-    print(f"{'barrier':>9s} {'wall [s]':>8s} {'Ipopt it':>8s} {'kept':>5s} {'it/first':>8s} {'fell back':>9s} "
+    rows = {}
+    for setting in args.settings:
+        rows[setting] = run(lines, setting)
+        print(f"  {setting}: {rows[setting]['wall']:.1f} s", flush=True)
+    print(f"{'setting':>14s} {'wall [s]':>8s} {'Ipopt it':>8s} {'kept':>5s} {'it/first':>8s} {'fell back':>9s} "
           f"{'verified':>8s} {'refused':>7s}")
-    for flag, r in rows.items():
-        print(f"{'warm' if flag else 'ordinary':>9s} {r['wall']:8.1f} {r['iterations']:8d} {r['kept']:5d} "
+    for setting, r in rows.items():
+        print(f"{setting:>14s} {r['wall']:8.1f} {r['iterations']:8d} {r['kept']:5d} "
               f"{r['kept_first'] / max(r['kept'], 1):8.1f} {r['fell_back']:9d} "
               f"{r['verified']:5d}/{len(acs) * len(lines)} {r['refused']:7d}")
-    diff = np.abs(np.array(rows[True]["t_f"]) - np.array(rows[False]["t_f"]))
-    both = np.isfinite(diff)
-    print(f"verified under both: {both.sum()}; largest |t_f(warm) - t_f(ordinary)|: {np.max(diff[both]):.3g} d; "
-          f"cases differing by more than 1e-5 d: {int(np.sum(diff[both] > 1e-5))}")
     labels = [f"{name}, a_c = {a:.4g} mm/s^2" for name in names for a in acs]
-    for i in np.nonzero(both & (np.nan_to_num(diff) > 1e-5))[0]:
-        w, o = rows[True], rows[False]
-        print(f"  {labels[i]}: t_f {w['t_f'][i]:.4f} d ({w['arcs'][i]} arcs) with the warm barrier, "
-              f"{o['t_f'][i]:.4f} d ({o['arcs'][i]} arcs) with the ordinary one")
+    first, base = args.settings[0], rows[args.settings[0]]
+    for setting in args.settings[1:]:
+        other = rows[setting]
+        diff = np.abs(np.array(other["t_f"]) - np.array(base["t_f"]))
+        both = np.isfinite(diff)
+        print(f"{setting} against {first}: verified under both {both.sum()}; largest |t_f difference| "
+              f"{np.max(diff[both], initial=0.0):.3g} d; cases differing by more than 1e-5 d: "
+              f"{int(np.sum(diff[both] > 1e-5))}")
+        for i in np.nonzero(both & (np.nan_to_num(diff) > 1e-5))[0]:
+            print(f"  {labels[i]}: t_f {other['t_f'][i]:.4f} d ({other['arcs'][i]} arcs) under {setting}, "
+                  f"{base['t_f'][i]:.4f} d ({base['arcs'][i]} arcs) under {first}")
     return 0
 
 

@@ -38,10 +38,12 @@ from esail_ocp.collocation.transcription import Mesh, _diff_matrix, _lgr
 from esail_ocp.interrupts import interrupts_reraised
 
 __all__ = ["Phase", "PhaseGuess", "PhaseSolution", "Solution", "MultiPhaseCollocation", "SolverCache", "SOLVER_CACHE",
-           "linear_solver_available"]
+           "linear_solver_available", "DIVERGED"]
 
 _NOT_STARTED = ("Invalid_Option", "Invalid_Problem_Definition", "Not_Enough_Degrees_Of_Freedom")
 """Ipopt statuses of a solve that never iterated: CasADi's ``iter_count`` is then not set (read as garbage)."""
+DIVERGED = "Dual_Infeasibility_Limit_Exceeded"
+"""The status of a solve stopped by its ``dual_infeasibility_limit`` (:meth:`MultiPhaseCollocation.solve`)."""
 
 
 @functools.cache
@@ -58,6 +60,44 @@ def linear_solver_available(name: str) -> bool:
     with interrupts_reraised():
         solver(x0=0.0)
     return solver.stats().get("return_status") not in _NOT_STARTED
+
+
+class _DivergenceGuard(ca.Callback):
+    """Ipopt's iteration callback of every built NLP: stops a solve once its dual infeasibility passes a limit.
+
+    Inactive (one Python call per iteration, nothing read: no measurable cost on Earth-Mars) unless :meth:`MultiPhaseCollocation.solve` was
+    given a ``dual_infeasibility_limit``; then, after each iteration, the last ``inf_du`` of the solver's
+    statistics is compared with it and the solve stopped (Ipopt's ``User_Requested_Stop``) beyond it.
+    """
+
+    def __init__(self) -> None:
+        ca.Callback.__init__(self)
+        self.active: tuple[ca.Function, float] | None = None
+        self.tripped = False
+        self.construct("divergence_guard", {})
+
+    def get_n_in(self) -> int:
+        return ca.nlpsol_n_out()
+
+    def get_n_out(self) -> int:
+        return 1
+
+    def get_name_in(self, i: int) -> str:
+        return ca.nlpsol_out(i)
+
+    def get_name_out(self, i: int) -> str:
+        return "stop"
+
+    def get_sparsity_in(self, i: int) -> ca.Sparsity:
+        return ca.Sparsity(0, 1)  # reads none of the iterate: CasADi then copies nothing per iteration
+
+    def eval(self, arg):
+        if self.active is None:
+            return [0]
+        solver, limit = self.active
+        inf_du = solver.stats().get("iterations", {}).get("inf_du", ())
+        self.tripped = bool(inf_du) and not inf_du[-1] <= limit  # NaN stops too
+        return [1 if self.tripped else 0]
 
 
 @dataclass(frozen=True)
@@ -152,6 +192,7 @@ class _Built:
     """A built NLP and the layout of its flat vectors (shared by every instance with the same structure)."""
 
     solver: ca.Function
+    guard: _DivergenceGuard
     constraints: ca.Function
     final_costate: ca.Function
     w_index: tuple[dict[str, tuple[int, int]], ...]
@@ -279,8 +320,9 @@ def _build(phases: Sequence[Phase], nx: int, n_p: int, n_q: int, final: ca.Funct
         jac_g, hess_lag = nlp_derivatives(symbols, nx, x_all, p_all, p, q, nlp["g"], nw, g_fin[0],
                                           symbols[-1].x_index[:, -1], x_prev_end, t_start, final, objective)
         opts = dict(opts, jac_g=jac_g, hess_lag=hess_lag)
-    solver = ca.nlpsol("lgr_collocation", "ipopt", nlp, opts)
-    return _Built(solver, ca.Function("g", [x_all, p_all], [nlp["g"]]), final_costate, tuple(w_index),
+    guard = _DivergenceGuard()
+    solver = ca.nlpsol("lgr_collocation", "ipopt", nlp, dict(opts, iteration_callback=guard))
+    return _Built(solver, guard, ca.Function("g", [x_all, p_all], [nlp["g"]]), final_costate, tuple(w_index),
                   tuple(g_defect), tuple(g_path), g_fin, nw, ng)
 
 
@@ -389,10 +431,18 @@ class MultiPhaseCollocation:
             w0[slice(*idx["T"])] = gs.duration
         return np.clip(w0, self._lbw, self._ubw)
 
-    def solve(self, guesses: Sequence[PhaseGuess]) -> Solution:
-        """Solve from one :class:`PhaseGuess` per phase; never raises on an Ipopt failure."""
+    def solve(self, guesses: Sequence[PhaseGuess], dual_infeasibility_limit: float | None = None) -> Solution:
+        """Solve from one :class:`PhaseGuess` per phase; never raises on an Ipopt failure.
+
+        ``dual_infeasibility_limit`` stops the solve after the first iteration whose dual infeasibility
+        (Ipopt's ``inf_du``) exceeds it, with status :data:`DIVERGED`: for a tentative solve whose
+        multipliers diverge, which is lost anyway and whose ill-conditioned KKT matrices can cost MUMPS
+        tens of times an ordinary iteration.
+        """
         x0 = self._pack(guesses)
         b = self._built
+        b.guard.active = None if dual_infeasibility_limit is None else (b.solver, float(dual_infeasibility_limit))
+        b.guard.tripped = False
         tic = time.perf_counter()
         try:
             with interrupts_reraised():
@@ -401,6 +451,7 @@ class MultiPhaseCollocation:
         except RuntimeError as exc:  # evaluation errors (NaN in the model) surface here
             return Solution(False, f"CasADi/Ipopt error: {exc}", 0, float("nan"), ())
         finally:
+            b.guard.active = None
             self._cache.solve_seconds += time.perf_counter() - tic
         w = np.asarray(out["x"]).ravel()
         lam = np.asarray(out["lam_g"]).ravel()
@@ -418,7 +469,7 @@ class MultiPhaseCollocation:
                 PhaseSolution(ph.mesh, start, duration, ph.mesh.nodes(), states, controls, -nu / weights[:, None])
             )
             start += duration
-        status = str(stats.get("return_status", "unknown"))
+        status = DIVERGED if b.guard.tripped else str(stats.get("return_status", "unknown"))
         nu_f = lam[slice(*b.g_final)]
         return Solution(
             # only a full convergence counts: "Solved_To_Acceptable_Level" is not presented as an optimum

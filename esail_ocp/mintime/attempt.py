@@ -107,14 +107,15 @@ def _final_parameters(problem: Transfer, phase_turns: int | None) -> np.ndarray:
 def solve_phases(problem: Transfer, options: Collocation, kinds: Sequence[str], meshes: Sequence[Mesh],
                  guess: GuessLike, starts: Sequence[float], durations: Sequence[float], phase_turns: int | None,
                  thrust_time_eq5: float, warm: bool = False, max_iter: int | None = None,
-                 mu_init: float | None = None) -> Attempt:
+                 mu_init: float | None = None, dual_limit: float | None = None) -> Attempt:
     """Solve the NLP with one phase per control set ``kinds[j]`` on ``meshes[j]`` from an SI ``guess``.
 
     ``starts`` and ``durations`` [s] place the phases on the guess; ``warm``
     keeps the barrier off the guess's active bounds; ``max_iter`` caps the
     Ipopt iterations of a multi-phase solve (a single phase gets
     ``options.max_iterations``); ``mu_init`` starts a cold solve's barrier there
-    instead of at Ipopt's 0.1.
+    instead of at Ipopt's 0.1; ``dual_limit`` abandons the solve once its dual
+    infeasibility exceeds it (:meth:`MultiPhaseCollocation.solve`).
     """
     tic = time.perf_counter()
     sets = [control_set(k) for k in kinds]
@@ -136,7 +137,8 @@ def solve_phases(problem: Transfer, options: Collocation, kinds: Sequence[str], 
          **(_MUMPS if options.linear_solver == "mumps" else {})},
         final_parameters=_final_parameters(problem, phase_turns),
     )
-    sol = ocp.solve([c.phase_guess(guess, s, d, m) for c, s, d, m in zip(sets, starts, durations, meshes)])
+    sol = ocp.solve([c.phase_guess(guess, s, d, m) for c, s, d, m in zip(sets, starts, durations, meshes)],
+                    dual_limit)
     errors = tuple(
         interval_errors(ph.mesh, ph.states, ph.controls, ph.duration, c.rhs(params)) for ph, c in zip(sol.phases, sets)
     ) if sol.phases else ()

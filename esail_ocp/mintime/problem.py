@@ -208,6 +208,12 @@ class Heuristics:
         iterations by 23 %, with the same t_f everywhere; on three lines of the radius map (0.387, 1.524 and
         3.3 AU, 35 a_c 10.6 % apart) it cuts them by 11 % but keeps, at 3.3 AU and 0.438 mm/s^2, a 3-arc
         extremal 40.2 d slower than the 5-arc optimum the ordinary barrier's full solve finds.
+    continuation_dual_limit : float
+        Dual infeasibility (Ipopt's ``inf_du``) beyond which a continuation attempt is abandoned for the full
+        solve.  On three a_c lines (20 and 40 per decade of Earth-Mars, 40 of Earth-Venus; 98 warm cases) every
+        kept attempt stayed below 27, while the attempts whose multipliers diverged passed 1e4 by their 12th
+        iteration and, had they run on to ``continuation_max_iter``, spent 2.0-2.4 s in MUMPS on
+        ill-conditioned KKT matrices (0.05-0.1 s for an ordinary attempt; ``benchmarks/bench_study.py``).
     continuation_recentres : int
         Re-centrings of a continuation attempt that converges with an arc on its trust-region bound: the arcs
         of a neighbour move by more than the trust region.
@@ -258,6 +264,7 @@ class Heuristics:
     warm_max_iter: int = 400
     continuation_max_iter: int = 30
     continuation_warm_barrier: bool = False
+    continuation_dual_limit: float = 1e4
     continuation_recentres: int = 2
     structure_retries: int = 2
     max_insertions: int = 2
@@ -297,7 +304,8 @@ _HEURISTIC_COUNTS = {"warm_max_iter": (1, 100000), "continuation_max_iter": (1, 
 _HEURISTIC_REALS = {  # name: (low, low open, high, high open)
     "short_arc_fraction": (0.0, True, 1.0, True), "min_gain": (0.0, False, 1.0, True),
     "duration_bound_factor": (1.0, True, math.inf, True), "arc_freedom_relative": (0.0, False, math.inf, True),
-    "arc_freedom_total": (0.0, False, math.inf, True), "bound_tolerance": (0.0, True, 1.0, True),
+    "arc_freedom_total": (0.0, False, math.inf, True), "continuation_dual_limit": (0.0, True, math.inf, True),
+    "bound_tolerance": (0.0, True, 1.0, True),
     "throttle_on": (0.0, True, 1.0, True), "switching_clear": (0.0, False, 1.0, True),
     "insertion_threshold": (0.0, True, 1.0, True), "vanished_arc_fraction": (0.0, False, 1.0, True),
     "long_spiral_revolutions": (0.0, True, math.inf, True), "long_spiral_mu_init": (0.0, True, 1.0, False),

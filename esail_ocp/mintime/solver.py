@@ -351,7 +351,7 @@ def _solve_until_accepted(ctx: SolveContext, arcs: list[Arc], meshes, guess, pol
                                                             h.phase_intervals_per_revolution), ctx.options.degree)
         warm = policy.first_warm or spent.refinements > 0 or spent.retries > 0
         att = ctx.solve(tuple(a.kind for a in arcs), meshes, guess, [a.start for a in arcs],
-                        [a.duration for a in arcs], warm=warm, max_iter=policy.max_iter)
+                        [a.duration for a in arcs], warm=warm, max_iter=policy.max_iter, dual_limit=policy.dual_limit)
         log.stage(spent.stage_name(policy.label), att)
         if att.solution.success and att.at_bound and spent.recentres < policy.max_recentres:
             # converged, but an arc wants to move beyond the trust region: re-centre it there and re-mesh

@@ -80,6 +80,8 @@ class AttemptPolicy:
         Ipopt iterations per multi-phase solve.
     max_recentres : int
         Re-centrings of a converged solve with a duration on its trust-region bound.
+    dual_limit : float or None
+        Dual infeasibility at which a solve is abandoned (a tentative one, whose failure costs nothing).
     """
 
     label: str
@@ -87,6 +89,7 @@ class AttemptPolicy:
     max_retries: int
     max_iter: int
     max_recentres: int
+    dual_limit: float | None = None
 
     @classmethod
     def refinement(cls, h: Heuristics) -> AttemptPolicy:
@@ -103,7 +106,7 @@ class AttemptPolicy:
         """A neighbour's structure: left early if it does not persist; ``own`` if the guess solved this problem
         (warm barrier then, else as ``Heuristics.continuation_warm_barrier`` says)."""
         return cls("warm phases", own or h.continuation_warm_barrier, 0, h.continuation_max_iter,
-                   h.continuation_recentres)
+                   h.continuation_recentres, h.continuation_dual_limit)
 
 
 @dataclass(frozen=True)
@@ -122,12 +125,12 @@ class SolveContext:
 
     def solve(self, kinds: Sequence[str], meshes: Sequence[Mesh], guess: GuessLike, starts: Sequence[float],
               durations: Sequence[float], warm: bool, max_iter: int | None = None,
-              mu_init: float | None = None) -> Attempt:
+              mu_init: float | None = None, dual_limit: float | None = None) -> Attempt:
         """One Ipopt solve of this problem (:func:`esail_ocp.mintime.attempt.solve_phases`), the control sets of
         ``kinds`` taken under the problem's thrust law (:func:`esail_ocp.mintime.controls_huo.phase_kinds`)."""
         kinds = phase_kinds(self.problem, kinds)
         return solve_phases(self.problem, self.options, kinds, meshes, guess, starts, durations, self.turns,
-                            self.thrust_time_eq5, warm, max_iter, mu_init)
+                            self.thrust_time_eq5, warm, max_iter, mu_init, dual_limit)
 
 
 @dataclass(frozen=True)

@@ -114,6 +114,12 @@ def test_an_unavailable_linear_solver_is_refused_before_any_solve():
         solve_min_time(get_problem("earth-mars"), Collocation(linear_solver=missing))
 
 
+@pytest.mark.parametrize("value", [0.0, -1.0, float("inf"), float("nan")])
+def test_continuation_dual_limit_must_be_positive_and_finite(value):
+    with pytest.raises(ValueError, match="continuation_dual_limit"):
+        Heuristics(continuation_dual_limit=value)
+
+
 def test_continuation_warm_barrier_must_be_a_bool():
     with pytest.raises(ValueError, match="continuation_warm_barrier must be True or False"):
         Heuristics(continuation_warm_barrier=1)

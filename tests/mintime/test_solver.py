@@ -99,6 +99,20 @@ def test_warm_start_with_a_wrong_structure_falls_back_to_the_full_solve(earth_ma
     assert "full solve" in warm.message
 
 
+def test_a_continuation_attempt_past_its_dual_limit_falls_back_to_the_full_solve(earth_mars):
+    # continuation_dual_limit so low that the attempt stops at its first iterate: the full solve runs from the
+    # same guess and finds the cold optimum (5 arcs, as at a_c = 0.1)
+    problem = EARTH_MARS.with_overrides(characteristic_acceleration=0.105 * MM_PER_S2)
+    stopped = solve_min_time(problem, Collocation(heuristics={"continuation_dual_limit": 1e-12}),
+                             initial_guess=earth_mars)
+    cold = solve_min_time(problem)
+    assert stopped.success and stopped.verification.ok
+    assert stopped.stages[0].name == "warm phases 0" and stopped.stages[0].status == "Dual_Infeasibility_Limit_Exceeded"
+    assert stopped.stages[0].iterations <= 1 and "full solve" in stopped.message
+    assert len(stopped.arcs) == len(cold.arcs) == 5
+    assert abs(stopped.flight_time - cold.flight_time) / DAY < 1e-6
+
+
 def test_the_warm_barrier_re_solves_a_persisting_structure_to_the_cold_optimum(earth_mars):
     # a_c = 0.105 keeps the 5 arcs; with Ipopt's ordinary barrier (the default) the continuation attempt stops
     # at 1593.07 d with a duration on its trust-region bound and the full solve runs; with the warm barrier
