@@ -38,7 +38,6 @@ from esail_ocp.mintime.solver import solve_min_time  # noqa: E402
 from esail_ocp.problems.studies import EARTH_CIRCULAR  # noqa: E402
 from esail_ocp.registry import get_problem  # noqa: E402
 
-
 SETTINGS = {  # name: (Heuristics overrides, warm-start from the neighbour)
     "continuation": ({}, True),
     "cold": ({}, False),

@@ -65,9 +65,10 @@ def linear_solver_available(name: str) -> bool:
 class _DivergenceGuard(ca.Callback):
     """Ipopt's iteration callback of every built NLP: stops a solve once its dual infeasibility passes a limit.
 
-    Inactive (one Python call per iteration, nothing read: no measurable cost on Earth-Mars) unless :meth:`MultiPhaseCollocation.solve` was
-    given a ``dual_infeasibility_limit``; then, after each iteration, the last ``inf_du`` of the solver's
-    statistics is compared with it and the solve stopped (Ipopt's ``User_Requested_Stop``) beyond it.
+    Inactive (one Python call per iteration, nothing read: no measurable cost on Earth-Mars) unless
+    :meth:`MultiPhaseCollocation.solve` was given a ``dual_infeasibility_limit``; then, after each
+    iteration, the last ``inf_du`` of the solver's statistics is compared with it and the solve stopped
+    (Ipopt's ``User_Requested_Stop``, reported as :data:`DIVERGED`) beyond it.
     """
 
     def __init__(self) -> None:

@@ -251,7 +251,8 @@ def test_solve_log_and_policies():
     assert branch.stages is log.stages and log.message("converged") == "converged"
     assert branch.message() == "tentative"
     h = Heuristics(continuation_max_iter=7)
-    assert AttemptPolicy.continuation(h, own=False) == AttemptPolicy("warm phases", False, 0, 7, 2)
+    assert AttemptPolicy.continuation(h, own=False) == AttemptPolicy("warm phases", False, 0, 7, 2, 1e4)
+    assert AttemptPolicy.refinement(h).dual_limit is None  # only a tentative solve is abandoned
     assert AttemptPolicy.continuation(h, own=True).first_warm is True
     warm = Heuristics(continuation_max_iter=7, continuation_warm_barrier=True)
     assert AttemptPolicy.continuation(warm, own=False).first_warm is True
