@@ -11,6 +11,8 @@ study runs it), once per setting:
 - ``cold``: every case from the analytic guess (a study with ``chain_length=1``);
 - ``no-dual-limit``: continuation without ``Heuristics.continuation_dual_limit`` (a diverging attempt runs on
   to ``continuation_max_iter``);
+- ``always-try``: continuation with ``Heuristics.continuation_after_fallback`` (the neighbour's structure is
+  tried even after the neighbour's own attempt failed);
 - ``warm-barrier``: continuation with ``Heuristics.continuation_warm_barrier``.
 
 Printed per setting: the wall time, the Ipopt iterations, how many warm cases kept their neighbour's arc
@@ -42,6 +44,7 @@ SETTINGS = {  # name: (Heuristics overrides, warm-start from the neighbour)
     "continuation": ({}, True),
     "cold": ({}, False),
     "no-dual-limit": ({"continuation_dual_limit": 1e300}, True),
+    "always-try": ({"continuation_after_fallback": True}, True),
     "warm-barrier": ({"continuation_warm_barrier": True}, True),
 }
 
@@ -50,7 +53,7 @@ def run(lines, setting: str) -> dict:
     overrides, neighbour = SETTINGS[setting]
     options = Collocation(heuristics=dataclasses.replace(Heuristics(), **overrides))
     out = {"wall": 0.0, "iterations": 0, "kept": 0, "kept_first": 0, "fell_back": 0, "verified": 0, "t_f": [],
-           "refused": 0}
+           "refused": 0, "skipped": 0}
     for problems in lines:
         previous = None
         for problem in problems:
@@ -66,6 +69,7 @@ def run(lines, setting: str) -> dict:
             out["wall"] += time.perf_counter() - tic
             out["iterations"] += sum(s.iterations for s in result.stages)
             if previous is not None:
+                out["skipped"] += "its arc structure was not tried" in result.message
                 if "arc structure of the initial guess kept" in result.message:
                     out["kept"] += 1
                     out["kept_first"] += result.stages[0].iterations
@@ -86,7 +90,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--points", type=int, default=40, help="a_c values per line (default 40)")
     parser.add_argument("--radii", nargs="+", type=float, help="target radii [AU] of eq5-map-radius lines")
     parser.add_argument("--settings", nargs="+", choices=list(SETTINGS), default=["continuation", "cold",
-                                                                                  "no-dual-limit"])
+                                                                                  "always-try", "no-dual-limit"])
     args = parser.parse_args(argv)
     acs = np.geomspace(args.ac[1], args.ac[0], args.points)  # descending, as a study runs a chain
     if args.radii:
@@ -104,10 +108,10 @@ def main(argv: list[str] | None = None) -> int:
         rows[setting] = run(lines, setting)
         print(f"  {setting}: {rows[setting]['wall']:.1f} s", flush=True)
     print(f"{'setting':>14s} {'wall [s]':>8s} {'Ipopt it':>8s} {'kept':>5s} {'it/first':>8s} {'fell back':>9s} "
-          f"{'verified':>8s} {'refused':>7s}")
+          f"{'(untried)':>9s} {'verified':>8s} {'refused':>7s}")
     for setting, r in rows.items():
         print(f"{setting:>14s} {r['wall']:8.1f} {r['iterations']:8d} {r['kept']:5d} "
-              f"{r['kept_first'] / max(r['kept'], 1):8.1f} {r['fell_back']:9d} "
+              f"{r['kept_first'] / max(r['kept'], 1):8.1f} {r['fell_back']:9d} {r['skipped']:9d} "
               f"{r['verified']:5d}/{len(acs) * len(lines)} {r['refused']:7d}")
     labels = [f"{name}, a_c = {a:.4g} mm/s^2" for name in names for a in acs]
     first, base = args.settings[0], rows[args.settings[0]]

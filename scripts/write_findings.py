@@ -120,31 +120,32 @@ def _wall_times(name: str) -> str:
 
 
 def _other_optima(name: str, link_prefix: str) -> str:
-    """What ``scripts/compare_runs.py`` found against an earlier run (``other_optima.csv``), or ""."""
+    """What ``scripts/compare_runs.py`` found against earlier runs (``other_optima.csv``), or ""."""
     import csv
 
     path = REPO / "results" / "studies" / name / "other_optima.csv"
     if not path.exists():
         return ""
     rows = list(csv.DictReader(path.open()))
-    other = next((k[len("t_f_"):-len("_days")] for k in (rows[0] if rows else {}) if k.startswith("t_f_")
-                  and k != "t_f_now_days"), "an earlier run")
+    revs = [k[len("t_f_"):-len("_days")] for k in (rows[0] if rows else {}) if k.startswith("t_f_")
+            and k not in ("t_f_now_days", "t_f_shortest_days")]
+    runs = " and ".join(revs) or "earlier runs"
     if not rows:
-        return f". Against the run of {other}, no verified case's t_f differs by more than 0.01 d"
-    flips = [r for r in rows if r["eq5_holds_now"] != r[f"eq5_holds_{other}"]]
+        return f". Against the runs of {runs}, no verified case's t_f differs by more than 0.01 d"
+    flips = [r for r in rows if r["verdicts_differ"] == "True"]
     doubtful = [r for r in rows if r["holds_rests_on_longer"] == "True"]
     radii = sorted(float(r["target_radius_au"]) for r in rows if r["target_radius_au"])
     span = "" if not radii else f"{radii[0]:g} AU" if radii[0] == radii[-1] else f"{radii[0]:g} to {radii[-1]:g} AU"
     where = f" (target radius {span})" if span else ""
     cases = "case" if len(rows) == 1 else "cases"
-    return (f". Local optima: against the previous solver's run ({other}), {len(rows)} verified {cases}{where} "
-            f"{'has' if len(rows) == 1 else 'have'} a t_f that differs by more than 0.01 d, "
-            f"{sum(r['shorter_in'] == 'now' for r in rows)} shorter now and "
-            f"{sum(r['shorter_in'] != 'now' for r in rows)} shorter then, by up to "
-            f"{max(abs(float(r['difference_days'])) for r in rows):.0f} d; the Eq. (5) verdict differs in "
-            f"{len(flips)}, and in {len(doubtful)} of them the verdict shown rests on the longer of the two optima "
-            f"([other_optima.csv]({link_prefix}{name}/other_optima.csv), `scripts/compare_runs.py`): there the map "
-            f"shows a local optimum, and the verdict is uncertain")
+    return (f". Local optima: against the earlier solvers' runs ({runs}), {len(rows)} verified {cases}{where} "
+            f"{'has' if len(rows) == 1 else 'have'} a t_f that differs from one of them by more than 0.01 d, by up "
+            f"to {max(abs(float(r['largest_difference_days'])) for r in rows):.0f} d: "
+            f"{sum(r['shortest_in'] == 'now' for r in rows)} are shortest now and "
+            f"{sum(r['shortest_in'] != 'now' for r in rows)} were shorter in an earlier run; the Eq. (5) verdict "
+            f"differs between the runs in {len(flips)}, and in {len(doubtful)} the verdict shown is not that of the "
+            f"shortest optimum known ([other_optima.csv]({link_prefix}{name}/other_optima.csv), "
+            f"`scripts/compare_runs.py`): there the map shows a local optimum, and the verdict is uncertain")
 
 
 def _agreement(comparison: str) -> str:

@@ -214,6 +214,13 @@ class Heuristics:
         kept attempt stayed below 27, while the attempts whose multipliers diverged passed 1e4 by their 12th
         iteration and, had they run on to ``continuation_max_iter``, spent 2.0-2.4 s in MUMPS on
         ill-conditioned KKT matrices (0.05-0.1 s for an ordinary attempt; ``benchmarks/bench_study.py``).
+    continuation_after_fallback : bool
+        Try a neighbour's arc structure even when the neighbour's own continuation attempt failed (its stages
+        show a ``warm phases`` solve followed by the full pipeline).  Off by default: structure changes come
+        in runs, so after a failed attempt the next one mostly fails too, and the case then runs the full
+        pipeline from the same guess without it; the case after that tries again.  On three lines of the
+        radius map (0.387, 1.524 and 3.3 AU, 35 a_c from 1 to 0.02 mm/s^2) 83 of 102 warm cases fell back,
+        and always trying cost 140 s against 118 s for all cold (``benchmarks/bench_continuation.py``).
     continuation_recentres : int
         Re-centrings of a continuation attempt that converges with an arc on its trust-region bound: the arcs
         of a neighbour move by more than the trust region.
@@ -265,6 +272,7 @@ class Heuristics:
     continuation_max_iter: int = 30
     continuation_warm_barrier: bool = False
     continuation_dual_limit: float = 1e4
+    continuation_after_fallback: bool = False
     continuation_recentres: int = 2
     structure_retries: int = 2
     max_insertions: int = 2
@@ -281,8 +289,9 @@ class Heuristics:
 
     def __post_init__(self) -> None:
         set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731
-        if not isinstance(self.continuation_warm_barrier, bool):
-            raise ValueError(f"continuation_warm_barrier must be True or False, got {self.continuation_warm_barrier!r}")
+        for name in ("continuation_warm_barrier", "continuation_after_fallback"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
         for name, (low, high) in _HEURISTIC_COUNTS.items():
             set_(name, _integer(name, getattr(self, name), low, high))
         for name, (low, low_open, high, high_open) in _HEURISTIC_REALS.items():

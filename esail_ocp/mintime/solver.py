@@ -5,8 +5,10 @@ value (an :class:`~esail_ocp.mintime.attempt.Attempt`), with one
 :class:`SolveLog` recording the Ipopt solves and the notes:
 
 1. :func:`warm_structure` (only for a converged neighbouring result as the
-   guess): re-solve directly with its arc structure (continuation); kept only
-   if the minimum principle agrees with it, otherwise the full solve runs;
+   guess, and not after that neighbour's own attempt failed, see
+   ``Heuristics.continuation_after_fallback``): re-solve directly with its arc
+   structure (continuation); kept only if the minimum principle agrees with
+   it, otherwise the full solve runs;
 2. :func:`first_mesh`: a single-phase LGR collocation with free final time and
    the control of ``Collocation.control_form`` (by default ``u = (u_r, u_theta)``
    in the convex sector of Eq. 1 with a throttle), from the analytic
@@ -65,7 +67,8 @@ from esail_ocp.mintime.structure import Arc, arc_meshes, arc_to_drop, arcs_of, d
 from esail_ocp.threads import serialised
 
 __all__ = ["InitialGuess", "analytic_guess", "linear_guess", "solve_min_time", "SolveLog", "AttemptPolicy",
-           "first_mesh", "refine_structure", "resolve_structure", "insert_arcs", "warm_structure"]
+           "first_mesh", "refine_structure", "resolve_structure", "insert_arcs", "warm_structure",
+           "continuation_fell_back"]
 
 
 def _check_inputs(problem, options, initial_guess) -> Collocation:
@@ -137,7 +140,9 @@ def solve_min_time(
     structure (continuation, a few iterations when the structure persists);
     that answer is kept only if it converges inside the trust region, meets the
     mesh tolerance and its switching function agrees with its throttle,
-    otherwise the full solve runs from the same guess.  The problem is
+    otherwise the full solve runs from the same guess.  A result whose own
+    such attempt failed goes straight to the full solve (structure changes come
+    in runs; ``Heuristics.continuation_after_fallback``).  The problem is
     nonconvex: from every guess tried for Earth-Mars the same optimum was
     found, but a global optimum is not guaranteed.
 
@@ -170,8 +175,12 @@ def _run(problem: Transfer, options: Collocation, guess, progress: bool, note: s
     if options.refine_structure and problem.coasting and getattr(guess, "success", False) and \
             getattr(guess, "arcs", ()):
         meshes = neighbour_meshes(guess, [a for a in guess.arcs if a.end > a.start])  # before the time scaling
+        tried = ctx.heuristics.continuation_after_fallback or not continuation_fell_back(guess)
         guess = time_scaled(guess, problem)  # the full solve, if it comes to that, starts from it too
-        warm = warm_structure(ctx, guess, log, meshes)
+        if not tried:
+            log.note("warm start: the neighbour's own continuation attempt failed, so its arc structure was not "
+                     "tried (Heuristics.continuation_after_fallback); full solve from it")
+        warm = warm_structure(ctx, guess, log, meshes) if tried else None
         if warm is not None:
             return assemble(problem, options, warm, log.stages, tic, True, log.message())
     first = first_mesh(ctx, guess, log, near_optimum)
@@ -397,6 +406,16 @@ def _next_mesh(ctx: SolveContext, att: Attempt, arcs: list[Arc], meshes, spent: 
 
 
 # --------------------------------------------------------------------------- helpers
+def continuation_fell_back(result) -> bool:
+    """Whether ``result`` (a :class:`MinTimeResult`) tried its initial guess's arc structure and fell back.
+
+    Read off its stages: a ``warm phases`` solve (:func:`warm_structure`) followed by the full pipeline's
+    ``mesh 0``.  A cold result, a kept continuation and one whose attempt was skipped all give False.
+    """
+    names = [s.name for s in getattr(result, "stages", ())]
+    return any(n.startswith("warm phases") for n in names) and "mesh 0" in names
+
+
 def _revolutions(guess) -> float:
     """Revolutions of the guess's polar angle."""
     return abs(float(np.asarray(guess.states)[-1, 1] - np.asarray(guess.states)[0, 1])) / (2.0 * math.pi)

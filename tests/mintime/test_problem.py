@@ -120,6 +120,7 @@ def test_continuation_dual_limit_must_be_positive_and_finite(value):
         Heuristics(continuation_dual_limit=value)
 
 
-def test_continuation_warm_barrier_must_be_a_bool():
-    with pytest.raises(ValueError, match="continuation_warm_barrier must be True or False"):
-        Heuristics(continuation_warm_barrier=1)
+@pytest.mark.parametrize("name", ["continuation_warm_barrier", "continuation_after_fallback"])
+def test_continuation_switches_must_be_bools(name):
+    with pytest.raises(ValueError, match=f"{name} must be True or False"):
+        Heuristics(**{name: 1})

@@ -113,6 +113,23 @@ def test_a_continuation_attempt_past_its_dual_limit_falls_back_to_the_full_solve
     assert abs(stopped.flight_time - cold.flight_time) / DAY < 1e-6
 
 
+def test_after_a_failed_attempt_the_next_case_goes_straight_to_the_full_solve(earth_mars):
+    from esail_ocp.mintime.solver import continuation_fell_back
+
+    # a_c = 0.11 from the 5-arc optimum of 0.1 falls back (the test above); a_c = 0.12 from that result does not
+    # try its structure by default, and does with Heuristics.continuation_after_fallback
+    fell = solve_min_time(EARTH_MARS.with_overrides(characteristic_acceleration=0.11 * MM_PER_S2),
+                          initial_guess=earth_mars)
+    assert continuation_fell_back(fell) and not continuation_fell_back(earth_mars)
+    problem = EARTH_MARS.with_overrides(characteristic_acceleration=0.12 * MM_PER_S2)
+    untried = solve_min_time(problem, initial_guess=fell)
+    tried = solve_min_time(problem, Collocation(heuristics={"continuation_after_fallback": True}), initial_guess=fell)
+    assert untried.success and untried.verification.ok and "its arc structure was not tried" in untried.message
+    assert untried.stages[0].name == "mesh 0" and not continuation_fell_back(untried)
+    assert tried.stages[0].name == "warm phases 0" and tried.success and tried.verification.ok
+    assert abs(tried.flight_time - untried.flight_time) / DAY < 1e-5
+
+
 def test_the_warm_barrier_re_solves_a_persisting_structure_to_the_cold_optimum(earth_mars):
     # a_c = 0.105 keeps the 5 arcs; with Ipopt's ordinary barrier (the default) the continuation attempt stops
     # at 1593.07 d with a duration on its trust-region bound and the full solve runs; with the warm barrier
