@@ -3,6 +3,7 @@
     python benchmarks/bench_continuation.py                       # Earth-Mars and Earth-Venus, 40 a_c per decade
     python benchmarks/bench_continuation.py --radii 0.387 0.6 1.524 3.3 5.2 --ac 0.02 1 --points 40
     python benchmarks/bench_continuation.py --settings continuation cold   # a subset of the settings
+    python benchmarks/bench_continuation.py --record results/benchmarks/continuation.json   # appended there
 
 Every line of the grid is one continuation chain, solved in this process from the largest a_c down (as a
 study runs it), once per setting:
@@ -11,21 +12,24 @@ study runs it), once per setting:
 - ``cold``: every case from the analytic guess (a study with ``chain_length=1``);
 - ``no-dual-limit``: continuation without ``Heuristics.continuation_dual_limit`` (a diverging attempt runs on
   to ``continuation_max_iter``);
-- ``always-try``: continuation with ``Heuristics.continuation_after_fallback`` (the neighbour's structure is
-  tried even after the neighbour's own attempt failed);
+- ``skip-after-fallback``: continuation without ``Heuristics.continuation_after_fallback`` (the neighbour's
+  structure is not tried after the neighbour's own attempt failed);
 - ``warm-barrier``: continuation with ``Heuristics.continuation_warm_barrier``.
 
 Printed per setting: the wall time, the Ipopt iterations, how many warm cases kept their neighbour's arc
 structure (and the mean iterations of that first solve), how many fell back to the full pipeline, how many
 verified, and, against the first setting, the largest difference of t_f over the cases verified under both
 (with every case that differs by more than 1e-5 d).  With ``--radii`` the lines are those of
-``eq5-map-radius`` (base ``EARTH_CIRCULAR``, alpha_max = 30 deg) at the given target radii.
+``eq5-map-radius`` (base ``EARTH_CIRCULAR``, alpha_max = 30 deg) at the given target radii.  ``--record``
+adds the run to a JSON file (one entry per set of lines, replacing an earlier entry for the same lines) for
+``scripts/write_speed_table.py``.
 """
 
 from __future__ import annotations
 
 import argparse
 import dataclasses
+import json
 import sys
 import time
 from pathlib import Path
@@ -44,7 +48,7 @@ SETTINGS = {  # name: (Heuristics overrides, warm-start from the neighbour)
     "continuation": ({}, True),
     "cold": ({}, False),
     "no-dual-limit": ({"continuation_dual_limit": 1e300}, True),
-    "always-try": ({"continuation_after_fallback": True}, True),
+    "skip-after-fallback": ({"continuation_after_fallback": False}, True),
     "warm-barrier": ({"continuation_warm_barrier": True}, True),
 }
 
@@ -89,8 +93,9 @@ def main(argv: list[str] | None = None) -> int:
                         help="a_c range [mm/s^2], log-spaced (default 0.1 1)")
     parser.add_argument("--points", type=int, default=40, help="a_c values per line (default 40)")
     parser.add_argument("--radii", nargs="+", type=float, help="target radii [AU] of eq5-map-radius lines")
-    parser.add_argument("--settings", nargs="+", choices=list(SETTINGS), default=["continuation", "cold",
-                                                                                  "always-try", "no-dual-limit"])
+    parser.add_argument("--settings", nargs="+", choices=list(SETTINGS),
+                        default=["continuation", "cold", "skip-after-fallback", "no-dual-limit"])
+    parser.add_argument("--record", type=Path, help="add the run to this JSON file (for scripts/write_speed_table.py)")
     args = parser.parse_args(argv)
     acs = np.geomspace(args.ac[1], args.ac[0], args.points)  # descending, as a study runs a chain
     if args.radii:
@@ -119,12 +124,30 @@ def main(argv: list[str] | None = None) -> int:
         other = rows[setting]
         diff = np.abs(np.array(other["t_f"]) - np.array(base["t_f"]))
         both = np.isfinite(diff)
+        other["against_first"] = {"verified_both": int(both.sum()),
+                                  "largest_days": float(np.max(diff[both], initial=0.0)),
+                                  "over_1e-5_days": int(np.sum(diff[both] > 1e-5))}
         print(f"{setting} against {first}: verified under both {both.sum()}; largest |t_f difference| "
               f"{np.max(diff[both], initial=0.0):.3g} d; cases differing by more than 1e-5 d: "
               f"{int(np.sum(diff[both] > 1e-5))}")
         for i in np.nonzero(both & (np.nan_to_num(diff) > 1e-5))[0]:
             print(f"  {labels[i]}: t_f {other['t_f'][i]:.4f} d ({other['arcs'][i]} arcs) under {setting}, "
                   f"{base['t_f'][i]:.4f} d ({base['arcs'][i]} arcs) under {first}")
+    if args.record:
+        lines_text = (f"{', '.join(names)}; {args.points} a_c from {args.ac[1]:g} down to {args.ac[0]:g} mm/s^2 "
+                      f"({(acs[0] / acs[1] - 1) * 100:.1f} % apart)")
+        command = "python benchmarks/bench_continuation.py" + (
+            f" --radii {' '.join(f'{r:g}' for r in args.radii)}" if args.radii else "") + \
+            ("" if (args.ac, args.points) == ((0.1, 1.0), 40) else f" --ac {args.ac[0]:g} {args.ac[1]:g} --points "
+                                                                    f"{args.points}")
+        entry = {"lines": lines_text, "command": command, "cases": len(acs) * len(lines),
+                 "warm_cases": (len(acs) - 1) * len(lines), "date": time.strftime("%Y-%m-%d"),
+                 "settings": {k: {f: v for f, v in r.items() if f not in ("t_f", "arcs")} for k, r in rows.items()}}
+        old = json.loads(args.record.read_text())["runs"] if args.record.exists() else []
+        runs = [e for e in old if e["lines"] != entry["lines"]] + [entry]
+        args.record.parent.mkdir(parents=True, exist_ok=True)
+        args.record.write_text(json.dumps({"benchmark": "bench_continuation.py", "runs": runs}, indent=1) + "\n")
+        print(f"written to {args.record}")
     return 0
 
 

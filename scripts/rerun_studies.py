@@ -22,10 +22,10 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 STUDIES = ("ac-sweep", "alpha-max", "phased-mars", "thrust-models", "eq5-bands", "eq5-map-alpha", "eq5-map-radius")
 AFTER = (
-    ["esail-ocp", "solve", "earth-mars"],
-    ["esail-ocp", "solve", "earth-venus"],
-    ["esail-ocp", "solve", "earth-mars", "--ac", "0.2", "--out", "results/solve/ac0.2"],
-    ["esail-ocp", "reproduce"],
+    [sys.executable, "-m", "esail_ocp", "solve", "earth-mars"],
+    [sys.executable, "-m", "esail_ocp", "solve", "earth-venus"],
+    [sys.executable, "-m", "esail_ocp", "solve", "earth-mars", "--ac", "0.2", "--out", "results/solve/ac0.2"],
+    [sys.executable, "-m", "esail_ocp", "reproduce"],
     [sys.executable, "benchmarks/huo2018_report.py"],
     [sys.executable, "benchmarks/thrust_models_findings.py"],
     [sys.executable, "scripts/explain_eq5_bands.py"],

@@ -5,6 +5,9 @@ Run the benchmarks with ``--record`` on an otherwise idle machine, then this scr
     python benchmarks/bench_foundation.py --record results/benchmarks/foundation.json
     python benchmarks/bench_mintime.py --profile --record results/benchmarks/mintime.json
     python benchmarks/bench_study.py --cold --record results/benchmarks/study.json
+    python benchmarks/bench_continuation.py --record results/benchmarks/continuation.json
+    python benchmarks/bench_continuation.py --radii 0.387 1.524 3.3 --ac 0.02 1 --points 35 \
+        --record results/benchmarks/continuation.json
     python benchmarks/bench_revolutions.py --record results/benchmarks/revolutions.json
     python benchmarks/bench_revolutions.py --build --record results/benchmarks/build.json
     python scripts/write_speed_table.py
@@ -104,6 +107,30 @@ def _build_table(data: dict) -> list[str]:
                    "build, CasADi's derivatives of the graph [s]", "first iteration [s]"], rows)
 
 
+def _continuation_table(data: dict) -> list[str]:
+    rows = []
+    for run in data["runs"]:
+        st = run["settings"]
+        cont, cold = st.get("continuation"), st.get("cold")
+        if cont is None or cold is None:
+            continue
+        extra = "; ".join(f"{name} {st[name]['wall']:.1f} s" for name in ("no-dual-limit", "skip-after-fallback")
+                          if name in st)
+        diff = cold.get("against_first", {})
+        rows.append([f"{run['lines']} (`{run['command']}`, {run['date']})", f"{cont['wall']:.1f} s",
+                     f"{cold['wall']:.1f} s", f"{cold['wall'] / cont['wall']:.2f}",
+                     f"{cont['iterations']} / {cold['iterations']}",
+                     f"{cont['kept']} kept, {cont['fell_back']} fell back, of {run['warm_cases']}",
+                     extra or "(not run)",
+                     f"{diff.get('over_1e-5_days', 0)} of {diff.get('verified_both', 0)}, up to "
+                     f"{diff.get('largest_days', 0.0):.3g} d"])
+    return _table("What continuation pays: each line one chain in one process, from the largest a_c down "
+                  "(`benchmarks/bench_continuation.py`; no-dual-limit: without `Heuristics.continuation_dual_limit`; "
+                  "skip-after-fallback: `Heuristics.continuation_after_fallback` off):",
+                  ["lines", "continuation", "all cold", "cold / continuation", "Ipopt it (continuation / cold)",
+                   "warm cases", "no-dual-limit; skip-after-fallback", "t_f differing from cold by > 1e-5 d"], rows)
+
+
 def _study_walls() -> list[str]:
     path = REPO / "results" / "studies" / "wall_times.jsonl"
     if not path.exists():
@@ -140,6 +167,9 @@ def speed_section() -> str:
     build = _load("build")
     if build is not None:
         lines += _build_table(build)
+    continuation = _load("continuation")
+    if continuation is not None:
+        lines += _continuation_table(continuation)
     lines += _study_walls()
     return "\n".join(lines + [END])
 

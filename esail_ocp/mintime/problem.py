@@ -216,11 +216,11 @@ class Heuristics:
         ill-conditioned KKT matrices (0.05-0.1 s for an ordinary attempt; ``benchmarks/bench_study.py``).
     continuation_after_fallback : bool
         Try a neighbour's arc structure even when the neighbour's own continuation attempt failed (its stages
-        show a ``warm phases`` solve followed by the full pipeline).  Off by default: structure changes come
-        in runs, so after a failed attempt the next one mostly fails too, and the case then runs the full
-        pipeline from the same guess without it; the case after that tries again.  On three lines of the
-        radius map (0.387, 1.524 and 3.3 AU, 35 a_c from 1 to 0.02 mm/s^2) 83 of 102 warm cases fell back,
-        and always trying cost 140 s against 118 s for all cold (``benchmarks/bench_continuation.py``).
+        show a ``warm phases`` solve followed by the full pipeline).  On by default.  Off, such a case runs
+        the full pipeline from the same guess without the attempt (structure changes come in runs, so the
+        attempt mostly fails): about 5 % faster on the lines of ``benchmarks/bench_continuation.py``, with
+        the same t_f there, but on the shipped radius map two far cells (4.149 AU at 0.2221 mm/s^2, 4.645 AU
+        at 0.3317 mm/s^2) then landed on local optima 100 and 136 d longer than the attempt finds.
     continuation_recentres : int
         Re-centrings of a continuation attempt that converges with an arc on its trust-region bound: the arcs
         of a neighbour move by more than the trust region.
@@ -272,7 +272,7 @@ class Heuristics:
     continuation_max_iter: int = 30
     continuation_warm_barrier: bool = False
     continuation_dual_limit: float = 1e4
-    continuation_after_fallback: bool = False
+    continuation_after_fallback: bool = True
     continuation_recentres: int = 2
     structure_retries: int = 2
     max_insertions: int = 2

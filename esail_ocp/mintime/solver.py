@@ -5,10 +5,8 @@ value (an :class:`~esail_ocp.mintime.attempt.Attempt`), with one
 :class:`SolveLog` recording the Ipopt solves and the notes:
 
 1. :func:`warm_structure` (only for a converged neighbouring result as the
-   guess, and not after that neighbour's own attempt failed, see
-   ``Heuristics.continuation_after_fallback``): re-solve directly with its arc
-   structure (continuation); kept only if the minimum principle agrees with
-   it, otherwise the full solve runs;
+   guess): re-solve directly with its arc structure (continuation); kept only
+   if the minimum principle agrees with it, otherwise the full solve runs;
 2. :func:`first_mesh`: a single-phase LGR collocation with free final time and
    the control of ``Collocation.control_form`` (by default ``u = (u_r, u_theta)``
    in the convex sector of Eq. 1 with a throttle), from the analytic
@@ -140,9 +138,9 @@ def solve_min_time(
     structure (continuation, a few iterations when the structure persists);
     that answer is kept only if it converges inside the trust region, meets the
     mesh tolerance and its switching function agrees with its throttle,
-    otherwise the full solve runs from the same guess.  A result whose own
-    such attempt failed goes straight to the full solve (structure changes come
-    in runs; ``Heuristics.continuation_after_fallback``).  The problem is
+    otherwise the full solve runs from the same guess (without the attempt if
+    the guess's own attempt failed and ``Heuristics.continuation_after_fallback``
+    is off).  The problem is
     nonconvex: from every guess tried for Earth-Mars the same optimum was
     found, but a global optimum is not guaranteed.
 
