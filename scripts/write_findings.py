@@ -138,11 +138,13 @@ def _other_optima(name: str, link_prefix: str) -> str:
     span = "" if not radii else f"{radii[0]:g} AU" if radii[0] == radii[-1] else f"{radii[0]:g} to {radii[-1]:g} AU"
     where = f" (target radius {span})" if span else ""
     cases = "case" if len(rows) == 1 else "cases"
+    now = sum(r["shortest_in"] == "now" for r in rows)
+    then = len(rows) - now
     return (f". Local optima: against the earlier solvers' runs ({runs}), {len(rows)} verified {cases}{where} "
             f"{'has' if len(rows) == 1 else 'have'} a t_f that differs from one of them by more than 0.01 d, by up "
             f"to {max(abs(float(r['largest_difference_days'])) for r in rows):.0f} d: "
-            f"{sum(r['shortest_in'] == 'now' for r in rows)} are shortest now and "
-            f"{sum(r['shortest_in'] != 'now' for r in rows)} were shorter in an earlier run; the Eq. (5) verdict "
+            f"{now} {'is' if now == 1 else 'are'} shortest now and {then} {'was' if then == 1 else 'were'} shorter "
+            f"in an earlier run; the Eq. (5) verdict "
             f"differs between the runs in {len(flips)}, and in {len(doubtful)} the verdict shown is not that of the "
             f"shortest optimum known ([other_optima.csv]({link_prefix}{name}/other_optima.csv), "
             f"`scripts/compare_runs.py`): there the map shows a local optimum, and the verdict is uncertain")
