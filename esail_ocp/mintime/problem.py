@@ -213,7 +213,8 @@ class Heuristics:
         solve.  On three a_c lines (20 and 40 per decade of Earth-Mars, 40 of Earth-Venus; 98 warm cases) every
         kept attempt stayed below 27, while the attempts whose multipliers diverged passed 1e4 by their 12th
         iteration and, had they run on to ``continuation_max_iter``, spent 2.0-2.4 s in MUMPS on
-        ill-conditioned KKT matrices (0.05-0.1 s for an ordinary attempt; ``benchmarks/bench_study.py``).
+        ill-conditioned KKT matrices (0.05-0.1 s for an ordinary attempt; ``benchmarks/bench_continuation.py``
+        compares runs without it).
     continuation_after_fallback : bool
         Try a neighbour's arc structure even when the neighbour's own continuation attempt failed (its stages
         show a ``warm phases`` solve followed by the full pipeline).  On by default.  Off, such a case runs

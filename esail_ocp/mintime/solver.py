@@ -140,9 +140,8 @@ def solve_min_time(
     mesh tolerance and its switching function agrees with its throttle,
     otherwise the full solve runs from the same guess (without the attempt if
     the guess's own attempt failed and ``Heuristics.continuation_after_fallback``
-    is off).  The problem is
-    nonconvex: from every guess tried for Earth-Mars the same optimum was
-    found, but a global optimum is not guaranteed.
+    is off).  The problem is nonconvex: from every guess tried for Earth-Mars
+    the same optimum was found, but a global optimum is not guaranteed.
 
     References
     ----------
