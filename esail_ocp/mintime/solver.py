@@ -172,13 +172,12 @@ def _run(problem: Transfer, options: Collocation, guess, progress: bool, note: s
     if options.refine_structure and problem.coasting and getattr(guess, "success", False) and \
             getattr(guess, "arcs", ()):
         meshes = neighbour_meshes(guess, [a for a in guess.arcs if a.end > a.start])  # before the time scaling
-        tried = ctx.heuristics.continuation_after_fallback or not continuation_fell_back(guess)
+        skip = not ctx.heuristics.continuation_after_fallback and continuation_fell_back(guess)
         guess = time_scaled(guess, problem)  # the full solve, if it comes to that, starts from it too
-        if not tried:
+        if skip:
             log.note("warm start: the neighbour's own continuation attempt failed, so its arc structure was not "
                      "tried (Heuristics.continuation_after_fallback); full solve from it")
-        warm = warm_structure(ctx, guess, log, meshes) if tried else None
-        if warm is not None:
+        elif (warm := warm_structure(ctx, guess, log, meshes)) is not None:
             return assemble(problem, options, warm, log.stages, tic, True, log.message())
     first = first_mesh(ctx, guess, log, near_optimum)
     if first.best is None:
