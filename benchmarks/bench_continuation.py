@@ -41,8 +41,8 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from esail_ocp.constants import AU, DAY, MM_PER_S2  # noqa: E402
 from esail_ocp.mintime.problem import Collocation, Heuristics  # noqa: E402
 from esail_ocp.mintime.solver import continuation_fell_back, solve_min_time  # noqa: E402
+from esail_ocp.problems import get_problem  # noqa: E402
 from esail_ocp.problems.studies import EARTH_CIRCULAR  # noqa: E402
-from esail_ocp.registry import get_problem  # noqa: E402
 
 SETTINGS = {  # name: (Heuristics overrides, warm-start from the neighbour)
     "continuation": ({}, True),

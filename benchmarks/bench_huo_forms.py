@@ -18,7 +18,7 @@ from esail_ocp.constants import DAY
 from esail_ocp.mintime import solve_min_time
 from esail_ocp.mintime.guess import analytic_guess, eq5_thrust_time
 from esail_ocp.mintime.problem import Collocation
-from esail_ocp.registry import get_problem
+from esail_ocp.problems import get_problem
 
 
 def main() -> None:

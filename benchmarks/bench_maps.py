@@ -21,7 +21,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
-from esail_ocp.registry import get_study  # noqa: E402
+from esail_ocp.problems.studies import get_study  # noqa: E402
 from esail_ocp.studies import read_summary, run_study  # noqa: E402
 from esail_ocp.studies.records import PHYSICS_COLUMNS  # noqa: E402
 

@@ -30,7 +30,8 @@ from pathlib import Path
 
 from esail_ocp.constants import DAY, MM_PER_S2
 from esail_ocp.mintime import solve_min_time
-from esail_ocp.registry import get_problem, get_study
+from esail_ocp.problems import get_problem
+from esail_ocp.problems.studies import get_study
 from esail_ocp.studies import read_summary, run_study
 
 REPO = Path(__file__).resolve().parents[1]

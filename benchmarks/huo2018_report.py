@@ -29,7 +29,7 @@ from esail_ocp.mintime import solve_min_time
 from esail_ocp.mintime.guess import analytic_guess, eq5_thrust_time
 from esail_ocp.mintime.pmp import sign_violations, switching_function
 from esail_ocp.mintime.problem import Collocation
-from esail_ocp.registry import get_problem
+from esail_ocp.problems import get_problem
 
 TARGETS = ("earth-mars", "earth-venus")
 LAWS = ("ideal", "huo2018")

@@ -15,8 +15,8 @@ The wings, lowest first (a wing imports only those before it):
 - :mod:`esail_ocp.paper`: the paper's reproduction;
 - :mod:`esail_ocp.cli`: the ``esail-ocp`` command.
 
-The named problems and studies (:mod:`esail_ocp.problems`) are found by name
-through :mod:`esail_ocp.registry`.
+The named problems and studies, :mod:`esail_ocp.problems` (the top-level ``problems/`` folder,
+installed under that name), are found by :func:`get_problem` and :func:`get_study`.
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ __version__ = "0.1.0"
 _ENTRY_POINTS = {
     "Collocation": "esail_ocp.mintime", "InitialGuess": "esail_ocp.mintime", "MinTimeResult": "esail_ocp.mintime",
     "Transfer": "esail_ocp.mintime", "solve_min_time": "esail_ocp.mintime",
-    "get_problem": "esail_ocp.registry", "get_study": "esail_ocp.registry",
+    "get_problem": "esail_ocp.problems", "get_study": "esail_ocp.problems.studies",
     "Study": "esail_ocp.studies", "read_summary": "esail_ocp.studies", "run_study": "esail_ocp.studies",
 }
 """The entry points, imported on first use (PEP 562): ``import esail_ocp`` and ``esail-ocp --help`` stay light,
@@ -40,7 +40,8 @@ __all__ = ["Collocation", "InitialGuess", "MinTimeResult", "Study", "Transfer", 
 
 if TYPE_CHECKING:
     from esail_ocp.mintime import Collocation, InitialGuess, MinTimeResult, Transfer, solve_min_time
-    from esail_ocp.registry import get_problem, get_study
+    from esail_ocp.problems import get_problem
+    from esail_ocp.problems.studies import get_study
     from esail_ocp.studies import Study, read_summary, run_study
 
 

@@ -9,6 +9,7 @@ offending element (with its index for an array), never a neighbouring valid one.
 from __future__ import annotations
 
 import math
+from typing import TypeVar
 
 import numpy as np
 
@@ -18,8 +19,11 @@ __all__ = [
     "IPOPT_LINEAR_SOLVERS", "MAX_CHARACTERISTIC_ACCELERATION", "MAX_OUTPUT_TIMES", "MAX_PROPAGATION_REVOLUTIONS",
     "SPEED_OF_LIGHT",
     "as_real_array", "check_characteristic_acceleration", "check_finite", "check_pitch_angle", "check_positive",
-    "check_propagation_span", "check_real_scalar", "check_state", "check_times", "check_tolerance", "orbital_period",
+    "check_propagation_span", "check_real_scalar", "check_state", "check_times", "check_tolerance", "lookup",
+    "orbital_period",
 ]
+
+T = TypeVar("T")
 
 IPOPT_LINEAR_SOLVERS = ("mumps", "ma27", "ma57", "ma77", "ma86", "ma97", "pardiso", "pardisomkl", "spral", "wsmp",
                         "custom")
@@ -227,3 +231,19 @@ def check_propagation_span(span: float, radius: float, name: str = "switch_times
             f"{name} spans {span:.6g} s = {revolutions:.3g} periods of the initial orbit; at most "
             f"MAX_PROPAGATION_REVOLUTIONS = {MAX_PROPAGATION_REVOLUTIONS:g} are integrated in one call"
         )
+
+
+def lookup(registry: dict[str, T], name: str, kind: str) -> T:
+    """``registry[name]`` (a named problem, study or thrust law), case-insensitive with ``_`` and ``-`` interchangeable.
+
+    Raises
+    ------
+    ValueError
+        If nothing has that name; the message lists the known names of this ``kind``.
+    """
+    key = str(name).strip().lower().replace("_", "-")
+    try:
+        return registry[key]
+    except KeyError:
+        plural = "studies" if kind == "study" else kind + "s"
+        raise ValueError(f"unknown {kind} {name!r}; known {plural}: {', '.join(sorted(registry))}") from None

@@ -34,9 +34,9 @@ import math
 import numpy as np
 
 from esail_ocp.constants import AU, MM_PER_S2
-from esail_ocp.registry import lookup
 from esail_ocp.studies.definition import Study
 from esail_ocp.studies.refine import Refinement
+from esail_ocp.validation import lookup
 
 from .transfers import EARTH_MARS, EARTH_MARS_PHASED, EARTH_VENUS
 

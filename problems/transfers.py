@@ -13,7 +13,7 @@ import math
 
 from esail_ocp.mintime.problem import Transfer
 from esail_ocp.paper.cases import EARTH_MARS, EARTH_VENUS
-from esail_ocp.registry import lookup
+from esail_ocp.validation import lookup
 
 __all__ = ["EARTH_MARS", "EARTH_VENUS", "EARTH_MARS_PHASED", "PROBLEMS", "get_problem"]
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from esail_ocp.registry import get_study
+from esail_ocp.problems.studies import get_study
 from esail_ocp.studies import read_summary
 from esail_ocp.studies.bands import band_rows, edge_text, monotonicity_violations
 from esail_ocp.studies.maps import EQ5_TOLERANCE

@@ -6,6 +6,10 @@ matplotlib.use("Agg")
 
 import pytest  # noqa: E402
 
+try:
+    import esail_ocp.problems  # noqa: E402, F401
+except ModuleNotFoundError as exc:  # a checkout run without the editable install that maps problems/
+    raise ImportError('the tests need the editable install: pip install -e ".[test,dask]"') from exc
 from esail_ocp.mintime import MinTimeResult, solve_min_time  # noqa: E402
 from esail_ocp.problems import EARTH_MARS, EARTH_VENUS  # noqa: E402
 

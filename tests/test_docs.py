@@ -30,7 +30,7 @@ KNOWN_UNDOCUMENTED: set[str] = set()
 
 
 def _packages() -> list[str]:
-    names = ["esail_ocp"]
+    names = ["esail_ocp", *esail_apigen.MAPPED]
     for info in pkgutil.walk_packages(esail_ocp.__path__, "esail_ocp."):
         if info.ispkg:
             names.append(info.name)

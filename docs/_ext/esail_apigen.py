@@ -27,8 +27,9 @@ from types import ModuleType
 PACKAGE = "esail_ocp"
 # Reading order of the wings, lowest first (the order of the package docstring); a wing not named here
 # is appended, so a new subpackage shows up without an edit.
-ORDER = ["constants", "validation", "registry", "dynamics", "collocation", "mintime", "studies", "paper", "cli",
+ORDER = ["constants", "validation", "dynamics", "collocation", "mintime", "studies", "paper", "cli",
          "problems"]
+MAPPED = [f"{PACKAGE}.problems"]  # installed from the top-level problems/ folder (pyproject's package-dir)
 SKIP = {f"{PACKAGE}.__main__"}  # runs the command line when imported
 
 
@@ -83,11 +84,13 @@ def public_names(module: ModuleType) -> list[str]:
 
 def walk_modules() -> list[str]:
     """Every importable module of the package, the package first."""
-    package = importlib.import_module(PACKAGE)
     names = [PACKAGE]
-    for info in pkgutil.walk_packages(package.__path__, PACKAGE + "."):
-        if info.name not in SKIP and not info.name.rsplit(".", 1)[-1].startswith("_"):
-            names.append(info.name)
+    for root in (PACKAGE, *MAPPED):
+        package = importlib.import_module(root)
+        names += [root] if root != PACKAGE else []
+        for info in pkgutil.walk_packages(package.__path__, root + "."):
+            if info.name not in SKIP and not info.name.rsplit(".", 1)[-1].startswith("_"):
+                names.append(info.name)
     return names
 
 

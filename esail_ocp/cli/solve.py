@@ -48,7 +48,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 def _build(args: argparse.Namespace):
     from esail_ocp.mintime.problem import Collocation
-    from esail_ocp.registry import get_problem
+    from esail_ocp.problems import get_problem
 
     problem = get_problem(args.name)
     changes = {}

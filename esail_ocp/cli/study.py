@@ -153,7 +153,7 @@ def _load_solver(spec: str):
 
 
 def _study_from_args(args: argparse.Namespace):
-    from esail_ocp.registry import get_study
+    from esail_ocp.problems.studies import get_study
 
     study = get_study(args.name)
     changes: dict[str, Any] = {}
@@ -194,9 +194,8 @@ def main(args: argparse.Namespace) -> int:
     """Run ``esail-ocp study`` with parsed ``args``; returns the exit status."""
 
     if args.list or not args.name:
-        from esail_ocp.registry import named_studies
+        from esail_ocp.problems.studies import STUDIES as studies
 
-        studies = named_studies()
         if not args.list:
             print(f"esail-ocp study: error: a study name is required, one of: {', '.join(studies)} "
                   "(or --list)", file=sys.stderr)

@@ -14,6 +14,8 @@ from collections.abc import Sequence
 from dataclasses import asdict, dataclass, field, is_dataclass, replace
 from typing import Any
 
+from esail_ocp.problems import get_problem
+
 __all__ = ["AXES", "Case", "Study"]
 
 AXES: tuple[str, ...] = ("characteristic_acceleration", "target_radius", "alpha_max", "target_phase")
@@ -50,8 +52,6 @@ def _axis_values(name: str, values: Any) -> tuple[float, ...] | None:
 
 def _resolve_problem(problem: Any) -> Any:
     if isinstance(problem, str):
-        from esail_ocp.registry import get_problem
-
         try:
             return get_problem(problem)
         except ValueError as exc:
@@ -97,7 +97,7 @@ class Study:
     name : str
         Label of the study; also its default output folder name.
     problem : str, Transfer, or sequence of them
-        Base transfer(s), by name (see :func:`esail_ocp.registry.named_problems`) or as
+        Base transfer(s), by name (see :data:`esail_ocp.problems.PROBLEMS`) or as
         objects.  Several base problems are an outermost axis (for instance
         Earth-Mars and Earth-Venus over the same a_c grid).
     characteristic_acceleration : sequence of float, optional

@@ -19,7 +19,7 @@ from esail_ocp.mintime.controls_huo import phase_kinds
 from esail_ocp.mintime.guess import analytic_guess, eq5_thrust_time
 from esail_ocp.mintime.pmp import sign_violations
 from esail_ocp.mintime.problem import Collocation, Transfer
-from esail_ocp.registry import get_problem
+from esail_ocp.problems import get_problem
 
 MARS = get_problem("earth-mars")
 HUO_MARS = MARS.with_overrides(thrust_model="huo2018")

@@ -104,7 +104,7 @@ def test_any_valid_transfer_constructs(r0, rf, ac, alpha):
 def test_an_unavailable_linear_solver_is_refused_before_any_solve():
     from esail_ocp.collocation.nlp import linear_solver_available
     from esail_ocp.mintime.solver import solve_min_time
-    from esail_ocp.registry import get_problem
+    from esail_ocp.problems import get_problem
 
     assert linear_solver_available("mumps")
     missing = next((n for n in ("ma27", "ma57", "pardiso") if not linear_solver_available(n)), None)

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from esail_ocp.constants import MM_PER_S2
-from esail_ocp.registry import get_problem
+from esail_ocp.problems import get_problem
 from esail_ocp.studies.balance import balanced_cuts, case_cost
 from esail_ocp.studies.definition import Study
 
