@@ -1,6 +1,6 @@
 """Which NLP form of the huo2018 control set works: iterations, t_f and failures on Earth-Mars and Earth-Venus.
 
-Each free-throttle form of :mod:`esail_ocp.mintime.controls_huo` solves the first (single-phase) mesh and the
+Each free-throttle form of :mod:`esail_ocp.mintime.controls.huo2018` solves the first (single-phase) mesh and the
 full pipeline from the analytic guess and from a few stretched guesses (t_f scaled by 0.9-1.3).
 
 Usage::

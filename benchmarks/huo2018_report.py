@@ -24,7 +24,6 @@ import numpy as np
 from esail_ocp.constants import DAY, SUN_AU
 from esail_ocp.dynamics import analytic
 from esail_ocp.dynamics.propagate import flyby_time
-from esail_ocp.dynamics.thrust import equivalent_constant_pitch
 from esail_ocp.mintime import solve_min_time
 from esail_ocp.mintime.guess import analytic_guess, eq5_thrust_time
 from esail_ocp.mintime.pmp import sign_violations, switching_function
@@ -65,7 +64,7 @@ def _constant_pitch(problem) -> dict:
     law = problem.thrust
     sign = 1.0 if problem.raising else -1.0
     pitch = sign * law.best_pitch
-    a_eff, alpha_eff = (float(v) for v in equivalent_constant_pitch(law, pitch, problem.characteristic_acceleration))
+    a_eff, alpha_eff = (float(v) for v in law.equivalent_constant_pitch(pitch, problem.characteristic_acceleration))
     t_an = float(analytic.flight_time_to_radius(problem.target_radius, a_eff, alpha_eff, alpha_max=abs(alpha_eff)))
     t_num = flyby_time(problem.target_radius, problem.characteristic_acceleration, pitch, thrust_model=law)
     return {"sail_pitch_deg": math.degrees(pitch), "a_c_eff_over_a_c": a_eff / problem.characteristic_acceleration,
@@ -203,7 +202,8 @@ def write_readme(rows: list[dict], forms: list[dict], path: Path) -> None:
               "largest cone angle, and 19.47 deg, that angle).", "",
               "## The constant-pitch estimate", "",
               "At a constant sail pitch the Huo thrust has a constant magnitude and cone angle, so Eqs. (5)-(13) "
-              "hold for the equivalent Eq. (1) sail of `esail_ocp.dynamics.thrust.equivalent_constant_pitch`. "
+              "hold for the equivalent Eq. (1) sail of "
+              "`esail_ocp.dynamics.thrust.ThrustModel.equivalent_constant_pitch`. "
               "The best constant sail pitch (largest circumferential component, u_theta = 1/4) is 45 deg.", "",
               "| target | law | sail pitch [deg] | a_c,eff / a_c | cone angle [deg] | flyby, Eqs. (5)-(6) [d] | "
               "flyby, propagated [d] | relative error |", "|---|---|---|---|---|---|---|---|"]

@@ -25,9 +25,10 @@ from esail_ocp.dynamics.propagate import (
     to_canonical_state,
     to_si_state,
 )
-from esail_ocp.dynamics.thrust import best_pitch_thrust_time, thrust_model
+from esail_ocp.mintime.controls import thrust_law
 
 AC = 1e-4  # 0.1 mm/s^2, the paper's a_c
+HUO2018 = thrust_law("huo2018")
 ALPHA = math.radians(30.0)  # the paper's alpha_max
 X0 = circular_state(AU)
 H0 = math.sqrt(MU_SUN * AU)
@@ -109,13 +110,13 @@ BAD_CALLS = [
     (lambda: pitch_controls(NAN), ValueError, ["pitch_angle"]),
     (lambda: pitch_controls(0.1, 2.0), ValueError, ["throttle", "[0, 1]"]),
     (lambda: pitch_controls(np.zeros(3), np.ones(2)), ValueError, ["pitch_angle", "throttle", "broadcast"]),
-    # --- thrust laws (dynamics/thrust.py)
-    (lambda: thrust_model("ideal").acceleration(NAN), ValueError, ["sail_pitch", "nan"]),
-    (lambda: thrust_model("huo2018").acceleration(0.3, NAN), ValueError, ["throttle"]),
-    (lambda: thrust_model("huo2018").acceleration("x"), TypeError, ["sail_pitch"]),
-    (lambda: thrust_model("foo"), ValueError, ["thrust_model", "ideal"]),
-    (lambda: best_pitch_thrust_time("huo2018", AU, 1.5 * AU, True), TypeError, ["characteristic_acceleration"]),
-    (lambda: best_pitch_thrust_time("huo2018", -AU, 1.5 * AU, AC), ValueError, ["initial_radius", "> 0"]),
+    # --- thrust laws (mintime/controls)
+    (lambda: thrust_law("ideal").acceleration(NAN), ValueError, ["sail_pitch", "nan"]),
+    (lambda: thrust_law("huo2018").acceleration(0.3, NAN), ValueError, ["throttle"]),
+    (lambda: thrust_law("huo2018").acceleration("x"), TypeError, ["sail_pitch"]),
+    (lambda: thrust_law("foo"), ValueError, ["thrust_model", "ideal"]),
+    (lambda: HUO2018.best_pitch_thrust_time(AU, 1.5 * AU, True), TypeError, ["characteristic_acceleration"]),
+    (lambda: HUO2018.best_pitch_thrust_time(-AU, 1.5 * AU, AC), ValueError, ["initial_radius", "> 0"]),
     # --- the edges of the analytic model: errors, not a negative time or 2e11 m/s
     (lambda: an.critical_time(AC, ALPHA, h0=2.0 * an.critical_angular_momentum(AC, ALPHA)), ValueError,
      ["h0", "h*"]),

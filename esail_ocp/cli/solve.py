@@ -19,6 +19,7 @@ import sys
 from esail_ocp.cli.checks import check_output_dir, load_initial_guess
 from esail_ocp.constants import AU, MM_PER_S2
 from esail_ocp.interrupts import raise_if_interrupted
+from esail_ocp.mintime.controls import DEFAULT_THRUST_LAW, THRUST_LAWS, free_forms
 
 __all__ = ["add_arguments", "main"]
 
@@ -33,12 +34,12 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
                         help="target body's polar angle at departure [deg] (phased rendezvous)")
     parser.add_argument("--no-coasting", action="store_true", help="thrust all the time (throttle fixed to 1)")
     parser.add_argument("--thrust-model", metavar="NAME",
-                        help="thrust law: ideal (Eq. 1, the default) or huo2018 (Huo, Mengali & Quarta 2018)")
+                        help=f"thrust law, one of {', '.join(THRUST_LAWS)} (default {DEFAULT_THRUST_LAW})")
     parser.add_argument("--intervals", type=int, help="mesh intervals of the first mesh")
     parser.add_argument("--degree", type=int, help="LGR points per interval")
     parser.add_argument("--phase-intervals", type=int, help="mesh intervals of the multi-phase re-solve")
     parser.add_argument("--no-structure", action="store_true", help="skip the multi-phase switch-time refinement")
-    parser.add_argument("--control-form", choices=("sector", "pitch"), help="control parametrisation of the NLP")
+    parser.add_argument("--control-form", choices=free_forms(), help="control parametrisation of the NLP")
     parser.add_argument("--initial-guess", metavar="JSON",
                         help="warm start from a result saved by a previous solve (its .json file)")
     parser.add_argument("--out", default="results/solve", help="output directory (default results/solve)")
@@ -101,7 +102,7 @@ def main(args: argparse.Namespace) -> int:
         return 2
     print(result.summary())
     stem = problem.name if not _overridden(args) else _stem(problem)
-    if problem.thrust_model != "ideal":
+    if problem.thrust_model != DEFAULT_THRUST_LAW:
         stem = f"{stem}_{problem.thrust_model}"
     try:
         path = result.save(out / f"{stem}.json")

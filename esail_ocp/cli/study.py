@@ -36,6 +36,7 @@ from esail_ocp.cli.checks import (
     connect_scheduler,
 )
 from esail_ocp.constants import AU, MM_PER_S2
+from esail_ocp.mintime.controls import DEFAULT_THRUST_LAW, THRUST_LAWS
 
 __all__ = ["add_arguments", "main", "parse_values"]
 
@@ -120,7 +121,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     grid.add_argument("--target-radius", nargs="+", metavar="AU", help="target radii [AU], or LOW:HIGH:N")
     grid.add_argument("--phase", nargs="+", metavar="DEG", help="target initial phase angles [deg], or LOW:HIGH:N")
     grid.add_argument("--thrust-model", nargs="+", metavar="NAME",
-                      help="thrust laws (ideal, huo2018): each base problem under each, named NAME-LAW but for ideal")
+                      help=f"thrust laws ({', '.join(THRUST_LAWS)}): each base problem under each, named NAME-LAW "
+                           f"but for {DEFAULT_THRUST_LAW}")
     grid.add_argument("--chain-length", type=int, metavar="N", help="largest number of cases in one continuation chain")
     grid.add_argument("--compare-cold", action="store_true",
                       help="also solve every warm-started case cold and keep the lower t_f")
@@ -167,7 +169,7 @@ def _study_from_args(args: argparse.Namespace):
         changes["target_phase"] = tuple(math.radians(v) for v in parse_values(args.phase, "--phase"))
     if getattr(args, "thrust_model", None):
         changes["problem"] = tuple(
-            p.with_overrides(thrust_model=law, name=p.name if law == "ideal" else f"{p.name}-{law}")
+            p.with_overrides(thrust_model=law, name=p.name if law == DEFAULT_THRUST_LAW else f"{p.name}-{law}")
             for p in study.base_problems for law in args.thrust_model)
     if args.chain_length is not None:
         changes["chain_length"] = args.chain_length

@@ -262,10 +262,10 @@ def propagate_piecewise(
 
 
 def _law(thrust_model):
-    from esail_ocp.dynamics.thrust import ThrustModel
-    from esail_ocp.dynamics.thrust import thrust_model as build
-
-    return thrust_model if isinstance(thrust_model, ThrustModel) else build(thrust_model)
+    if not hasattr(thrust_model, "acceleration"):  # a name: the registry sits above the dynamics
+        raise TypeError(f"thrust_model must be a thrust law object (a ThrustModel, e.g. "
+                        f"esail_ocp.mintime.controls.thrust_law(name)), got {thrust_model!r}")
+    return thrust_model
 
 
 def _pitch_angle(value) -> float:
@@ -305,10 +305,10 @@ def propagate_constant_pitch(
         located to the integrator's accuracy by Newton iteration on r(t).
     rtol, atol : float
         CVODES tolerances in canonical units.
-    thrust_model : ThrustModel or str, optional
-        The thrust law (:mod:`esail_ocp.dynamics.thrust`) that turns the pitch into
-        the acceleration, e.g. ``"huo2018"`` (then ``pitch_angle`` is the sail pitch
-        alpha_n, in [-90, 90] deg); Eq. (1) by default.
+    thrust_model : ThrustModel, optional
+        The thrust law (:class:`esail_ocp.dynamics.thrust.ThrustModel`) that turns the pitch into
+        the acceleration, e.g. ``thrust_law("huo2018")`` of :mod:`esail_ocp.mintime.controls` (then
+        ``pitch_angle`` is the sail pitch alpha_n); Eq. (1) by default.
 
     Returns
     -------
@@ -464,10 +464,8 @@ def flyby_time(
     _pitch_angle(pitch_angle)
     a_eff, alpha_eff = characteristic_acceleration, pitch_angle
     if thrust_model is not None:  # the horizon of the equivalent Eq. (1) sail
-        from esail_ocp.dynamics.thrust import equivalent_constant_pitch
-
-        a_eff, alpha_eff = (float(v) for v in equivalent_constant_pitch(_law(thrust_model), pitch_angle,
-                                                                         characteristic_acceleration))
+        a_eff, alpha_eff = (float(v) for v in _law(thrust_model).equivalent_constant_pitch(
+            pitch_angle, characteristic_acceleration))
     try:
         horizon = 3.0 * float(flight_time_to_radius(target_radius, a_eff, alpha_eff,
                                                     initial_radius, alpha_max=abs(alpha_eff)))

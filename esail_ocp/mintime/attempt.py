@@ -45,10 +45,9 @@ _MUMPS = {"mumps_pivot_order": 6}
 class Attempt:
     """One Ipopt solve and what it produced (canonical units).
 
-    ``kinds`` names the control set of each phase (keys of
-    :data:`esail_ocp.mintime.controls.CONTROL_SETS`), ``errors`` the per-interval
-    error estimates of each phase, ``at_bound`` the phases whose duration ended
-    on its trust-region bound.
+    ``kinds`` names the control set of each phase (:func:`esail_ocp.mintime.controls.control_set`),
+    ``errors`` the per-interval error estimates of each phase, ``at_bound`` the phases whose duration
+    ended on its trust-region bound.
     """
 
     solution: Solution

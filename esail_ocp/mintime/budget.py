@@ -131,9 +131,8 @@ def estimate_budget(problem: Any, options: Any = None, limits: BudgetLimits | No
     alpha_max = _real("alpha_max", problem.alpha_max)
     if not 0.0 < alpha_max < 0.5 * math.pi:
         raise ValueError(f"alpha_max must be in (0, 90) deg, got {math.degrees(alpha_max):.6g} deg")
-    rate = a_c * AU * math.sin(alpha_max)  # dh/dt of Eq. (5) [m^2/s^2]
-    if getattr(problem, "thrust_model", "ideal") == "huo2018":
-        rate = a_c * AU * 0.25  # Huo et al. (2018) at the best sail pitch, 45 deg: u_theta = 1/4
+    law = getattr(problem, "thrust", None)  # a duck-typed problem without a law flies Eq. (1)
+    rate = a_c * AU * (math.sin(alpha_max) if law is None else law.circumferential_rate)  # Eq. (5)'s dh/dt [m^2/s^2]
     h0, hf = math.sqrt(MU_SUN * r0), math.sqrt(MU_SUN * rf)
     flight_time = abs(hf - h0) / rate
     revolutions = MU_SUN**2 / (2.0 * rate) * abs(1.0 / h0**2 - 1.0 / hf**2) / (2.0 * math.pi)

@@ -18,44 +18,21 @@ import numpy as np
 
 from esail_ocp.constants import SUN_AU
 from esail_ocp.dynamics import analytic
-from esail_ocp.dynamics.thrust import equivalent_constant_pitch
 from esail_ocp.mintime.problem import Transfer
 
 __all__ = ["InitialGuess", "analytic_guess", "linear_guess", "eq5_thrust_time", "time_scaled", "GuessLike"]
 
 
 def eq5_thrust_time(problem: Transfer) -> float:
-    """Thrust time of the circle-to-circle transfer from Eq. (5), h = sqrt(mu r) [s].
-
-    At the thrust law's best constant sail pitch (largest circumferential
-    acceleration): ``alpha_max`` under ``"ideal"``; 45 deg under ``"huo2018"``,
-    through the equivalent Eq. (1) sail of :func:`esail_ocp.dynamics.thrust.equivalent_constant_pitch`.
-    """
-    a_c, alpha = _equivalent(problem)
-    return float(analytic.thrust_time_circle_to_circle(
-        problem.initial_radius, problem.target_radius, a_c, alpha, alpha_max=abs(alpha),
-    ))
+    """Thrust time of the circle-to-circle transfer from Eq. (5), h = sqrt(mu r), at the thrust law's best
+    constant sail pitch (:meth:`~esail_ocp.dynamics.thrust.ThrustModel.best_pitch_thrust_time`) [s]."""
+    return float(problem.thrust.best_pitch_thrust_time(problem.initial_radius, problem.target_radius,
+                                                       problem.characteristic_acceleration))
 
 
-def _equivalent(problem: Transfer, signed: bool = False) -> tuple[float, float]:
-    """``(a_c, alpha)`` of the Eq. (1) sail equivalent to the law at its best constant pitch; under ``"ideal"``
-    exactly ``(a_c, alpha_max)``.  ``signed``: alpha negative for a lowering."""
-    law = problem.thrust
-    sign = -1.0 if signed and not problem.raising else 1.0
-    if law.name == "ideal":
-        return problem.characteristic_acceleration, sign * problem.alpha_max
-    a_c, alpha = equivalent_constant_pitch(law, sign * law.best_pitch, problem.characteristic_acceleration)
-    return float(a_c), float(alpha)
-
-
-def _best_controls(problem: Transfer, throttle: float = 1.0) -> np.ndarray:
-    """Model control at the law's best constant sail pitch, signed by the transfer, at ``throttle``."""
-    law = problem.thrust
-    sign = 1.0 if problem.raising else -1.0
-    if law.name == "ideal":
-        alpha = sign * problem.alpha_max
-        return throttle * np.array([math.cos(alpha), math.sin(alpha)])
-    return law.acceleration(sign * law.best_pitch, throttle)
+def _best_pitch(problem: Transfer) -> float:
+    """The law's best constant sail pitch, signed by the transfer (negative for a lowering)."""
+    return (1.0 if problem.raising else -1.0) * problem.thrust.best_pitch
 
 
 class GuessLike(Protocol):
@@ -104,7 +81,8 @@ def analytic_guess(problem: Transfer, flight_time: float | None = None, samples:
     ----------
     Quarta & Mengali, Eqs. (5), (6), (10) and Fig. 2.
     """
-    a_c, alpha = _equivalent(problem, signed=True)  # (a_c, +-alpha_max) under "ideal"
+    a_c, alpha = (float(v) for v in problem.thrust.equivalent_constant_pitch(
+        _best_pitch(problem), problem.characteristic_acceleration))  # (a_c, +-alpha_max) under Eq. (1)
     t5 = eq5_thrust_time(problem)
     t_f = t5 if flight_time is None else float(flight_time)
     if not t_f > 0:
@@ -118,7 +96,7 @@ def analytic_guess(problem: Transfer, flight_time: float | None = None, samples:
     r_dot = analytic.radial_velocity(h, a_c, alpha, **kw) * (t5 / t_f)
     throttle = min(1.0, t5 / t_f)
     states = np.column_stack([r, theta, r_dot, h])
-    controls = np.tile(_best_controls(problem, throttle), (samples, 1))
+    controls = np.tile(problem.thrust.acceleration(_best_pitch(problem), throttle), (samples, 1))
     return InitialGuess(s * t_f, states, controls)
 
 
@@ -138,7 +116,7 @@ def linear_guess(problem: Transfer, flight_time: float, revolutions: float | Non
     r = r0 + (rf - r0) * s
     states = np.column_stack([r, 2.0 * math.pi * revolutions * s, np.full_like(s, (rf - r0) / t[-1]),
                               np.sqrt(SUN_AU.mu * r)])
-    controls = np.tile(_best_controls(problem), (samples, 1))
+    controls = np.tile(problem.thrust.acceleration(_best_pitch(problem)), (samples, 1))
     return InitialGuess(t, states, controls)
 
 

@@ -37,7 +37,7 @@ class ControlInterpolant:
     degrees : tuple of int
         LGR points of each interval.
     control_sets : tuple of str
-        Control set of each interval (keys of :data:`esail_ocp.mintime.controls.CONTROL_SETS`).
+        Control set of each interval (names of :func:`esail_ocp.mintime.controls.control_set`).
     values : (sum(degrees), 2) ndarray
         Decision controls at the collocation points, NaN-padded to two columns.
     """

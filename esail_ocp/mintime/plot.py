@@ -114,9 +114,7 @@ def plot_states_controls(result: MinTimeResult) -> tuple[Figure, np.ndarray]:
         ax.plot(days, values, color="k", lw=1.0)
         ax.set_ylabel(label)
         _shade_coasts(ax, result)
-    # the pitch limit of the law: alpha_max (Eq. 1); huo2018, the sail pitch of the largest cone angle
-    ideal = getattr(result.problem, "thrust_model", "ideal") == "ideal"
-    alpha_max = np.degrees(result.problem.alpha_max if ideal else np.arctan(np.sqrt(2.0)))
+    alpha_max = np.degrees(result.problem.thrust.plot_pitch_limit)
     axes[2, 0].axhline(alpha_max, color="0.6", lw=0.6, ls=":")
     axes[2, 0].axhline(-alpha_max, color="0.6", lw=0.6, ls=":")
     for ax in axes[-1]:

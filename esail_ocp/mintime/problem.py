@@ -23,15 +23,10 @@ from dataclasses import asdict, dataclass, replace
 from typing import Any
 
 from esail_ocp.constants import ALPHA_MAX_DEFAULT, AU, MM_PER_S2
-from esail_ocp.dynamics.thrust import THRUST_MODELS, ThrustModel
+from esail_ocp.mintime.controls import DEFAULT_THRUST_LAW, THRUST_LAWS, ThrustLaw, free_forms
 from esail_ocp.validation import IPOPT_LINEAR_SOLVERS
 
-__all__ = ["Transfer", "Collocation", "Heuristics", "CONTROL_FORMS"]
-
-CONTROL_FORMS: tuple[str, ...] = ("sector", "pitch")
-"""The built-in control parametrisations of the single-phase NLP: the convex acceleration-vector sector
-``(u_r, u_theta)`` or the pitch angle and throttle ``(alpha, eta)``.  ``Collocation.control_form`` accepts
-any free-throttle control set of :data:`esail_ocp.mintime.controls.CONTROL_SETS`, these and any added there."""
+__all__ = ["Transfer", "Collocation", "Heuristics"]
 
 
 def _finite(name: str, value: Any) -> float:
@@ -84,10 +79,11 @@ class Transfer:
         ``None`` asks only for the target orbit (the paper's problem); a value
         asks to meet the body on its circular orbit (phased rendezvous).
     thrust_model : str
-        The thrust law, a key of :data:`esail_ocp.dynamics.thrust.THRUST_MODELS`:
+        The thrust law, a key of :data:`esail_ocp.mintime.controls.THRUST_LAWS`:
         ``"ideal"`` (Eq. 1 with ``alpha_max``, the default) or ``"huo2018"``
-        (Huo, Mengali & Quarta 2018, sail pitch and tether voltage; it takes no
-        parameter, so ``alpha_max`` must keep its default under it).
+        (Huo, Mengali & Quarta 2018, sail pitch and tether voltage).  A field
+        that is a parameter of another law only (``alpha_max``) must keep its
+        default.
 
     Raises
     ------
@@ -106,7 +102,7 @@ class Transfer:
     alpha_max: float = ALPHA_MAX_DEFAULT
     coasting: bool = True
     target_phase: float | None = None
-    thrust_model: str = "ideal"
+    thrust_model: str = DEFAULT_THRUST_LAW
 
     def __post_init__(self) -> None:
         if not isinstance(self.name, str) or not self.name:
@@ -139,17 +135,20 @@ class Transfer:
             raise ValueError(f"coasting must be True or False, got {self.coasting!r}")
         if self.target_phase is not None:
             set_("target_phase", _finite("target_phase", self.target_phase))
-        if self.thrust_model not in THRUST_MODELS:
-            raise ValueError(f"thrust_model must be one of {tuple(THRUST_MODELS)}, got {self.thrust_model!r}")
-        if "alpha_max" not in THRUST_MODELS[self.thrust_model].parameters and alpha != ALPHA_MAX_DEFAULT:
-            raise ValueError(f"alpha_max is a parameter of the 'ideal' thrust model; thrust_model "
-                             f"{self.thrust_model!r} does not take it (its cone angle is set by the geometry): "
-                             f"leave alpha_max at its default, got {math.degrees(alpha):.6g} deg")
+        if self.thrust_model not in THRUST_LAWS:
+            raise ValueError(f"thrust_model must be one of {tuple(THRUST_LAWS)}, got {self.thrust_model!r}")
+        takes = THRUST_LAWS[self.thrust_model].parameters
+        for law, cls in THRUST_LAWS.items():
+            for field in sorted(set(cls.parameters) - set(takes)):
+                if getattr(self, field) != _FIELD_DEFAULTS[field]:
+                    raise ValueError(f"{field} is a parameter of the {law!r} thrust model; thrust_model "
+                                     f"{self.thrust_model!r} does not take it: leave {field} at its default, "
+                                     f"got {getattr(self, field)!r}")
 
     @property
-    def thrust(self) -> ThrustModel:
+    def thrust(self) -> ThrustLaw:
         """The thrust law object of ``thrust_model`` with this transfer's parameters."""
-        cls = THRUST_MODELS[self.thrust_model]
+        cls = THRUST_LAWS[self.thrust_model]
         return cls(**{k: getattr(self, k) for k in cls.parameters})
 
     @property
@@ -169,6 +168,9 @@ class Transfer:
     def to_dict(self) -> dict[str, Any]:
         """Plain dictionary of the fields (JSON-serialisable)."""
         return asdict(self)
+
+
+_FIELD_DEFAULTS = {f.name: f.default for f in dataclasses.fields(Transfer)}
 
 
 @dataclass(frozen=True)
@@ -350,9 +352,9 @@ class Collocation:
         Intervals of the multi-phase solve (shared among the arcs by duration),
         in [2, 2000]; raised to 12 per revolution.
     control_form : str
-        ``"sector"`` (convex acceleration-vector sector) or ``"pitch"``
-        (pitch angle and throttle): a free-throttle key of
-        :data:`esail_ocp.mintime.controls.CONTROL_SETS`.
+        The single-phase control set: ``"sector"`` (the law's free-throttle set; under Eq. (1) the convex
+        acceleration-vector sector), ``"pitch"`` (pitch angle and throttle) or a free-throttle set by name
+        (:func:`esail_ocp.mintime.controls.free_forms`).
     verify_tolerance : float
         Largest accepted final radius miss of the re-integration [m], > 0; the
         radial-velocity and angular-momentum tolerances are the equivalent
@@ -410,10 +412,7 @@ class Collocation:
         if tol <= 0.0:
             raise ValueError(f"verify_tolerance must be > 0 m, got {tol!r}")
         set_("verify_tolerance", tol)
-        # imported here: controls.py imports this module for Transfer
-        from esail_ocp.mintime.controls import CONTROL_SETS
-
-        forms = tuple(k for k, c in CONTROL_SETS.items() if c.arc_kind is None)
+        forms = free_forms()
         if self.control_form not in forms:
             raise ValueError(f"control_form must be one of {forms}, got {self.control_form!r}")
         for field in ("refine_structure", "verbose"):

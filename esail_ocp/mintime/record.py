@@ -129,11 +129,9 @@ def constant_pitch_comparison(problem: Any) -> dict[str, Any]:
     pitch = _direction(problem) * problem.alpha_max
     a_c, cone, limit = problem.characteristic_acceleration, pitch, problem.alpha_max
     law = getattr(problem, "thrust", None)
-    if law is not None and law.name != "ideal":  # the Eq. (1) sail equivalent to the law's best constant pitch
-        from esail_ocp.dynamics.thrust import equivalent_constant_pitch
-
+    if law is not None:  # the Eq. (1) sail equivalent to the law's best constant pitch (Eq. 1's: itself)
         pitch = _direction(problem) * law.best_pitch
-        a_c, cone = (float(v) for v in equivalent_constant_pitch(law, pitch, a_c))
+        a_c, cone = (float(v) for v in law.equivalent_constant_pitch(pitch, a_c))
         limit = abs(cone)
     analytic, numerical, note = _constant_pitch(a_c, cone, problem.initial_radius, problem.target_radius, limit)
     return {

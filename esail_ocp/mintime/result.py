@@ -146,8 +146,7 @@ class MinTimeResult:
         lines = [
             f"Minimum-time rendezvous {p.name}: {p.initial_radius / AU:.4f} AU -> {p.target_radius / AU:.4f} AU, "
             f"a_c = {p.characteristic_acceleration / MM_PER_S2:.4g} mm/s^2, "
-            + (f"alpha_max = {math.degrees(p.alpha_max):.4g} deg" if p.thrust_model == "ideal"
-               else f"thrust model {p.thrust_model}")
+            + p.thrust.label()
             + (f", target phase {math.degrees(p.target_phase):.4g} deg" if p.phased else ""),
             f"  {'OPTIMAL' if self.success else 'FAILED'}: {self.status} -- {self.message}",
         ]

@@ -13,7 +13,6 @@ from dataclasses import dataclass
 from esail_ocp.collocation.transcription import Mesh
 from esail_ocp.constants import DAY, SUN_AU
 from esail_ocp.mintime.attempt import Attempt, solve_phases
-from esail_ocp.mintime.controls_huo import phase_kinds
 from esail_ocp.mintime.guess import GuessLike, InitialGuess
 from esail_ocp.mintime.problem import Collocation, Heuristics, Transfer
 from esail_ocp.mintime.result import Stage
@@ -127,8 +126,10 @@ class SolveContext:
               durations: Sequence[float], warm: bool, max_iter: int | None = None,
               mu_init: float | None = None, dual_limit: float | None = None) -> Attempt:
         """One Ipopt solve of this problem (:func:`esail_ocp.mintime.attempt.solve_phases`), the control sets of
-        ``kinds`` taken under the problem's thrust law (:func:`esail_ocp.mintime.controls_huo.phase_kinds`)."""
-        kinds = phase_kinds(self.problem, kinds)
+        ``kinds`` (roles or set names) taken under the problem's thrust law
+        (:meth:`esail_ocp.mintime.controls.base.ThrustLaw.control_set`)."""
+        law = self.problem.thrust
+        kinds = tuple(law.control_set(k).name for k in kinds)
         return solve_phases(self.problem, self.options, kinds, meshes, guess, starts, durations, self.turns,
                             self.thrust_time_eq5, warm, max_iter, mu_init, dual_limit)
 

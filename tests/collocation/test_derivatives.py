@@ -18,14 +18,12 @@ from esail_ocp.collocation.cache import SolverCache
 from esail_ocp.collocation.transcription import Mesh
 from esail_ocp.constants import MM_PER_S2
 from esail_ocp.mintime import attempt
-from esail_ocp.mintime.controls import control_set
-from esail_ocp.mintime.controls_huo import phase_kinds
 from esail_ocp.problems import EARTH_MARS, get_problem
 from tests.collocation.test_bryson_ho import MASS_FLOW, T_FINAL, THRUST, _ode, _unit_disc
 
 
 def _esail(problem, kinds, meshes, durations):
-    sets = [control_set(k) for k in phase_kinds(problem, kinds)]
+    sets = [problem.thrust.control_set(k) for k in kinds]
     params = sets[0].parameters(problem)
     bounds = [(0.5 * d, 2.0 * d) for d in durations]
     n_final = 4 if problem.phased else 3

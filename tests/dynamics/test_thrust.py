@@ -1,4 +1,5 @@
-"""The thrust laws of :mod:`esail_ocp.dynamics.thrust`: Eq. (1) and the Huo-Mengali-Quarta (2018) model.
+"""The physics of the thrust laws of :mod:`esail_ocp.mintime.controls`: Eq. (1) and the Huo-Mengali-Quarta (2018)
+model, through the interface of :mod:`esail_ocp.dynamics.thrust`.
 
 Reference values: Huo, Mengali & Quarta (2018), a = tau/2 [r_hat + (r_hat . n) n]; cone angle at most
 asin(1/3) = 19.47 deg, reached at tan(alpha_n) = sqrt(2); for tau = 1 the tip of a runs over the circle of
@@ -15,14 +16,9 @@ import pytest
 from esail_ocp.constants import AU, DAY, MM_PER_S2
 from esail_ocp.dynamics import analytic
 from esail_ocp.dynamics.propagate import circular_state, flyby_time, propagate_constant_pitch
-from esail_ocp.dynamics.thrust import (
-    HUO_MAX_CONE_ANGLE,
-    Huo2018,
-    Ideal,
-    best_pitch_thrust_time,
-    equivalent_constant_pitch,
-    thrust_model,
-)
+from esail_ocp.mintime.controls import thrust_law
+from esail_ocp.mintime.controls.huo2018 import HUO_MAX_CONE_ANGLE, Huo2018, _hull_path
+from esail_ocp.mintime.controls.ideal import Ideal
 
 HUO = Huo2018()
 A_C = 0.1 * MM_PER_S2
@@ -81,8 +77,6 @@ def test_huo_reachable_set_is_the_hull_of_the_origin_and_the_disk():
     cone = np.abs(np.arctan2(u[~inside & (u[:, 0] > 0), 1], u[~inside & (u[:, 0] > 0), 0]))
     assert np.all((tau_out > 1 - 1e-12) | (cone > HUO_MAX_CONE_ANGLE - 1e-12))
     # the NLP's second-order-cone form: u is in the hull iff |u - tau c| <= tau / 4 for some tau in [0, 1]
-    from esail_ocp.mintime.controls_huo import _hull_path
-
     n = 4001
     g = _hull_path(1).map(n)
     x = np.tile([1.0, 0.0, 0.0, 1.0], (n, 1)).T
@@ -115,11 +109,11 @@ def test_ideal_is_eq1():
 
 
 def test_equivalent_constant_pitch_of_huo():
-    a_c, alpha = equivalent_constant_pitch("huo2018", math.radians(45), A_C)
+    a_c, alpha = HUO.equivalent_constant_pitch(math.radians(45), A_C)
     assert a_c == pytest.approx(A_C * math.sqrt(10) / 4, rel=1e-15)
     assert alpha == pytest.approx(math.atan(1 / 3), rel=1e-15)
     assert a_c * math.sin(alpha) == pytest.approx(A_C / 4, rel=1e-14)  # the Eq. (5) rate, its largest
-    ideal = equivalent_constant_pitch("ideal", math.radians(30), A_C)
+    ideal = Ideal().equivalent_constant_pitch(math.radians(30), A_C)
     assert ideal[0] == A_C and ideal[1] == pytest.approx(math.radians(30))
 
 
@@ -128,8 +122,8 @@ def test_huo_constant_pitch_propagation_is_the_equivalent_eq1_sail(deg):
     """At a constant sail pitch the Huo sail flies exactly like the Eq. (1) sail of the mapping."""
     a_n = math.radians(deg)
     t = np.linspace(0.0, 800 * DAY, 9)
-    huo = propagate_constant_pitch(A_C, a_n, t, thrust_model="huo2018")
-    a_eff, alpha_eff = (float(v) for v in equivalent_constant_pitch(HUO, a_n, A_C))
+    huo = propagate_constant_pitch(A_C, a_n, t, thrust_model=HUO)
+    a_eff, alpha_eff = (float(v) for v in HUO.equivalent_constant_pitch(a_n, A_C))
     eq1 = propagate_constant_pitch(a_eff, alpha_eff, t)
     np.testing.assert_allclose(huo.states, eq1.states, rtol=1e-9, atol=1e-3)
 
@@ -138,23 +132,23 @@ def test_huo_eq5_thrust_time_against_propagation():
     """Eqs. (5)-(6) at the best constant sail pitch (45 deg) against propagation to the Mars radius, as for the
     paper's model (1521 d analytic against 1603 d numerical at 30 deg: -5 %)."""
     rf = 1.524 * AU
-    a_eff, alpha_eff = (float(v) for v in equivalent_constant_pitch(HUO, math.radians(45), A_C))
+    a_eff, alpha_eff = (float(v) for v in HUO.equivalent_constant_pitch(math.radians(45), A_C))
     t5 = float(analytic.thrust_time_circle_to_circle(AU, rf, a_eff, alpha_eff, alpha_max=alpha_eff))
     ideal_t5 = float(analytic.thrust_time_circle_to_circle(AU, rf, A_C, math.radians(30)))
     assert t5 / ideal_t5 == pytest.approx(2.0, rel=1e-12)  # u_theta 1/4 against sin(30 deg) = 1/2
-    assert float(best_pitch_thrust_time("huo2018", AU, rf, A_C)) == pytest.approx(t5, rel=1e-14)
-    assert float(best_pitch_thrust_time("ideal", AU, rf, A_C)) / DAY == pytest.approx(1617, abs=0.5)  # the paper
+    assert float(HUO.best_pitch_thrust_time(AU, rf, A_C)) == pytest.approx(t5, rel=1e-14)
+    assert float(Ideal().best_pitch_thrust_time(AU, rf, A_C)) / DAY == pytest.approx(1617, abs=0.5)  # the paper
     analytic_flyby = float(analytic.flight_time_to_radius(rf, a_eff, alpha_eff, alpha_max=alpha_eff))
-    numerical = flyby_time(rf, A_C, math.radians(45), thrust_model="huo2018")
+    numerical = flyby_time(rf, A_C, math.radians(45), thrust_model=HUO)
     assert abs(analytic_flyby - numerical) / numerical < 0.06
     assert numerical == pytest.approx(flyby_time(rf, a_eff, alpha_eff), rel=1e-9)
 
 
 def test_bad_input_is_named():
     with pytest.raises(ValueError, match="thrust_model must be one of"):
-        thrust_model("huo2019")
+        thrust_law("huo2019")
     with pytest.raises(ValueError, match="does not take alpha_max"):
-        thrust_model("huo2018", alpha_max=0.3)
+        thrust_law("huo2018", alpha_max=0.3)
     with pytest.raises(ValueError, match="sail_pitch"):
         HUO.acceleration(2.0)
     with pytest.raises(ValueError, match="throttle"):
@@ -164,5 +158,5 @@ def test_bad_input_is_named():
     with pytest.raises(ValueError, match="u must have shape"):
         HUO.pitch_throttle(np.zeros(3))
     x0 = circular_state(AU)
-    with pytest.raises(ValueError, match="thrust_model"):
+    with pytest.raises(TypeError, match="thrust_model"):  # a name: the dynamics take the law object
         propagate_constant_pitch(A_C, 0.3, [0.0, DAY], x0, thrust_model="nope")

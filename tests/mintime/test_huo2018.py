@@ -14,8 +14,7 @@ import pytest
 
 from esail_ocp.constants import DAY, MM_PER_S2
 from esail_ocp.mintime import solve_min_time
-from esail_ocp.mintime.controls import CONTROL_SETS, control_set
-from esail_ocp.mintime.controls_huo import phase_kinds
+from esail_ocp.mintime.controls import control_set, free_forms
 from esail_ocp.mintime.guess import analytic_guess, eq5_thrust_time
 from esail_ocp.mintime.pmp import sign_violations
 from esail_ocp.mintime.problem import Collocation, Transfer
@@ -37,12 +36,14 @@ def test_transfer_names_a_bad_thrust_model_or_parameter():
 
 
 def test_phase_kinds_follow_the_law():
-    assert phase_kinds(MARS, ("sector", "thrust", "coast")) == ("sector", "thrust", "coast")
-    assert phase_kinds(HUO_MARS, ("sector", "pitch", "thrust", "coast")) == \
-        ("huo-pitch", "huo-pitch", "huo-thrust", "coast")
-    with pytest.raises(ValueError, match="'huo-hull' belongs to thrust_model 'huo2018'"):
-        phase_kinds(MARS, ("huo-hull",))
-    assert {"huo-hull", "huo-pitch", "huo-thrust"} <= set(CONTROL_SETS)
+    def kinds(problem, roles):
+        return tuple(problem.thrust.control_set(k).name for k in roles)
+
+    assert kinds(MARS, ("sector", "thrust", "coast")) == ("sector", "thrust", "coast")
+    assert kinds(HUO_MARS, ("sector", "pitch", "thrust", "coast")) == ("huo-pitch", "huo-pitch", "huo-thrust", "coast")
+    with pytest.raises(ValueError, match="'huo-hull' is not one of thrust_model 'ideal'"):
+        kinds(MARS, ("huo-hull",))
+    assert {"huo-hull", "huo-pitch"} <= set(free_forms()) and control_set("huo-thrust").name == "huo-thrust"
     Collocation(control_form="huo-hull")  # a free-throttle set of the registry
 
 

@@ -12,10 +12,10 @@ import pytest
 from esail_ocp.collocation.transcription import Mesh
 from esail_ocp.constants import AU, DAY, SUN_AU
 from esail_ocp.dynamics.model import esail_ode
-from esail_ocp.mintime.controls import CONTROL_SETS, ControlSet, control_set
+from esail_ocp.mintime.controls import THRUST_LAWS, ControlSet, Role, control_set, free_forms
 from esail_ocp.mintime.guess import analytic_guess
 from esail_ocp.mintime.pmp import hamiltonian, sign_violations, switching_function
-from esail_ocp.mintime.problem import CONTROL_FORMS, Collocation, Heuristics
+from esail_ocp.mintime.problem import Collocation, Heuristics
 from esail_ocp.mintime.result import MinTimeResult
 from esail_ocp.mintime.structure import Arc, arc_to_drop, drop_arc, merge_neighbours
 from esail_ocp.problems import EARTH_MARS
@@ -58,11 +58,13 @@ def test_collocation_takes_heuristics_as_a_dictionary_and_round_trips():
 
 # ------------------------------------------------------------------ control sets
 def test_control_set_registry_is_the_one_vocabulary():
-    assert set(CONTROL_FORMS) <= set(CONTROL_SETS)
-    assert set(CONTROL_SETS) == {"sector", "pitch", "thrust", "coast", "huo-hull", "huo-cone", "huo-pitch",
-                                 "huo-thrust"}
-    for name, cls in CONTROL_SETS.items():
+    sets = {cls.name: cls for law in THRUST_LAWS.values() for cls in law.control_sets()}
+    assert set(sets) == {"sector", "pitch", "thrust", "coast", "huo-hull", "huo-cone", "huo-pitch", "huo-thrust"}
+    assert {r.value for r in Role} <= set(free_forms()) | {"thrust", "coast"}
+    for name, cls in sets.items():
         assert issubclass(cls, ControlSet) and cls.name == name and control_set(name).name == name
+    for law in THRUST_LAWS.values():
+        assert set(law.sets) == set(Role)  # every role flown by every law
     with pytest.raises(ValueError, match="control set"):
         control_set("free")
 
@@ -202,9 +204,9 @@ def test_results_of_the_first_release_still_load(name):
 
 # ------------------------------------------------------------------ the pipeline reads its data
 def test_a_new_control_set_is_one_class(monkeypatch):
-    # a sector whose throttle is written as a fraction of the full sector: one subclass, one registry entry
+    # a sector whose throttle is written as a fraction of the full sector: one subclass, one entry in its law
     from esail_ocp.mintime import solve_min_time
-    from esail_ocp.mintime.controls import Sector
+    from esail_ocp.mintime.controls.ideal import Ideal, Sector
 
     class ScaledSector(Sector):
         """The sector with u stored as 2 u (a different NLP scaling of the same control set)."""
@@ -226,7 +228,7 @@ def test_a_new_control_set_is_one_class(monkeypatch):
             return dataclasses.replace(ph, control_lower=(0.0, -2 * math.sin(problem.alpha_max)),
                                        control_upper=(2.0, 2 * math.sin(problem.alpha_max)), path=path)
 
-    monkeypatch.setitem(CONTROL_SETS, "scaled-sector", ScaledSector)
+    monkeypatch.setattr(Ideal, "forms", (*Ideal.forms, ScaledSector))
     quick = dict(refine_structure=False, max_refinements=0, intervals=30)
     new = solve_min_time(EARTH_MARS, Collocation(control_form="scaled-sector", **quick))
     ref = solve_min_time(EARTH_MARS, Collocation(**quick))

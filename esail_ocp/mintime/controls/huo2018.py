@@ -1,4 +1,13 @@
-"""The control sets of the minimum-time NLP under the Huo-Mengali-Quarta (2018) thrust law.
+"""The Huo-Mengali-Quarta (2018) thrust law and its control sets.
+
+``a = tau (1/2) [r_hat + (r_hat . n) n]`` with ``n`` the normal of the sail nominal plane at sail pitch
+``alpha_n`` from the Sun-spacecraft line and ``tau`` in [0, 1] the switching parameter (tether voltage), so
+``u_r = tau (1 + cos^2 alpha_n)/2``, ``u_theta = tau sin(alpha_n) cos(alpha_n)/2``.  At ``tau = 1`` the tip of
+``u`` runs over the circle of centre (3/4, 0), radius 1/4, so the reachable set is the convex hull of the origin
+and that disk; the cone angle peaks at asin(1/3) = 19.47 deg for ``tan(alpha_n) = sqrt(2)``.  A constant sail
+pitch flies like the Eq. (1) sail ``a_c_eff = a_c sqrt(1 + 3 cos^2 alpha_n) / 2``,
+``tan(alpha_eff) = sin(alpha_n) cos(alpha_n) / (1 + cos^2 alpha_n)``: an Eq. (5) rate largest at 45 deg
+(Earth-Mars, 0.1 mm/s^2: 3233.6 days, twice the 1616.8 days of Eq. (1) at 30 deg).
 
 Three forms of the free-throttle set were measured on Earth-Mars
 (``benchmarks/bench_huo_forms.py``; the README of ``results/huo2018`` has the table):
@@ -16,9 +25,8 @@ Three forms of the free-throttle set were measured on Earth-Mars
   the physical controls, smooth but nonconvex;
 * ``"huo-thrust"``: ``v = (alpha_n,)`` at ``tau = 1``, the thrust arcs of the multi-phase re-solve.
 
-:func:`phase_kinds` maps the law-neutral names the pipeline uses (``"sector"``,
-``"pitch"``, ``"thrust"``, ``"coast"``) to the sets of the problem's thrust law;
-``"sector"``, the default ``Collocation.control_form``, becomes :data:`HUO_DEFAULT_FORM`.
+The free role (``"sector"``, the default ``Collocation.control_form``) and the pitch role are flown by
+``"huo-pitch"``, the thrust role by ``"huo-thrust"``; ``"huo-hull"`` and ``"huo-cone"`` are chosen by name.
 
 Why ``"huo-pitch"``: all three forms converge to the same optimum from every guess tried
 (Earth-Mars and Earth-Venus, the analytic spiral stretched 0.9-2 x T5: 0 failures in 36 runs), but
@@ -32,13 +40,14 @@ the pitch active on the optimum.
 References
 ----------
 Huo, M., Mengali, G. and Quarta, A. A., "Electric Sail Thrust Model from a
-Geometrical Perspective", JGCD 41(3), 2018; Quarta & Mengali, Eqs. (2)-(4).
+Geometrical Perspective", J. Guidance, Control, and Dynamics 41(3), 2018,
+doi:10.2514/1.G003169; Quarta & Mengali, Eqs. (2)-(4).
 """
 
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import casadi as ca
 import numpy as np
@@ -46,24 +55,28 @@ import numpy as np
 from esail_ocp.collocation.nlp import Phase
 from esail_ocp.collocation.transcription import Mesh
 from esail_ocp.dynamics.model import N_STATES
-from esail_ocp.dynamics.thrust import HUO_MAX_CONE_ANGLE, Huo2018
-from esail_ocp.mintime.controls import CONTROL_SETS, ControlSet
-from esail_ocp.mintime.problem import Transfer
+from esail_ocp.mintime.controls.base import Coast, ControlSet, Role, ThrustLaw
 
-__all__ = ["HuoHull", "HuoCone", "CONE_SMOOTHING", "HuoPitch", "HuoThrust", "HUO_SETS", "HUO_DEFAULT_FORM",
-           "phase_kinds"]
+if TYPE_CHECKING:
+    from esail_ocp.mintime.problem import Transfer
 
-_LAW = Huo2018()
+__all__ = ["Huo2018", "HuoHull", "HuoCone", "CONE_SMOOTHING", "HuoPitch", "HuoThrust", "HUO_MAX_CONE_ANGLE",
+           "HUO_PEAK_CONE_PITCH"]
+
+HUO_MAX_CONE_ANGLE: float = math.asin(1.0 / 3.0)
+"""Largest thrust cone angle of the Huo model, asin(1/3) = 19.47 deg: the tangent from the origin to the
+circle of centre 3/4 and radius 1/4 [rad]."""
+HUO_PEAK_CONE_PITCH: float = math.atan(math.sqrt(2.0))
+"""Sail pitch angle of the largest cone angle, tan(alpha_n) = sqrt(2), 54.74 deg [rad]."""
 
 
-def _huo_u(alpha_n, tau):
-    c, s = ca.cos(alpha_n), ca.sin(alpha_n)
+def _huo_u(v, tau):
+    """``u`` of the sail pitches ``v[:, 0]`` (an array: ``(m, 2)``) or ``v[0]`` (a CasADi column) at ``tau``."""
+    if isinstance(v, np.ndarray):
+        c, s = np.cos(v[:, 0]), np.sin(v[:, 0])
+        return np.column_stack([0.5 * tau * (1.0 + c * c), 0.5 * tau * s * c])
+    c, s = ca.cos(v[0]), ca.sin(v[0])
     return ca.vertcat(0.5 * tau * (1.0 + c * c), 0.5 * tau * s * c)
-
-
-def _huo_u_np(alpha_n: np.ndarray, tau: np.ndarray) -> np.ndarray:
-    c, s = np.cos(alpha_n), np.sin(alpha_n)
-    return np.column_stack([0.5 * tau * (1.0 + c * c), 0.5 * tau * s * c])
 
 
 def _guess_pitch_tau(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -75,8 +88,6 @@ def _guess_pitch_tau(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
 
 class _Huo(ControlSet):
     """Shared by the Huo sets: the law's inverse gives the sail pitch and tau of a model control."""
-
-    thrust_model = "huo2018"
 
     def pitch_throttle(self, u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Sail pitch alpha_n [rad] (NaN at zero tau) and tau of model controls ``u (n, 2)``."""
@@ -90,9 +101,7 @@ class HuoHull(_Huo):
     n_controls = 3
 
     def model_controls(self, v):
-        if isinstance(v, np.ndarray):
-            return v[:, :2]
-        return v[:2]
+        return v[:, :2] if isinstance(v, np.ndarray) else v[:2]
 
     def decision_controls(self, u: np.ndarray) -> np.ndarray:
         _, tau = _LAW.pitch_throttle(u)
@@ -155,9 +164,7 @@ class HuoPitch(_Huo):
     n_controls = 2
 
     def model_controls(self, v):
-        if isinstance(v, np.ndarray):
-            return _huo_u_np(v[:, 0], v[:, 1])
-        return _huo_u(v[0], v[1])
+        return _huo_u(v, v[:, 1] if isinstance(v, np.ndarray) else v[1])
 
     def decision_controls(self, u: np.ndarray) -> np.ndarray:
         return np.column_stack(_guess_pitch_tau(u))
@@ -176,9 +183,7 @@ class HuoThrust(_Huo):
     arc_kind = "thrust"
 
     def model_controls(self, v):
-        if isinstance(v, np.ndarray):
-            return _huo_u_np(v[:, 0], np.ones(v.shape[0]))
-        return _huo_u(v[0], 1.0)
+        return _huo_u(v, np.ones(v.shape[0]) if isinstance(v, np.ndarray) else 1.0)
 
     def decision_controls(self, u: np.ndarray) -> np.ndarray:
         return _guess_pitch_tau(u)[0][:, None]
@@ -188,35 +193,52 @@ class HuoThrust(_Huo):
         return Phase(self.ode(), mesh, (-a,), (a,), duration_lower=bounds[0], duration_upper=bounds[1])
 
 
-HUO_SETS: dict[str, type[ControlSet]] = {"huo-hull": HuoHull, "huo-cone": HuoCone, "huo-pitch": HuoPitch,
-                                         "huo-thrust": HuoThrust}
-"""The Huo sets, added to :data:`esail_ocp.mintime.controls.CONTROL_SETS`."""
-CONTROL_SETS.update(HUO_SETS)
+class Huo2018(ThrustLaw):
+    """Huo, Mengali & Quarta (2018): ``u = tau/2 (1 + cos^2 alpha_n, sin alpha_n cos alpha_n)``, alpha_n in
+    [-90, 90] deg, tau in [0, 1].  No parameter: the geometry bounds the cone angle by asin(1/3) = 19.47 deg."""
 
-HUO_DEFAULT_FORM = "huo-pitch"
-"""The free-throttle set a ``"sector"`` (default) ``Collocation.control_form`` becomes under huo2018."""
+    name = "huo2018"
+    parameters = ()
+    sets = {Role.FREE: HuoPitch, Role.PITCH: HuoPitch, Role.THRUST: HuoThrust, Role.COAST: Coast}
+    forms = (HuoHull, HuoCone)
+    plot_pitch_limit = HUO_PEAK_CONE_PITCH
+    circumferential_rate = 0.25  # the largest u_theta, sin(a) cos(a) / 2 at 45 deg
 
-_HUO_KINDS = {"sector": HUO_DEFAULT_FORM, "pitch": "huo-pitch", "thrust": "huo-thrust"}
+    def __init__(self) -> None:
+        self.pitch_limit = 0.5 * math.pi
+        self.max_cone_angle = HUO_MAX_CONE_ANGLE
+        self.best_pitch = 0.25 * math.pi  # max of sin(a) cos(a)/2: u_theta = 1/4, u_r = 3/4
+
+    def acceleration(self, sail_pitch, throttle=1.0) -> np.ndarray:
+        a = self._checked_pitch(sail_pitch)
+        tau = self._checked_throttle(throttle)
+        c, s = np.cos(a), np.sin(a)
+        return np.stack(np.broadcast_arrays(0.5 * tau * (1.0 + c * c), 0.5 * tau * s * c), axis=-1)
+
+    def pitch_throttle(self, u) -> tuple[np.ndarray, np.ndarray]:
+        """The outer-arc inverse: of the two sail pitches that thrust along ``u``'s direction, the one of larger
+        acceleration (``|alpha_n| <= 54.74 deg``), with ``tau = |u| / rho``, ``rho`` its acceleration.
+
+        The ray at cone angle ``alpha`` meets the circle where
+        ``rho^2 - (3/2) rho cos(alpha) + 1/2 = 0``; the far root is
+        ``rho = (3 cos(alpha) + sqrt(9 cos^2(alpha) - 8)) / 4`` (a direction outside the cone, round-off of an
+        NLP iterate, is taken at the tangent point).
+        """
+        u = self._checked_controls(u)
+        norm = np.hypot(u[..., 0], u[..., 1])
+        alpha = np.arctan2(u[..., 1], u[..., 0])
+        cos_a = np.cos(alpha)
+        rho = 0.25 * (3.0 * cos_a + np.sqrt(np.maximum(9.0 * cos_a**2 - 8.0, 0.0)))
+        with np.errstate(invalid="ignore", divide="ignore"):
+            tau = np.where(norm > 0.0, norm / np.where(rho > 0.0, rho, 1.0), 0.0)
+            pitch = 0.5 * np.arctan2(rho * np.sin(alpha), rho * cos_a - 0.75)
+        return np.where(tau > 1e-6, pitch, np.nan), tau
+
+    def switching(self, q_r, q_t) -> tuple[np.ndarray, np.ndarray]:
+        """``max q . u`` over the circle ``(3/4, 0) + (1/4)(cos 2 alpha_n, sin 2 alpha_n)`` is
+        ``3 q_r / 4 + |q| / 4``, at ``2 alpha_n = atan2(q_t, q_r)``."""
+        q_r, q_t = np.asarray(q_r, dtype=float), np.asarray(q_t, dtype=float)
+        return 0.75 * q_r + 0.25 * np.hypot(q_r, q_t), 0.5 * np.arctan2(q_t, q_r)
 
 
-def phase_kinds(problem: Transfer, kinds: Sequence[str]) -> tuple[str, ...]:
-    """The control sets of ``kinds`` (keys of ``CONTROL_SETS``) under the problem's thrust law.
-
-    Under ``"ideal"`` the names are kept; under ``"huo2018"`` the law-neutral
-    ``"sector"``/``"pitch"``/``"thrust"`` become the Huo sets (``"coast"`` is
-    the same under both).
-
-    Raises
-    ------
-    ValueError
-        For a set of another law than the problem's (e.g. ``"huo-hull"`` under ``"ideal"``), naming both.
-    """
-    out = []
-    for k in kinds:
-        if problem.thrust_model == "huo2018":
-            k = _HUO_KINDS.get(k, k)
-        law = getattr(CONTROL_SETS.get(k), "thrust_model", None)
-        if law is not None and law != problem.thrust_model:
-            raise ValueError(f"control set {k!r} belongs to thrust_model {law!r}, not {problem.thrust_model!r}")
-        out.append(k)
-    return tuple(out)
+_LAW = Huo2018()
