@@ -163,7 +163,7 @@ class ThrustLaw(ThrustModel):
     :data:`esail_ocp.mintime.controls.THRUST_LAWS`."""
 
     sets: ClassVar[Mapping[Role, type[ControlSet]]] = {Role.COAST: Coast}
-    """The control set of each role; every role must be present (coast is :class:`Coast` under every law)."""
+    """The control set of each role (coast is :class:`Coast` under every law); a role left out is refused."""
     forms: ClassVar[tuple[type[ControlSet], ...]] = ()
     """Further free-throttle sets, chosen by name through ``Collocation.control_form``."""
 
@@ -187,13 +187,12 @@ class ThrustLaw(ThrustModel):
         Raises
         ------
         ValueError
-            For a set the law does not have, naming both.
+            For a role or a set the law does not have, naming both.
         """
-        if kind in Role._value2member_map_:
-            return self.sets[Role(kind)]()
-        for cls in self.control_sets():
-            if cls.name == kind:
-                return cls()
-        raise ValueError(f"control set {kind!r} is not one of thrust_model {self.name!r}'s "
-                         f"{tuple(c.name for c in self.control_sets())}")
+        roles = {role.value: role for role in Role}
+        own = {cls.name: cls for cls in self.control_sets()}
+        cls = self.sets.get(roles[kind]) if kind in roles else own.get(kind)
+        if cls is None:
+            raise ValueError(f"control set {kind!r} is not one of thrust_model {self.name!r}'s {tuple(own)}")
+        return cls()
 

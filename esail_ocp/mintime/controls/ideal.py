@@ -115,7 +115,6 @@ class FullThrust(ControlSet):
         return Phase(self.ode(), mesh, (-a,), (a,), duration_lower=bounds[0], duration_upper=bounds[1])
 
 
-
 class Ideal(ThrustLaw):
     """Eq. (1): ``u = eta (cos alpha, sin alpha)``, ``|alpha| <= alpha_max``; pitch and cone angle coincide.
 
@@ -154,9 +153,9 @@ class Ideal(ThrustLaw):
         return q_r * np.cos(alpha_star) + q_t * np.sin(alpha_star), alpha_star
 
     def equivalent_constant_pitch(self, sail_pitch, characteristic_acceleration) -> tuple[np.ndarray, np.ndarray]:
-        """Eq. (1) is its own equivalent: ``(a_c, sail_pitch)``."""
-        return tuple(np.broadcast_arrays(self._checked_acceleration(characteristic_acceleration),
-                                         self._checked_pitch(sail_pitch)))
+        """Eq. (1) is its own equivalent: ``(a_c, sail_pitch)``, as given (Eqs. 5-13 check them)."""
+        return tuple(np.broadcast_arrays(np.asarray(characteristic_acceleration, dtype=float),
+                                         np.asarray(sail_pitch, dtype=float)))
 
     def label(self) -> str:
         return f"alpha_max = {math.degrees(self.alpha_max):.4g} deg"
