@@ -40,7 +40,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from esail_ocp.constants import AU, DAY, MM_PER_S2  # noqa: E402
 from esail_ocp.mintime.problem import Collocation, Heuristics  # noqa: E402
-from esail_ocp.mintime.solver import continuation_fell_back, solve_min_time  # noqa: E402
+from esail_ocp.mintime.solver import solve_min_time  # noqa: E402
 from esail_ocp.problems import get_problem  # noqa: E402
 from esail_ocp.problems.studies import EARTH_CIRCULAR  # noqa: E402
 
@@ -72,10 +72,10 @@ def run(lines, setting: str) -> dict:
                 continue
             out["wall"] += time.perf_counter() - tic
             out["iterations"] += sum(s.iterations for s in result.stages)
-            if previous is not None:  # read off the stages: warm phases only (kept), then mesh 0 (fell back)
-                tried = result.stages[0].name.startswith("warm phases")
+            if previous is not None:
+                tried = result.continuation in ("kept", "fell_back")
                 out["skipped"] += not tried
-                if tried and not continuation_fell_back(result):
+                if result.continuation == "kept":
                     out["kept"] += 1
                     out["kept_first"] += result.stages[0].iterations
                 else:

@@ -76,7 +76,7 @@ import casadi as ca
 import json
 import esail_ocp.collocation.nlp as nlp
 import esail_ocp.mintime.attempt as attempt
-import esail_ocp.mintime.solution as solution
+import esail_ocp.mintime.solver as solver
 from esail_ocp.problems import get_problem
 from esail_ocp.mintime.solver import solve_min_time
 if sys.argv[1] == "before":  # the formulation before issue 9: SX, every NLP built
@@ -84,14 +84,14 @@ if sys.argv[1] == "before":  # the formulation before issue 9: SX, every NLP bui
 if sys.argv[1] == "graph":  # issue 9's first round: MX, cached, CasADi's derivatives of the whole graph
     nlp._ASSEMBLED, attempt._MUMPS = False, {}
 spent = [0.0]
-verify = solution.verify_controls
+verify = solver.verify_controls
 def timed(*a, **k):
     tic = time.perf_counter()
     try:
         return verify(*a, **k)
     finally:
         spent[0] += time.perf_counter() - tic
-solution.verify_controls = timed
+solver.verify_controls = timed
 problem = get_problem("earth-mars")
 imports = time.perf_counter() - t0
 for label in ("cold", "second"):

@@ -79,6 +79,7 @@ def _build(args: argparse.Namespace):
 def main(args: argparse.Namespace) -> int:
     """Run ``esail-ocp solve``; returns the exit code."""
     from esail_ocp.mintime.budget import check_budget
+    from esail_ocp.mintime.record import constant_pitch_comparison
     from esail_ocp.mintime.solver import solve_min_time
 
     try:
@@ -106,7 +107,8 @@ def main(args: argparse.Namespace) -> int:
         stem = f"{stem}_{problem.thrust_model}"
     try:
         path = result.save(out / f"{stem}.json")
-        (out / f"{stem}_record.json").write_text(json.dumps(result.to_record(), indent=1, default=float))
+        record = {**result.to_record(), **constant_pitch_comparison(result.problem)}
+        (out / f"{stem}_record.json").write_text(json.dumps(record, indent=1, default=float))
         written = [path]
         if not args.no_plots and result.t.size:
             from esail_ocp.mintime.plot import plot_states_controls, plot_switching_function, plot_trajectory

@@ -2,8 +2,9 @@
 
 :func:`solve_phases` states the minimum-time NLP (``J = t_f``, one phase per
 control set, the target-orbit and optional phasing conditions at t_f) in
-canonical units and returns an :class:`Attempt`; the other functions read an
-attempt back as node data or as an SI guess for the next solve.
+canonical units and returns an :class:`Attempt`, whose :attr:`Attempt.nodes`
+(one :class:`NodeData`, canonical, computed once) every later step reads;
+:func:`as_guess` turns an attempt into the SI guess of the next solve.
 
 References
 ----------
@@ -16,6 +17,7 @@ import math
 import time
 from collections.abc import Sequence
 from dataclasses import dataclass
+from functools import cached_property
 
 import casadi as ca
 import numpy as np
@@ -26,10 +28,10 @@ from esail_ocp.constants import SUN_AU
 from esail_ocp.dynamics.model import N_STATES
 from esail_ocp.mintime.controls import control_set
 from esail_ocp.mintime.guess import GuessLike, InitialGuess
-from esail_ocp.mintime.pmp import node_costates
+from esail_ocp.mintime.pmp import node_costates, switching_function
 from esail_ocp.mintime.problem import Collocation, Transfer
 
-__all__ = ["Attempt", "solve_phases", "duration_bounds", "node_data", "as_guess"]
+__all__ = ["Attempt", "NodeData", "solve_phases", "duration_bounds", "as_guess"]
 
 _STATE_LOWER = np.array([0.05, -1e4, -10.0, 0.05])  # canonical; keeps r, h away from the singularity
 _STATE_UPPER = np.array([100.0, 1e4, 10.0, 100.0])
@@ -39,6 +41,28 @@ _WARM = {"mu_init": 1e-6, "bound_push": 1e-9, "bound_frac": 1e-9}
 # multiplies every defect of its phase); MUMPS's automatic choice took 2.7 s of symbolic analysis on a
 # 12 801-node mesh against 0.08 s for QAMD (benchmarks/bench_revolutions.py).
 _MUMPS = {"mumps_pivot_order": 6}
+
+
+@dataclass(frozen=True, eq=False)
+class NodeData:
+    """The node values of an attempt, phases concatenated, in canonical units (AU, mu_sun = 1).
+
+    ``t`` (n,), ``states`` (n, 4) (r, theta, r_dot, h), ``controls`` (n, 2) the model controls
+    ``(u_r, u_theta)`` of Eq. (1), ``costates`` (n, 4) (:func:`~esail_ocp.mintime.pmp.node_costates`).  A phase
+    boundary appears twice (end of one phase, start of the next), with the same state and each phase's own
+    control; a phase's end node repeats its last control.
+    """
+
+    t: np.ndarray
+    states: np.ndarray
+    controls: np.ndarray
+    costates: np.ndarray
+
+    def switching(self, problem: Transfer) -> tuple[np.ndarray, np.ndarray]:
+        """Switching function and costate pitch angle under ``problem``'s law
+        (:func:`~esail_ocp.mintime.pmp.switching_function`, Eqs. 3-4)."""
+        a_c = problem.characteristic_acceleration / SUN_AU.acceleration
+        return switching_function(self.states, self.costates, a_c, problem.alpha_max, thrust=problem.thrust)
 
 
 @dataclass(frozen=True)
@@ -65,6 +89,14 @@ class Attempt:
     def flight_time(self) -> float:
         """Sum of the phase durations (canonical); NaN without a solution."""
         return sum(ph.duration for ph in self.solution.phases) if self.solution.phases else float("nan")
+
+    @cached_property
+    def nodes(self) -> NodeData:
+        """The node data of every phase, concatenated (computed once, on first use)."""
+        phases = self.solution.phases
+        u = [control_set(k).model_controls(ph.controls) for ph, k in zip(phases, self.kinds)]
+        return NodeData(np.concatenate([ph.t for ph in phases]), np.vstack([ph.states for ph in phases]),
+                        np.vstack([np.vstack([v, v[-1:]]) for v in u]), node_costates(self.solution))
 
 
 def duration_bounds(problem: Transfer, options: Collocation, durations: Sequence[float],
@@ -155,29 +187,7 @@ def _at_bound(sol: Solution, bounds, tolerance: float) -> tuple[int, ...]:
     return tuple(hits)
 
 
-def node_data(att: Attempt) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-    """Node data of an attempt, phases concatenated: t [s], states and costates (canonical), controls, kinds.
-
-    A phase boundary appears twice (end of one phase, start of the next), with
-    the same state and each phase's own control.
-    """
-    t, x, u, kind = [], [], [], []
-    for ph, k in zip(att.solution.phases, att.kinds):
-        v = control_set(k).model_controls(ph.controls)
-        t.append(ph.t * SUN_AU.time)
-        x.append(ph.states)
-        u.append(np.vstack([v, v[-1:]]))
-        kind += [k] * ph.mesh.n_nodes
-    return np.concatenate(t), np.vstack(x), np.vstack(u), node_costates(att.solution), np.array(kind)
-
-
 def as_guess(att: Attempt) -> InitialGuess:
     """The solution of an attempt as an SI guess (phase boundaries appear twice)."""
-    t, x, u = [], [], []
-    for ph, kind in zip(att.solution.phases, att.kinds):
-        t.append(ph.t * SUN_AU.time)
-        x.append(SUN_AU.state_to_si(ph.states))
-        v = control_set(kind).model_controls(ph.controls)
-        u.append(np.vstack([v, v[-1:]]))
-    return InitialGuess(np.concatenate(t), np.vstack(x), np.vstack(u))
-
+    n = att.nodes
+    return InitialGuess(n.t * SUN_AU.time, SUN_AU.state_to_si(n.states), n.controls)

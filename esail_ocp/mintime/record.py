@@ -2,10 +2,10 @@
 
 :data:`RESULT_COLUMNS` names every scalar a result is reported by (units in
 the names) with a one-line description; :func:`result_record` fills them from
-a result.  The CLI writes exactly this record (``<name>_record.json``); a
-study case record (:func:`esail_ocp.studies.records.case_record`) is these
-columns plus the study's own (case identity, continuation, provenance), so
-the two agree on every column they share.
+a result but for the constant-pitch group, a propagation that
+:func:`constant_pitch_comparison` computes when called.  The CLI writes both
+(``<name>_record.json``); a study case record (:func:`esail_ocp.studies.records.case_record`)
+is both plus the study's own columns (case identity, continuation, provenance).
 
 The record reads its result by attribute name only (``flight_time``,
 ``verification.miss_radius``, ...), with NaN or None for what a result lacks,
@@ -144,7 +144,7 @@ def constant_pitch_comparison(problem: Any) -> dict[str, Any]:
 
 
 def problem_record(problem: Any) -> dict[str, Any]:
-    """Every column of :data:`RESULT_COLUMNS`: the problem's filled in, the solve's None.
+    """Every column of :data:`RESULT_COLUMNS`: the problem's filled in, the solve's and the constant pitch's None.
 
     The record of a case whose solver gave no result at all.
     """
@@ -156,7 +156,6 @@ def problem_record(problem: Any) -> dict[str, Any]:
         target_phase_deg=None if p.target_phase is None else _label(math.degrees(p.target_phase)),
         coasting=bool(p.coasting),
     )
-    record.update(constant_pitch_comparison(p))
     return record
 
 
@@ -172,7 +171,7 @@ def _status(result: Any) -> tuple[str, str]:
 
 
 def result_record(result: Any, problem: Any = None) -> dict[str, Any]:
-    """The flat record of one result: the keys of :data:`RESULT_COLUMNS`, in order.
+    """The flat record of one result: the keys of :data:`RESULT_COLUMNS`, in order, the constant pitch's None.
 
     Parameters
     ----------

@@ -1,5 +1,8 @@
 """The result of a minimum-time solve: a frozen dataclass with summary, save and load.
 
+What a solve produced is stored once; what follows from it (flight time, pitch
+and throttle, thrust time, switch times, revolutions, iterations) is a property.
+
 References
 ----------
 Quarta & Mengali, Eq. (5) (the thrust time the structure is checked against).
@@ -9,9 +12,9 @@ from __future__ import annotations
 
 import json
 import math
-from dataclasses import asdict, dataclass, fields
+from dataclasses import MISSING, asdict, dataclass, fields
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
@@ -23,10 +26,12 @@ from esail_ocp.mintime.structure import Arc
 from esail_ocp.mintime.verify import Verification, piecewise_controls, reintegrate
 from esail_ocp.threads import serialised
 
-__all__ = ["Stage", "MinTimeResult"]
+__all__ = ["Stage", "MinTimeResult", "Continuation"]
 
-_ARRAYS = ("t", "states", "controls", "pitch_angle", "throttle", "costates_canonical", "switching_function_canonical",
-           "hamiltonian")
+Continuation = Literal["kept", "fell_back", "skipped"]
+"""What became of a converged neighbour's arc structure offered as the guess (:attr:`MinTimeResult.continuation`)."""
+
+_ARRAYS = ("t", "states", "controls", "costates_canonical", "switching_function_canonical", "hamiltonian")
 _OLD_NAMES = {"costates_canonical": "costates", "switching_function_canonical": "switching_function"}
 """Fields renamed since results/solve/*.json were written: read under the old key too."""
 
@@ -58,16 +63,12 @@ class MinTimeResult:
         Ipopt's return status of the last solve and a human-readable account.
     problem : Transfer
     options : Collocation
-    flight_time : float
-        t_f [s].
     t : (n,) ndarray
         Node times [s]; a phase boundary appears twice (once per phase).
     states : (n, 4) ndarray
         (r [m], theta [rad], r_dot [m/s], h [m^2/s]).
     controls : (n, 2) ndarray
         (u_r, u_theta) = throttle (cos alpha, sin alpha), Eq. (1).
-    pitch_angle, throttle : (n,) ndarray
-        alpha [rad] (NaN on coast) and throttle in [0, 1].
     costates_canonical : (n, 4) ndarray
         Costate estimates from the NLP multipliers, in canonical units (AU, mu_sun = 1).
     switching_function_canonical : (n,) ndarray
@@ -75,16 +76,9 @@ class MinTimeResult:
     hamiltonian : (n,) ndarray
         ``lambda . f``; constant -1 on an extremal (dimensionless: J = t_f in any time unit).
     arcs : tuple of Arc
-    thrust_time, thrust_time_eq5 : float
-        Total thrust-arc time and Eq. (5)'s circle-to-circle value [s].
-    switch_times : tuple of float
-        Interior arc boundaries [s].
-    coast_arcs : int
-    revolutions : float
-        (theta_f - theta_0) / 2 pi.
+    thrust_time_eq5 : float
+        Eq. (5)'s circle-to-circle thrust time [s].
     verification : Verification
-    iterations : int
-        Ipopt iterations over all solves.
     wall_time : float
         [s].
     max_mesh_error : float
@@ -93,6 +87,9 @@ class MinTimeResult:
     control_interpolant : ControlInterpolant or None
         The control polynomials of the solution (None for a failed solve or an old file); used by
         :meth:`control_at` and :meth:`simulate`.
+    continuation : {"kept", "fell_back", "skipped"} or None
+        The arc structure of a converged neighbour offered as guess: re-solved and kept, tried and fallen back
+        from, or not tried as the neighbour had fallen back (``Heuristics.continuation_after_fallback`` off).
     """
 
     success: bool
@@ -100,27 +97,73 @@ class MinTimeResult:
     message: str
     problem: Transfer
     options: Collocation
-    flight_time: float
     t: np.ndarray
     states: np.ndarray
     controls: np.ndarray
-    pitch_angle: np.ndarray
-    throttle: np.ndarray
     costates_canonical: np.ndarray
     switching_function_canonical: np.ndarray
     hamiltonian: np.ndarray
     arcs: tuple[Arc, ...]
-    thrust_time: float
     thrust_time_eq5: float
-    switch_times: tuple[float, ...]
-    coast_arcs: int
-    revolutions: float
     verification: Verification
-    iterations: int
     wall_time: float
     max_mesh_error: float
     stages: tuple[Stage, ...] = ()
     control_interpolant: ControlInterpolant | None = None
+    continuation: Continuation | None = None
+
+    @classmethod
+    def failed(cls, *, problem: Transfer, options: Collocation, status: str, message: str, thrust_time_eq5: float,
+               wall_time: float, stages: tuple[Stage, ...] = (), continuation: Continuation | None = None,
+               ) -> MinTimeResult:
+        """The result of a solve that returned no iterate at all: empty arrays, no arcs, NaN, nothing verified."""
+        nan = float("nan")
+        empty, rows = np.zeros((0,)), np.zeros((0, 4))
+        return cls(success=False, status=status, message=message, problem=problem, options=options, t=empty,
+                   states=rows, controls=np.zeros((0, 2)), costates_canonical=rows, switching_function_canonical=empty,
+                   hamiltonian=empty, arcs=(), thrust_time_eq5=thrust_time_eq5,
+                   verification=Verification(nan, nan, nan, None, False, "no solution to verify"),
+                   wall_time=wall_time, max_mesh_error=nan, stages=tuple(stages), continuation=continuation)
+
+    @property
+    def flight_time(self) -> float:
+        """t_f [s]; NaN without a solution."""
+        return float(self.t[-1]) if self.t.size else float("nan")
+
+    @property
+    def pitch_angle(self) -> np.ndarray:
+        """alpha [rad] at the nodes (NaN on coast), of the controls under the problem's thrust law."""
+        return self.problem.thrust.pitch_throttle(self.controls)[0]
+
+    @property
+    def throttle(self) -> np.ndarray:
+        """Throttle in [0, 1] at the nodes."""
+        return self.problem.thrust.pitch_throttle(self.controls)[1]
+
+    @property
+    def thrust_time(self) -> float:
+        """Total thrust-arc time [s]; NaN without a solution."""
+        return float(sum(a.duration for a in self.arcs if a.kind == "thrust")) if self.t.size else float("nan")
+
+    @property
+    def switch_times(self) -> tuple[float, ...]:
+        """Interior arc boundaries [s], where the thrust is switched on or off."""
+        return tuple(a.end for a in self.arcs[:-1])
+
+    @property
+    def coast_arcs(self) -> int:
+        """Number of coast arcs."""
+        return sum(a.kind == "coast" for a in self.arcs)
+
+    @property
+    def revolutions(self) -> float:
+        """(theta_f - theta_0) / 2 pi; NaN without a solution."""
+        return float((self.states[-1, 1] - self.states[0, 1]) / (2.0 * math.pi)) if self.t.size else float("nan")
+
+    @property
+    def iterations(self) -> int:
+        """Ipopt iterations over all solves."""
+        return sum(s.iterations for s in self.stages)
 
     @property
     def thrust_arcs(self) -> int:
@@ -194,7 +237,11 @@ class MinTimeResult:
         return "\n".join(lines)
 
     def to_record(self) -> dict[str, Any]:
-        """The flat record of this result (:func:`esail_ocp.mintime.record.result_record`; keys carry the units)."""
+        """The flat record of this result (:func:`esail_ocp.mintime.record.result_record`; keys carry the units).
+
+        The constant-pitch columns are None here: they are a propagation, computed by
+        :func:`esail_ocp.mintime.record.constant_pitch_comparison` when called.
+        """
         from esail_ocp.mintime.record import result_record
 
         return result_record(self)
@@ -274,52 +321,32 @@ class MinTimeResult:
 
     # ----------------------------------------------------------------- save/load
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready dictionary (floats keep their exact repr)."""
-        out: dict[str, Any] = {}
-        for f in fields(self):
-            value = getattr(self, f.name)
-            if f.name in _ARRAYS:
-                out[f.name] = {"shape": list(np.shape(value)), "data": np.asarray(value, dtype=float).ravel().tolist()}
-            elif f.name in ("problem", "options", "verification"):
-                out[f.name] = asdict(value)
-            elif f.name in ("arcs", "stages"):
-                out[f.name] = [asdict(v) for v in value]
-            elif f.name == "control_interpolant":
-                out[f.name] = None if value is None else value.to_dict()
-            elif f.name == "switch_times":
-                out[f.name] = list(value)
-            else:
-                out[f.name] = value
+        """JSON-ready dictionary of the fields (floats keep their exact repr; the properties are not written)."""
+        out = {f.name: getattr(self, f.name) for f in fields(self)}
+        for name in _ARRAYS:
+            out[name] = {"shape": list(np.shape(out[name])), "data": np.ravel(out[name]).astype(float).tolist()}
+        for name in ("problem", "options", "verification"):
+            out[name] = asdict(out[name])
+        out.update(arcs=[asdict(a) for a in self.arcs], stages=[asdict(s) for s in self.stages],
+                   control_interpolant=None if self.control_interpolant is None else self.control_interpolant.to_dict())
         return out
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> MinTimeResult:
-        """Inverse of :meth:`to_dict`."""
-        kw: dict[str, Any] = {}
-        for f in fields(cls):
-            if f.name not in data and _OLD_NAMES.get(f.name) in data:
-                value = data[_OLD_NAMES[f.name]]
-            elif f.name == "control_interpolant":
-                value = data.get(f.name)
-            else:
-                value = data[f.name]
-            if f.name in _ARRAYS:
-                value = np.asarray(value["data"], dtype=float).reshape(value["shape"])
-            elif f.name == "problem":
-                value = Transfer(**value)
-            elif f.name == "options":
-                value = Collocation(**value)
-            elif f.name == "verification":
-                value = Verification(**value)
-            elif f.name == "arcs":
-                value = tuple(Arc(**v) for v in value)
-            elif f.name == "stages":
-                value = tuple(Stage(**v) for v in value)
-            elif f.name == "switch_times":
-                value = tuple(float(v) for v in value)
-            elif f.name == "control_interpolant" and value is not None:
-                value = ControlInterpolant.from_dict(value)
-            kw[f.name] = value
+        """Inverse of :meth:`to_dict`; reads the files of earlier versions too (their derived keys ignored)."""
+        data = {**{new: data[old] for new, old in _OLD_NAMES.items() if old in data}, **data}
+        kw = {f.name: data[f.name] for f in fields(cls) if f.name in data or f.default is MISSING}  # KeyError: missing
+        for name in _ARRAYS:
+            kw[name] = np.asarray(kw[name]["data"], dtype=float).reshape(kw[name]["shape"])
+        kw.update(problem=Transfer(**kw["problem"]), options=Collocation(**kw["options"]),
+                  verification=Verification(**kw["verification"]), arcs=tuple(Arc(**v) for v in kw["arcs"]),
+                  stages=tuple(Stage(**v) for v in kw.get("stages", ())))
+        if kw.get("control_interpolant") is not None:
+            kw["control_interpolant"] = ControlInterpolant.from_dict(kw["control_interpolant"])
+        if "continuation" not in data:  # written before the field: read off the stage names
+            names = [s.name for s in kw["stages"]]
+            tried = any(n.startswith("warm phases") for n in names)
+            kw["continuation"] = ("fell_back" if "mesh 0" in names else "kept") if tried else None
         return cls(**kw)
 
     def save(self, path: str | Path) -> Path:

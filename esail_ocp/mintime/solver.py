@@ -26,7 +26,7 @@ value (an :class:`~esail_ocp.mintime.attempt.Attempt`), with one
    the phase meshes are refined (``Collocation.phase_refinements`` times);
 4. :func:`insert_arcs`: the arcs the switching function asks for (a short coast
    the first mesh missed) are inserted and the structure re-solved;
-5. :func:`esail_ocp.mintime.solution.assemble`: the result, re-integrated at
+5. :func:`assemble`: the result, in SI units from here on, re-integrated at
    1e-12 (:mod:`esail_ocp.mintime.verify`).
 
 The bang-coast re-solve is a restriction of stage 2 (throttle 0 or 1); the
@@ -42,31 +42,31 @@ Quarta & Mengali, Eqs. (1)-(10) and the minimum-time rendezvous paragraph
 
 from __future__ import annotations
 
-import dataclasses
 import math
 import time
 from collections.abc import Sequence
+from dataclasses import replace
 
 import numpy as np
 
 from esail_ocp.collocation.nlp import linear_solver_available
 from esail_ocp.collocation.transcription import Mesh
 from esail_ocp.constants import DAY, SUN_AU
-from esail_ocp.dynamics.model import N_STATES
-from esail_ocp.mintime.attempt import Attempt, as_guess, node_data
+from esail_ocp.dynamics.model import N_STATES, esail_ode
+from esail_ocp.mintime.attempt import Attempt, as_guess
 from esail_ocp.mintime.budget import check_budget
 from esail_ocp.mintime.guess import GuessLike, InitialGuess, analytic_guess, eq5_thrust_time, linear_guess, time_scaled
-from esail_ocp.mintime.pmp import sign_violations, switching_function
+from esail_ocp.mintime.interpolant import ControlInterpolant
+from esail_ocp.mintime.pmp import hamiltonian, sign_violations
 from esail_ocp.mintime.problem import Collocation, Transfer
-from esail_ocp.mintime.result import MinTimeResult
-from esail_ocp.mintime.solution import assemble
-from esail_ocp.mintime.stages import AttemptPolicy, MeshOutcome, SolveContext, SolveLog, Spent
+from esail_ocp.mintime.result import Continuation, MinTimeResult, Stage
+from esail_ocp.mintime.stages import AttemptPolicy, MeshOutcome, SolveContext, SolveLog, StageKind, StructureState
 from esail_ocp.mintime.structure import Arc, arc_meshes, arc_to_drop, arcs_of, drop_arc, missing_arcs, neighbour_meshes
+from esail_ocp.mintime.verify import Verification, verify_controls
 from esail_ocp.threads import serialised
 
 __all__ = ["InitialGuess", "analytic_guess", "linear_guess", "solve_min_time", "SolveLog", "AttemptPolicy",
-           "first_mesh", "refine_structure", "resolve_structure", "insert_arcs", "warm_structure",
-           "continuation_fell_back"]
+           "first_mesh", "refine_structure", "resolve_structure", "insert_arcs", "warm_structure", "assemble"]
 
 
 def _check_inputs(problem, options, initial_guess) -> Collocation:
@@ -169,25 +169,29 @@ def _run(problem: Transfer, options: Collocation, guess, progress: bool, note: s
     log = SolveLog(problem.name, progress)
     if note:
         log.note(note)
+    continuation = None
     if options.refine_structure and problem.coasting and getattr(guess, "success", False) and \
             getattr(guess, "arcs", ()):
         meshes = neighbour_meshes(guess, [a for a in guess.arcs if a.end > a.start])  # before the time scaling
-        skip = not ctx.heuristics.continuation_after_fallback and continuation_fell_back(guess)
+        skip = not ctx.heuristics.continuation_after_fallback and getattr(guess, "continuation", None) == "fell_back"
         guess = time_scaled(guess, problem)  # the full solve, if it comes to that, starts from it too
         if skip:
+            continuation = "skipped"
             log.note("warm start: the neighbour's own continuation attempt failed, so its arc structure was not "
                      "tried (Heuristics.continuation_after_fallback); full solve from it")
         elif (warm := warm_structure(ctx, guess, log, meshes)) is not None:
-            return assemble(problem, options, warm, log.stages, tic, True, log.message())
+            return assemble(ctx, warm, log.stages, tic, True, log.message(), "kept")
+        else:
+            continuation = "fell_back"
     first = first_mesh(ctx, guess, log, near_optimum)
     if first.best is None:
-        return assemble(problem, options, first.last, log.stages, tic, False, log.message())
+        return assemble(ctx, first.last, log.stages, tic, False, log.message(), continuation)
     best = refine_structure(ctx, first, log) if options.refine_structure and problem.coasting else first.best
     if best.max_error > options.mesh_tolerance:
         log.note(f"mesh error {best.max_error:.1e} above tolerance {options.mesh_tolerance:.1e}")
     if not best.solution.success:
         log.note(f"Ipopt did not fully converge ({best.solution.status})")
-    return assemble(problem, options, best, log.stages, tic, best.solution.success, log.message("converged"))
+    return assemble(ctx, best, log.stages, tic, best.solution.success, log.message("converged"), continuation)
 
 
 def first_mesh(ctx: SolveContext, guess: GuessLike, log: SolveLog, near_optimum: bool = True) -> MeshOutcome:
@@ -210,7 +214,7 @@ def first_mesh(ctx: SolveContext, guess: GuessLike, log: SolveLog, near_optimum:
     for k in range(options.max_refinements + 1):
         att = ctx.solve((options.control_form,), (mesh,), guess, (0.0,), (t_f,), warm=k > 0,
                         mu_init=mu_first if k == 0 else None)
-        log.stage(f"mesh {k}", att)
+        log.stage(f"{StageKind.MESH.value} {k}", att)
         if not (att.solution.success or att.solution.status == "Solved_To_Acceptable_Level"):
             if best is None:
                 log.note(f"Ipopt failed on the first mesh: {att.solution.status}")
@@ -310,10 +314,48 @@ def warm_structure(ctx: SolveContext, guess: GuessLike, log: SolveLog,
 
 def _violations(ctx: SolveContext, att: Attempt) -> int:
     """Nodes where the switching function of the attempt's own costates contradicts its throttle."""
-    _, x, u, lam, _ = node_data(att)
-    a_c = ctx.problem.characteristic_acceleration / SUN_AU.acceleration
-    s_fun, _ = switching_function(x, lam, a_c, ctx.problem.alpha_max, thrust=ctx.problem.thrust)
-    return sign_violations(s_fun, ctx.problem.thrust.pitch_throttle(u)[1], ctx.heuristics)
+    s_fun, _ = att.nodes.switching(ctx.problem)
+    return sign_violations(s_fun, ctx.problem.thrust.pitch_throttle(att.nodes.controls)[1], ctx.heuristics)
+
+
+def assemble(ctx: SolveContext, att: Attempt, stages: Sequence[Stage], tic: float, converged: bool, message: str,
+             continuation: Continuation | None = None) -> MinTimeResult:
+    """The :class:`MinTimeResult` of an attempt, in SI units, with its arcs, costates and verification.
+
+    ``converged`` says whether the attempt may be presented as an optimum; if not, it is reported with
+    ``success=False`` and not re-integrated.  ``tic`` is the :func:`time.perf_counter` at the start of the
+    solve; ``continuation`` what became of the guess's arc structure (:attr:`MinTimeResult.continuation`).
+    """
+    problem, options, sol = ctx.problem, ctx.options, att.solution
+    success = bool(converged and sol.success)
+    common = dict(status=sol.status, problem=problem, options=options, thrust_time_eq5=ctx.thrust_time_eq5,
+                  stages=tuple(stages), continuation=continuation)
+    if not sol.phases:
+        return MinTimeResult.failed(message=message, wall_time=time.perf_counter() - tic, **common)
+    n = att.nodes
+    t = n.t * SUN_AU.time
+    arcs = arcs_of(att, options.heuristics)
+    s_fun, _ = n.switching(problem)
+    ham = hamiltonian(n.states, n.costates, n.controls, problem.characteristic_acceleration / SUN_AU.acceleration,
+                      esail_ode())
+    control_at = ControlInterpolant.from_attempt(att)
+    nan = float("nan")
+    if not success:  # an unconverged iterate is no optimum to verify
+        ver = Verification(nan, nan, nan, None, False, "not verified: Ipopt did not converge")
+    else:
+        try:
+            ver = verify_controls(problem, t, n.controls, arcs, float(t[-1]), options.verify_tolerance, control_at,
+                                  control_at.breaks)
+        except Exception as exc:  # a propagator failure must not hide the NLP outcome
+            ver = Verification(nan, nan, nan, None, False, f"re-integration failed: {exc}")
+    if success and not ver.ok:
+        message = f"{message}; verification FAILED" if message else "verification FAILED"
+    return MinTimeResult(
+        success=success, message=message, t=t, states=SUN_AU.state_to_si(n.states), controls=n.controls,
+        costates_canonical=n.costates, switching_function_canonical=s_fun, hamiltonian=ham, arcs=arcs,
+        verification=ver, wall_time=time.perf_counter() - tic, max_mesh_error=att.max_error,
+        control_interpolant=control_at, **common,
+    )
 
 
 # --------------------------------------------------------------------------- one structure, re-solved
@@ -334,84 +376,71 @@ def resolve_structure(ctx: SolveContext, best: Attempt | None, guess: GuessLike,
                  "multi-phase re-solve cannot represent; structure refinement skipped")
         return best
     meshes = tuple(meshes) if meshes is not None and len(meshes) == len(arcs) else None
-    spent = Spent()
-    while True:
-        att, arcs, meshes, guess, spent = _solve_until_accepted(ctx, arcs, meshes, guess, policy, spent, log)
-        if att is None:
+    state = StructureState(tuple(arcs), meshes, guess)
+    while not state.done:
+        accepted = _solve_until_accepted(ctx, state, policy, log)
+        if accepted is None:
             return best
-        best, guess = att, as_guess(att)
-        arcs, meshes, spent = _next_mesh(ctx, att, arcs, meshes, spent)
-        if spent is None:
-            return best
+        best, state = accepted.attempt, _next_mesh(ctx, accepted)
+    return best
 
 
-def _solve_until_accepted(ctx: SolveContext, arcs: list[Arc], meshes, guess, policy: AttemptPolicy, spent: Spent,
-                          log: SolveLog):
-    """Solve on ``arcs``, re-centring on an active trust-region bound and dropping a short arc after a failure
-    as ``policy`` allows.  Returns ``(attempt or None, arcs, meshes, guess, spent)``."""
+def _solve_until_accepted(ctx: SolveContext, state: StructureState, policy: AttemptPolicy,
+                          log: SolveLog) -> StructureState | None:
+    """Solve on ``state.arcs``, re-centring on an active trust-region bound and dropping a short arc after a
+    failure as ``policy`` allows.  Returns the state with the accepted ``attempt``, or None if none was."""
     h = ctx.heuristics
     while True:
-        if meshes is None or len(meshes) != len(arcs):
-            meshes = arc_meshes(tuple(arcs), _intervals_for(ctx.options.phase_intervals, guess,
-                                                            h.phase_intervals_per_revolution), ctx.options.degree)
-        warm = policy.first_warm or spent.refinements > 0 or spent.retries > 0
-        att = ctx.solve(tuple(a.kind for a in arcs), meshes, guess, [a.start for a in arcs],
+        arcs = state.arcs
+        if state.meshes is None or len(state.meshes) != len(arcs):
+            state = replace(state, meshes=arc_meshes(arcs, _intervals_for(
+                ctx.options.phase_intervals, state.guess, h.phase_intervals_per_revolution), ctx.options.degree))
+        warm = policy.first_warm or state.refinements > 0 or state.retries > 0
+        att = ctx.solve(tuple(a.kind for a in arcs), state.meshes, state.guess, [a.start for a in arcs],
                         [a.duration for a in arcs], warm=warm, max_iter=policy.max_iter, dual_limit=policy.dual_limit)
-        log.stage(spent.stage_name(policy.label), att)
-        if att.solution.success and att.at_bound and spent.recentres < policy.max_recentres:
+        log.stage(state.stage_name(policy.kind), att)
+        if att.solution.success and att.at_bound and state.recentres < policy.max_recentres:
             # converged, but an arc wants to move beyond the trust region: re-centre it there and re-mesh
-            spent = dataclasses.replace(spent, recentres=spent.recentres + 1)
             log.note(f"arc durations {list(att.at_bound)} on their trust-region bounds; re-centred and re-solved")
-            guess = as_guess(att)
-            arcs, meshes = list(arcs_of(att, h)), None
+            state = replace(state, arcs=arcs_of(att, h), meshes=None, guess=as_guess(att),
+                            recentres=state.recentres + 1)
             continue
         if att.solution.success and not att.at_bound:
-            return att, arcs, meshes, guess, spent
+            return replace(state, attempt=att)
         why = att.solution.status if not att.solution.success else f"arc durations {list(att.at_bound)} on bounds"
-        i = arc_to_drop(arcs, h) if spent.retries < policy.max_retries else None
+        i = arc_to_drop(arcs, h) if state.retries < policy.max_retries else None
         if i is None:
             log.note(f"multi-phase re-solve failed ({why}); kept the previous solution")
-            return None, arcs, meshes, guess, spent
+            return None
         log.note(f"multi-phase re-solve failed ({why}); dropped the {arcs[i].duration / DAY:.2f}-day "
                  f"{arcs[i].kind} arc at {arcs[i].start / DAY:.1f} d and retried")
-        arcs, meshes = drop_arc(arcs, i), None
-        spent = dataclasses.replace(spent, retries=spent.retries + 1)
+        state = replace(state, arcs=tuple(drop_arc(arcs, i)), meshes=None, retries=state.retries + 1)
 
 
-def _next_mesh(ctx: SolveContext, att: Attempt, arcs: list[Arc], meshes, spent: Spent):
-    """After a converged solve: the arcs and meshes of the next one, or ``spent`` None when done.
+def _next_mesh(ctx: SolveContext, state: StructureState) -> StructureState:
+    """After an accepted solve: the arcs, meshes and guess of the next one, or ``done``.
 
     A vanished arc means re-meshing the survivors (not a refinement step);
     otherwise the phase meshes are refined where the error estimate is too large.
     """
-    tol = ctx.options.mesh_tolerance
-    new_arcs = list(arcs_of(att, ctx.heuristics))
-    if len(new_arcs) != len(arcs):
-        shrunk = len(new_arcs) < len(arcs)
-        arcs, meshes = new_arcs, None
-        if shrunk and spent.collapses < ctx.heuristics.max_collapses:
-            return arcs, meshes, dataclasses.replace(spent, collapses=spent.collapses + 1)
+    att, tol = state.attempt, ctx.options.mesh_tolerance
+    arcs = arcs_of(att, ctx.heuristics)
+    shrunk = len(arcs) < len(state.arcs)
+    if len(arcs) != len(state.arcs):
+        state = replace(state, arcs=arcs, meshes=None, guess=as_guess(att))
+        if shrunk and state.collapses < ctx.heuristics.max_collapses:
+            return replace(state, collapses=state.collapses + 1)
+    elif att.max_error <= tol:
+        return replace(state, arcs=arcs, done=True)
     else:
-        arcs = new_arcs
-        if att.max_error <= tol:
-            return arcs, meshes, None
-        meshes = tuple(m.refine(e, tol) for m, e in zip(meshes, att.errors))
-    if spent.refinements == ctx.options.phase_refinements:
-        return arcs, meshes, None
-    return arcs, meshes, dataclasses.replace(spent, refinements=spent.refinements + 1)
+        meshes = tuple(m.refine(e, tol) for m, e in zip(state.meshes, att.errors))
+        state = replace(state, arcs=arcs, meshes=meshes, guess=as_guess(att))
+    if state.refinements == ctx.options.phase_refinements:
+        return replace(state, done=True)
+    return replace(state, refinements=state.refinements + 1)
 
 
 # --------------------------------------------------------------------------- helpers
-def continuation_fell_back(result) -> bool:
-    """Whether ``result`` (a :class:`MinTimeResult`) tried its initial guess's arc structure and fell back.
-
-    Read off its stages: a ``warm phases`` solve (:func:`warm_structure`) followed by the full pipeline's
-    ``mesh 0``.  A cold result, a kept continuation and one whose attempt was skipped all give False.
-    """
-    names = [s.name for s in getattr(result, "stages", ())]
-    return any(n.startswith("warm phases") for n in names) and "mesh 0" in names
-
-
 def _revolutions(guess) -> float:
     """Revolutions of the guess's polar angle."""
     return abs(float(np.asarray(guess.states)[-1, 1] - np.asarray(guess.states)[0, 1])) / (2.0 * math.pi)

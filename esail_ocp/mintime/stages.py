@@ -1,4 +1,5 @@
-"""The values the stages of :mod:`esail_ocp.mintime.solver` pass along: the log, the policies, the context.
+"""The values the stages of :mod:`esail_ocp.mintime.solver` pass along: the log, the policies, the context,
+the kinds of stage and the state of a structure re-solve.
 
 References
 ----------
@@ -9,6 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from enum import Enum
 
 from esail_ocp.collocation.transcription import Mesh
 from esail_ocp.constants import DAY, SUN_AU
@@ -16,8 +18,18 @@ from esail_ocp.mintime.attempt import Attempt, solve_phases
 from esail_ocp.mintime.guess import GuessLike, InitialGuess
 from esail_ocp.mintime.problem import Collocation, Heuristics, Transfer
 from esail_ocp.mintime.result import Stage
+from esail_ocp.mintime.structure import Arc
 
-__all__ = ["SolveLog", "AttemptPolicy", "SolveContext", "MeshOutcome", "Spent"]
+__all__ = ["SolveLog", "StageKind", "AttemptPolicy", "SolveContext", "MeshOutcome", "StructureState"]
+
+
+class StageKind(Enum):
+    """The kinds of Ipopt solve of the pipeline; the value opens the name of each :class:`Stage`."""
+
+    MESH = "mesh"  # the single phase on the first mesh and its refinements
+    PHASES = "phases"  # one phase per arc read off the single phase
+    INSERTION = "phases+"  # with the arcs the switching function asked for
+    CONTINUATION = "warm phases"  # a converged neighbour's arc structure
 
 
 class SolveLog:
@@ -65,12 +77,12 @@ class SolveLog:
 
 @dataclass(frozen=True)
 class AttemptPolicy:
-    """How :func:`resolve_structure` treats one structure: stage label, barrier, iteration cap, retries.
+    """How :func:`resolve_structure` treats one structure: stage kind, barrier, iteration cap, retries.
 
     Attributes
     ----------
-    label : str
-        Stage name prefix.
+    kind : StageKind
+        What the solves are (their stage names).
     first_warm : bool
         Warm-start barrier on the first solve too (the guess is this problem's own optimum).
     max_retries : int
@@ -83,7 +95,7 @@ class AttemptPolicy:
         Dual infeasibility at which a solve is abandoned (a tentative one, whose failure costs nothing).
     """
 
-    label: str
+    kind: StageKind
     first_warm: bool
     max_retries: int
     max_iter: int
@@ -93,18 +105,18 @@ class AttemptPolicy:
     @classmethod
     def refinement(cls, h: Heuristics) -> AttemptPolicy:
         """The structure read off the single-phase solution."""
-        return cls("phases", True, h.structure_retries, h.warm_max_iter, 0)
+        return cls(StageKind.PHASES, True, h.structure_retries, h.warm_max_iter, 0)
 
     @classmethod
     def insertion(cls, h: Heuristics) -> AttemptPolicy:
         """A structure with arcs inserted: it must converge as it is."""
-        return cls("phases+", True, 0, h.warm_max_iter, 0)
+        return cls(StageKind.INSERTION, True, 0, h.warm_max_iter, 0)
 
     @classmethod
     def continuation(cls, h: Heuristics, own: bool) -> AttemptPolicy:
         """A neighbour's structure: left early if it does not persist; ``own`` if the guess solved this problem
         (warm barrier then, else as ``Heuristics.continuation_warm_barrier`` says)."""
-        return cls("warm phases", own or h.continuation_warm_barrier, 0, h.continuation_max_iter,
+        return cls(StageKind.CONTINUATION, own or h.continuation_warm_barrier, 0, h.continuation_max_iter,
                    h.continuation_recentres, h.continuation_dual_limit)
 
 
@@ -144,15 +156,27 @@ class MeshOutcome:
 
 
 @dataclass(frozen=True)
-class Spent:
-    """What a structure re-solve has used so far: mesh refinements, collapses, retries, re-centrings."""
+class StructureState:
+    """A structure re-solve between two Ipopt solves (:func:`~esail_ocp.mintime.solver.resolve_structure`).
 
+    ``arcs``, ``meshes`` (one per arc; None: laid out afresh by :func:`~esail_ocp.mintime.structure.arc_meshes`)
+    and the SI ``guess`` are those of the next solve, ``attempt`` the last one accepted (converged, no duration
+    on its trust-region bound); the counts are what is spent (phase-mesh refinements, re-meshings after a
+    vanished arc, short arcs dropped after a failure, re-centrings), and ``done`` says that no solve is due.
+    """
+
+    arcs: tuple[Arc, ...]
+    meshes: tuple[Mesh, ...] | None
+    guess: GuessLike
+    attempt: Attempt | None = None
     refinements: int = 0
     collapses: int = 0
     retries: int = 0
     recentres: int = 0
+    done: bool = False
 
-    def stage_name(self, label: str) -> str:
-        """``label`` numbered by the solves so far, with the retries and re-centrings spent."""
-        return (f"{label} {self.refinements + self.collapses}" + (f" (retry {self.retries})" if self.retries else "")
+    def stage_name(self, kind: StageKind) -> str:
+        """``kind`` numbered by the solves so far, with the retries and re-centrings spent."""
+        n = self.refinements + self.collapses
+        return (f"{kind.value} {n}" + (f" (retry {self.retries})" if self.retries else "")
                 + (f" (re-centred {self.recentres})" if self.recentres else ""))

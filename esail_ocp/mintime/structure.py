@@ -27,13 +27,12 @@ import numpy as np
 
 from esail_ocp.collocation.transcription import Mesh
 from esail_ocp.constants import SUN_AU
-from esail_ocp.mintime.attempt import Attempt, node_data
+from esail_ocp.mintime.attempt import Attempt
 from esail_ocp.mintime.controls import control_set
-from esail_ocp.mintime.pmp import switching_function
 from esail_ocp.mintime.problem import Heuristics, Transfer
 
 __all__ = ["Arc", "detect_arcs", "merge_neighbours", "arcs_of", "arc_meshes", "neighbour_meshes",
-           "switch_times_of", "drop_arc", "arc_to_drop", "missing_arcs", "THRUST", "COAST"]
+           "drop_arc", "arc_to_drop", "missing_arcs", "THRUST", "COAST"]
 
 THRUST = "thrust"
 COAST = "coast"
@@ -162,10 +161,10 @@ def merge_neighbours(arcs: Sequence[Arc]) -> tuple[Arc, ...]:
 def arcs_of(att: Attempt, heuristics: Heuristics | None = None) -> tuple[Arc, ...]:
     """The arcs of a solve: detected from the throttle of a single phase, one per (non-vanished) phase otherwise."""
     h = Heuristics() if heuristics is None else heuristics
-    t, _, u, _, _ = node_data(att)
+    t = att.nodes.t * SUN_AU.time
     sets = [control_set(k) for k in att.kinds]
     if len(sets) == 1 and sets[0].arc_kind is None:
-        pitch, throttle = sets[0].pitch_throttle(u)
+        pitch, throttle = sets[0].pitch_throttle(att.nodes.controls)
         return detect_arcs(t, throttle, pitch, h.throttle_on)
     arcs = []
     for ph, cs in zip(att.solution.phases, sets):
@@ -183,11 +182,6 @@ def arcs_of(att: Attempt, heuristics: Heuristics | None = None) -> tuple[Arc, ..
         else:
             arcs.append(Arc(THRUST, lo, hi, throttle_min=float(eta.min())))
     return merge_neighbours(arcs)
-
-
-def switch_times_of(arcs: tuple[Arc, ...]) -> tuple[float, ...]:
-    """Times [s] at which the thrust is switched on or off (interior arc boundaries)."""
-    return tuple(a.end for a in arcs[:-1])
 
 
 def arc_meshes(arcs: tuple[Arc, ...], intervals: int, degree: int) -> tuple[Mesh, ...]:
@@ -266,9 +260,8 @@ def missing_arcs(att: Attempt, problem: Transfer, heuristics: Heuristics | None 
     rises above the threshold a thrust arc (pitch from the costates).
     """
     h = Heuristics() if heuristics is None else heuristics
-    t, x, _, lam, _ = node_data(att)
-    a_c = problem.characteristic_acceleration / SUN_AU.acceleration
-    s_fun, alpha_star = switching_function(x, lam, a_c, problem.alpha_max, thrust=problem.thrust)
+    t = att.nodes.t * SUN_AU.time
+    s_fun, alpha_star = att.nodes.switching(problem)
     s_rel = s_fun / np.max(np.abs(s_fun))
     out: list[Arc] = []
     changed = False

@@ -16,7 +16,7 @@ from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
 
-from esail_ocp.mintime.record import RESULT_COLUMNS, problem_record, result_record
+from esail_ocp.mintime.record import RESULT_COLUMNS, constant_pitch_comparison, problem_record, result_record
 
 __all__ = ["CASE_COLUMNS", "PHYSICS_COLUMNS", "RECORD_COLUMNS", "TIMING_COLUMNS", "case_record", "read_summary",
            "summary_csv"]
@@ -122,7 +122,7 @@ def case_record(study_name: str, case: Any, result: Any, error: str | None, wall
         if not math.isfinite(outcome["wall_time_s"]):
             outcome["wall_time_s"] = wall_time
     record: dict[str, Any] = dict.fromkeys(RECORD_COLUMNS)
-    record.update(outcome)
+    record.update(outcome, **constant_pitch_comparison(case.problem))
     record.update(
         study=study_name, index=case.index, case_id=case.case_id, chain=case.chain,
         chain_position=case.chain_position, warm_start_from=warm_start_from, solver=solver_id,

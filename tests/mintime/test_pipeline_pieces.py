@@ -245,7 +245,7 @@ def test_heuristics_reach_the_pipeline():
 
 
 def test_solve_log_and_policies():
-    from esail_ocp.mintime.stages import AttemptPolicy, SolveLog, Spent
+    from esail_ocp.mintime.stages import AttemptPolicy, SolveLog, StageKind, StructureState
 
     log = SolveLog("x")
     branch = log.branch()
@@ -253,13 +253,14 @@ def test_solve_log_and_policies():
     assert branch.stages is log.stages and log.message("converged") == "converged"
     assert branch.message() == "tentative"
     h = Heuristics(continuation_max_iter=7)
-    assert AttemptPolicy.continuation(h, own=False) == AttemptPolicy("warm phases", False, 0, 7, 2, 1e4)
+    assert AttemptPolicy.continuation(h, own=False) == AttemptPolicy(StageKind.CONTINUATION, False, 0, 7, 2, 1e4)
     assert AttemptPolicy.refinement(h).dual_limit is None  # only a tentative solve is abandoned
     assert AttemptPolicy.continuation(h, own=True).first_warm is True
     warm = Heuristics(continuation_max_iter=7, continuation_warm_barrier=True)
     assert AttemptPolicy.continuation(warm, own=False).first_warm is True
     assert AttemptPolicy.refinement(h).max_retries == h.structure_retries
-    assert Spent(refinements=1, collapses=1, retries=2).stage_name("phases") == "phases 2 (retry 2)"
+    state = StructureState((), None, None, refinements=1, collapses=1, retries=2)
+    assert state.stage_name(StageKind.PHASES) == "phases 2 (retry 2)"
 
 
 @pytest.mark.parametrize("name", ["earth-mars", "earth-venus"])

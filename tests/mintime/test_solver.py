@@ -114,20 +114,20 @@ def test_a_continuation_attempt_past_its_dual_limit_falls_back_to_the_full_solve
 
 
 def test_after_a_failed_attempt_the_next_case_may_go_straight_to_the_full_solve(earth_mars):
-    from esail_ocp.mintime.solver import continuation_fell_back
-
     # a_c = 0.11 from the 5-arc optimum of 0.1 falls back (the test above); a_c = 0.12 from that result tries
     # its structure by default, and does not with Heuristics.continuation_after_fallback off
     fell = solve_min_time(EARTH_MARS.with_overrides(characteristic_acceleration=0.11 * MM_PER_S2),
                           initial_guess=earth_mars)
-    assert continuation_fell_back(fell) and not continuation_fell_back(earth_mars)
+    assert fell.continuation == "fell_back" and earth_mars.continuation is None
     problem = EARTH_MARS.with_overrides(characteristic_acceleration=0.12 * MM_PER_S2)
     tried = solve_min_time(problem, initial_guess=fell)
     untried = solve_min_time(problem, Collocation(heuristics={"continuation_after_fallback": False}),
                              initial_guess=fell)
     assert untried.success and untried.verification.ok and "its arc structure was not tried" in untried.message
-    assert untried.stages[0].name == "mesh 0" and not continuation_fell_back(untried)
+    assert untried.stages[0].name == "mesh 0" and untried.continuation == "skipped"
     assert tried.stages[0].name == "warm phases 0" and tried.success and tried.verification.ok
+    assert tried.continuation in ("kept", "fell_back") and MinTimeResult.from_dict(fell.to_dict()).continuation == \
+        "fell_back"
     assert abs(tried.flight_time - untried.flight_time) / DAY < 1e-5
 
 

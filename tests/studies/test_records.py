@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 import esail_ocp
-from esail_ocp.mintime.record import RESULT_COLUMNS, result_record
+from esail_ocp.mintime.record import RESULT_COLUMNS, constant_pitch_comparison, result_record
 from esail_ocp.mintime.result import MinTimeResult
 from esail_ocp.studies.definition import Study
 from esail_ocp.studies.records import CASE_COLUMNS, RECORD_COLUMNS, read_summary
@@ -68,6 +68,8 @@ def test_result_record_has_every_column_in_order_with_plain_values():
     record = result.to_record()
     assert list(record) == list(RESULT_COLUMNS)
     assert record == result_record(result)
+    record.update(constant_pitch_comparison(result.problem))  # the propagation: an explicit call, not to_record's
+    assert list(record) == list(RESULT_COLUMNS)
     for name, value in record.items():
         assert value is None or type(value) in (bool, int, float, str, list), name
     assert record["t_f_days"] == pytest.approx(1782.2, abs=0.1)  # Quarta & Mengali, Earth-Mars: 1782 days
