@@ -13,6 +13,7 @@ from __future__ import annotations
 import json
 import math
 from dataclasses import MISSING, asdict, dataclass, fields
+from enum import Enum
 from pathlib import Path
 from typing import Any, Literal
 
@@ -26,7 +27,7 @@ from esail_ocp.mintime.structure import Arc
 from esail_ocp.mintime.verify import Verification, piecewise_controls, reintegrate
 from esail_ocp.threads import serialised
 
-__all__ = ["Stage", "MinTimeResult", "Continuation"]
+__all__ = ["Stage", "StageKind", "MinTimeResult", "Continuation"]
 
 Continuation = Literal["kept", "fell_back", "skipped"]
 """What became of a converged neighbour's arc structure offered as the guess (:attr:`MinTimeResult.continuation`)."""
@@ -34,6 +35,15 @@ Continuation = Literal["kept", "fell_back", "skipped"]
 _ARRAYS = ("t", "states", "controls", "costates_canonical", "switching_function_canonical", "hamiltonian")
 _OLD_NAMES = {"costates_canonical": "costates", "switching_function_canonical": "switching_function"}
 """Fields renamed since results/solve/*.json were written: read under the old key too."""
+
+
+class StageKind(Enum):
+    """The kinds of Ipopt solve of the pipeline; the value opens the name of each :class:`Stage`."""
+
+    MESH = "mesh"  # the single phase on the first mesh and its refinements
+    PHASES = "phases"  # one phase per arc read off the single phase
+    INSERTION = "phases+"  # with the arcs the switching function asked for
+    CONTINUATION = "warm phases"  # a converged neighbour's arc structure
 
 
 @dataclass(frozen=True)
@@ -345,8 +355,8 @@ class MinTimeResult:
             kw["control_interpolant"] = ControlInterpolant.from_dict(kw["control_interpolant"])
         if "continuation" not in data:  # written before the field: read off the stage names
             names = [s.name for s in kw["stages"]]
-            tried = any(n.startswith("warm phases") for n in names)
-            kw["continuation"] = ("fell_back" if "mesh 0" in names else "kept") if tried else None
+            tried = any(n.startswith(StageKind.CONTINUATION.value) for n in names)
+            kw["continuation"] = ("fell_back" if f"{StageKind.MESH.value} 0" in names else "kept") if tried else None
         return cls(**kw)
 
     def save(self, path: str | Path) -> Path:

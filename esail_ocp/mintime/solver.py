@@ -59,8 +59,8 @@ from esail_ocp.mintime.guess import GuessLike, InitialGuess, analytic_guess, eq5
 from esail_ocp.mintime.interpolant import ControlInterpolant
 from esail_ocp.mintime.pmp import hamiltonian, sign_violations
 from esail_ocp.mintime.problem import Collocation, Transfer
-from esail_ocp.mintime.result import Continuation, MinTimeResult, Stage
-from esail_ocp.mintime.stages import AttemptPolicy, MeshOutcome, SolveContext, SolveLog, StageKind, StructureState
+from esail_ocp.mintime.result import Continuation, MinTimeResult, Stage, StageKind
+from esail_ocp.mintime.stages import AttemptPolicy, MeshOutcome, SolveContext, SolveLog, StructureState
 from esail_ocp.mintime.structure import Arc, arc_meshes, arc_to_drop, arcs_of, drop_arc, missing_arcs, neighbour_meshes
 from esail_ocp.mintime.verify import Verification, verify_controls
 from esail_ocp.threads import serialised

@@ -1,5 +1,5 @@
 """The values the stages of :mod:`esail_ocp.mintime.solver` pass along: the log, the policies, the context,
-the kinds of stage and the state of a structure re-solve.
+and the state of a structure re-solve.
 
 References
 ----------
@@ -10,26 +10,16 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
-from enum import Enum
 
 from esail_ocp.collocation.transcription import Mesh
 from esail_ocp.constants import DAY, SUN_AU
 from esail_ocp.mintime.attempt import Attempt, solve_phases
 from esail_ocp.mintime.guess import GuessLike, InitialGuess
 from esail_ocp.mintime.problem import Collocation, Heuristics, Transfer
-from esail_ocp.mintime.result import Stage
+from esail_ocp.mintime.result import Stage, StageKind
 from esail_ocp.mintime.structure import Arc
 
-__all__ = ["SolveLog", "StageKind", "AttemptPolicy", "SolveContext", "MeshOutcome", "StructureState"]
-
-
-class StageKind(Enum):
-    """The kinds of Ipopt solve of the pipeline; the value opens the name of each :class:`Stage`."""
-
-    MESH = "mesh"  # the single phase on the first mesh and its refinements
-    PHASES = "phases"  # one phase per arc read off the single phase
-    INSERTION = "phases+"  # with the arcs the switching function asked for
-    CONTINUATION = "warm phases"  # a converged neighbour's arc structure
+__all__ = ["SolveLog", "AttemptPolicy", "SolveContext", "MeshOutcome", "StructureState"]
 
 
 class SolveLog:

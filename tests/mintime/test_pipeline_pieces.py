@@ -245,7 +245,8 @@ def test_heuristics_reach_the_pipeline():
 
 
 def test_solve_log_and_policies():
-    from esail_ocp.mintime.stages import AttemptPolicy, SolveLog, StageKind, StructureState
+    from esail_ocp.mintime.result import StageKind
+    from esail_ocp.mintime.stages import AttemptPolicy, SolveLog, StructureState
 
     log = SolveLog("x")
     branch = log.branch()
@@ -269,3 +270,22 @@ def test_committed_results_load_with_their_control(name):
     assert r.verification.ok and r.control_interpolant is not None
     throttle = r.control_at(np.linspace(0.0, r.flight_time, 7))[:, 1]
     assert np.all((throttle > -1e-9) & (throttle < 1 + 1e-9))
+
+
+def test_a_failed_result_takes_keywords_and_round_trips(tmp_path):
+    r = MinTimeResult.failed(problem=EARTH_MARS, options=Collocation(), status="Infeasible_Problem_Detected",
+                             message="no iterate", thrust_time_eq5=1.0, wall_time=0.5)
+    back = MinTimeResult.load(r.save(tmp_path / "failed.json"))
+    assert back.summary() == r.summary() and "FAILED" in r.summary() and back.continuation is None
+    assert math.isnan(back.flight_time) and math.isnan(back.thrust_time) and math.isnan(back.revolutions)
+    assert back.iterations == 0 and back.switch_times == () and back.pitch_angle.shape == (0,)
+    assert "flight_time" not in r.to_dict()  # a property, not stored twice
+
+
+def test_files_written_before_the_continuation_field_read_it_off_their_stages():
+    why = REPO / "results" / "studies" / "eq5-bands" / "why"
+    fell = MinTimeResult.load(why / "earth-mars_0.094510_inside.json")
+    kept = MinTimeResult.load(why / "earth-mars_0.093590_outside.json")
+    assert [s.name for s in fell.stages][:1] == ["warm phases 0"] and "mesh 0" in [s.name for s in fell.stages]
+    assert fell.continuation == "fell_back" and kept.continuation == "kept"
+    assert MinTimeResult.load(REPO / "results" / "solve" / "earth-mars.json").continuation is None
