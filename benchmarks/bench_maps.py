@@ -21,6 +21,7 @@ from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from esail_ocp.analysis import write_study_outputs  # noqa: E402
 from esail_ocp.problems.studies import get_study  # noqa: E402
 from esail_ocp.studies import read_summary, run_study  # noqa: E402
 from esail_ocp.studies.records import PHYSICS_COLUMNS  # noqa: E402
@@ -68,6 +69,7 @@ def main() -> int:
     tic = time.perf_counter()
     try:
         result = run_study(study, args.out, executor=executor, workers=args.workers, progress=True)
+        write_study_outputs(result)  # the figures and band table, as esail-ocp study writes them
     finally:
         if cluster is not None:
             executor.close()

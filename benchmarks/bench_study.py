@@ -42,7 +42,7 @@ def bench(study: Study, workers: int, label: str) -> dict:
     before = cache.stats()
     with tempfile.TemporaryDirectory() as tmp:
         start = time.perf_counter()
-        result = run_study(study, tmp, workers=workers, resume=False, progress=False, plots=False)
+        result = run_study(study, tmp, workers=workers, resume=False, progress=False)
         wall = time.perf_counter() - start
     after = cache.stats()
     profile = {}
@@ -78,7 +78,8 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--record", help="write the runs to this JSON file (for scripts/write_speed_table.py)")
     args = parser.parse_args(argv)
     acs = tuple(float(v) * MM_PER_S2 for v in np.geomspace(args.ac[0], args.ac[1], args.cases))
-    study = Study("bench-ac-sweep", "earth-mars", characteristic_acceleration=acs, chain_length=args.chain_length)
+    study = Study("bench-ac-sweep", "earth-mars",
+                  axes={"characteristic_acceleration": acs}, chain_length=args.chain_length)
     print(f"{args.cases}-case Earth-Mars a_c sweep, {args.ac[0]:g}..{args.ac[1]:g} mm/s^2 (log-spaced), "
           f"{len(study.chains())} continuation chains of <= {args.chain_length}", flush=True)
     rows = [bench(study, w, "continuation") for w in args.workers]

@@ -86,7 +86,7 @@ def compare_study(name: str, workers: int, tolerance_days: float, reference: str
         committed = {_key(r): r for r in read_summary(path)}
     with tempfile.TemporaryDirectory() as tmp:
         start = time.perf_counter()
-        run = run_study(get_study(name), tmp, workers=workers, resume=False, progress=False, plots=False)
+        run = run_study(get_study(name), tmp, workers=workers, resume=False, progress=False)
         wall = time.perf_counter() - start
         rows = read_summary(tmp)
     worst, mismatched = 0.0, []

@@ -11,7 +11,8 @@ The wings, lowest first (a wing imports only those before it):
 - :mod:`esail_ocp.dynamics`: the model, Eqs. (5)-(13), the propagator;
 - :mod:`esail_ocp.collocation`: generic LGR collocation (no E-sail code);
 - :mod:`esail_ocp.mintime`: the minimum-time problem, solver and result;
-- :mod:`esail_ocp.studies`: parameter studies;
+- :mod:`esail_ocp.studies`: parameter studies (definition, run, store);
+- :mod:`esail_ocp.analysis`: what a study's records say (Eq. (5) bands, maps, figures);
 - :mod:`esail_ocp.paper`: the paper's reproduction;
 - :mod:`esail_ocp.cli`: the ``esail-ocp`` command.
 

@@ -23,7 +23,7 @@ from esail_ocp.constants import MM_PER_S2
 study = Study(
     name="mars-ac-demo",
     problem="earth-mars",
-    characteristic_acceleration=np.array([0.3, 0.35, 0.4, 0.45]) * MM_PER_S2,
+    axes={"characteristic_acceleration": np.array([0.3, 0.35, 0.4, 0.45]) * MM_PER_S2},
     description="Earth-Mars, four a_c values",
 )
 print(f"{len(study.cases())} cases")
@@ -45,13 +45,13 @@ for row in read_summary(out / "summary.csv"):
 # Resuming
 # --------
 # The same call on the same folder finds every case recorded and solves nothing.
-again = run_study(study, out, executor="serial", progress=False, plots=False)
+again = run_study(study, out, executor="serial", progress=False)
 print(f"solved now: {again.solved_now} of {len(again.records)}")
 
 # %%
 # A figure of the study
 # ---------------------
-from esail_ocp.studies.plot import plot_flight_time_vs_ac
+from esail_ocp.analysis.plot import plot_flight_time_vs_ac
 
 fig, ax = plot_flight_time_vs_ac(result.records)
 fig

@@ -24,7 +24,7 @@ from esail_ocp.constants import MM_PER_S2
 study = Study(
     name="venus-ac-dask",
     problem="earth-venus",
-    characteristic_acceleration=np.array([0.3, 0.4, 0.5]) * MM_PER_S2,
+    axes={"characteristic_acceleration": np.array([0.3, 0.4, 0.5]) * MM_PER_S2},
     chain_length=1,
 )
 out = Path(tempfile.mkdtemp()) / study.name
@@ -32,7 +32,7 @@ out = Path(tempfile.mkdtemp()) / study.name
 with LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as cluster, \
         Client(cluster) as client:
     print(f"{len(client.scheduler_info()['workers'])} workers")
-    result = run_study(study, out, executor=client, progress=False, plots=False)
+    result = run_study(study, out, executor=client, progress=False)
 
 print(result.summary())
 for record in result.records:

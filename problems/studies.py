@@ -1,4 +1,4 @@
-"""The shipped parameter studies, as :class:`esail_ocp.studies.run.Study` instances.
+"""The shipped parameter studies, as :class:`esail_ocp.studies.definition.Study` instances.
 
 Run one with ``esail-ocp study NAME`` or ``run_study(get_study(NAME))``; the
 outputs go to ``results/studies/NAME/``.
@@ -53,7 +53,7 @@ def _ac_grid(low_mm_s2: float, high_mm_s2: float, n: int) -> tuple[float, ...]:
 AC_SWEEP = Study(
     name="ac-sweep",
     problem=(EARTH_MARS, EARTH_VENUS),
-    characteristic_acceleration=_ac_grid(0.02, 1.0, 15),
+    axes={"characteristic_acceleration": _ac_grid(0.02, 1.0, 15)},
     description="minimum-time Earth-Mars and Earth-Venus rendezvous, a_c from 0.02 to 1 mm/s^2",
 )
 """a_c from 0.02 to 1 mm/s^2 (15 log-spaced values) for Earth-Mars and Earth-Venus."""
@@ -61,8 +61,8 @@ AC_SWEEP = Study(
 ALPHA_MAX_SWEEP = Study(
     name="alpha-max",
     problem=(EARTH_MARS, EARTH_VENUS),
-    alpha_max=tuple(math.radians(d) for d in np.arange(10.0, 35.01, 2.5)),
-    characteristic_acceleration=(0.1 * MM_PER_S2,),
+    axes={"characteristic_acceleration": (0.1 * MM_PER_S2,),
+          "alpha_max": tuple(math.radians(d) for d in np.arange(10.0, 35.01, 2.5))},
     description="minimum-time Earth-Mars and Earth-Venus rendezvous, alpha_max from 10 to 35 deg, a_c = 0.1 mm/s^2",
 )
 """alpha_max from 10 to 35 deg in 2.5 deg steps at a_c = 0.1 mm/s^2, both targets."""
@@ -70,7 +70,7 @@ ALPHA_MAX_SWEEP = Study(
 PHASED_MARS = Study(
     name="phased-mars",
     problem=EARTH_MARS_PHASED,
-    target_phase=tuple(math.radians(d) for d in range(0, 360, 30)),
+    axes={"target_phase": tuple(math.radians(d) for d in range(0, 360, 30))},
     descending=False,
     chain_length=12,
     compare_cold=True,
@@ -92,7 +92,7 @@ EARTH_VENUS_HUO2018 = EARTH_VENUS.with_overrides(name="earth-venus-huo2018", thr
 THRUST_MODELS_STUDY = Study(
     name="thrust-models",
     problem=(EARTH_MARS, EARTH_MARS_HUO2018, EARTH_VENUS, EARTH_VENUS_HUO2018),
-    characteristic_acceleration=_ac_grid(0.02, 1.0, 15),
+    axes={"characteristic_acceleration": _ac_grid(0.02, 1.0, 15)},
     description="Earth-Mars and Earth-Venus, a_c from 0.02 to 1 mm/s^2, under the ideal (Eq. 1) and huo2018 "
                 "thrust laws",
 )
@@ -101,7 +101,7 @@ THRUST_MODELS_STUDY = Study(
 EQ5_BANDS = Study(
     name="eq5-bands",
     problem=(EARTH_MARS, EARTH_VENUS),
-    characteristic_acceleration=_ac_grid(0.02, 1.0, 200),
+    axes={"characteristic_acceleration": _ac_grid(0.02, 1.0, 200)},
     refine=Refinement(width=1e-3 * MM_PER_S2, indicators=("eq5", "coast_arcs")),
     description="where Eq. (5) holds: a_c from 0.02 to 1 mm/s^2 (200 values), every change of the Eq. (5) ratio or "
                 "of the coast arcs bisected to 0.001 mm/s^2",
@@ -129,8 +129,8 @@ outside (1.07 to Jupiter 5.2, with Mars 1.524), 7.6 % apart inside and 12 % outs
 EQ5_MAP_RADIUS = Study(
     name="eq5-map-radius",
     problem=EARTH_CIRCULAR,
-    characteristic_acceleration=_ac_grid(0.02, 1.0, MAP_AC_POINTS),
-    target_radius=tuple(r * AU for r in MAP_RADII_AU),
+    axes={"characteristic_acceleration": _ac_grid(0.02, 1.0, MAP_AC_POINTS),
+          "target_radius": tuple(r * AU for r in MAP_RADII_AU)},
     refine=Refinement(indicators=(), cross_solve=False),
     description="where Eq. (5) holds over a_c (0.02-1 mm/s^2, 40 values) and target radius (0.387-5.2 AU, 30 "
                 "values), alpha_max = 30 deg; t_f made monotone in a_c",
@@ -144,8 +144,8 @@ No bisection (``Refinement(indicators=())``): the grid is the resolution, 10.6 %
 EQ5_MAP_ALPHA = Study(
     name="eq5-map-alpha",
     problem=(EARTH_MARS, EARTH_VENUS),
-    characteristic_acceleration=_ac_grid(0.02, 1.0, MAP_AC_POINTS),
-    alpha_max=tuple(math.radians(d) for d in np.arange(10.0, 35.01, 2.5)),
+    axes={"characteristic_acceleration": _ac_grid(0.02, 1.0, MAP_AC_POINTS),
+          "alpha_max": tuple(math.radians(d) for d in np.arange(10.0, 35.01, 2.5))},
     refine=Refinement(indicators=(), cross_solve=False),
     description="where Eq. (5) holds over a_c (0.02-1 mm/s^2, 40 values) and alpha_max (10-35 deg, 11 values), "
                 "Earth-Mars and Earth-Venus; t_f made monotone in a_c and alpha_max",

@@ -25,7 +25,7 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
-from esail_ocp.studies.maps import EQ5_TOLERANCE  # noqa: E402
+from esail_ocp.analysis.maps import EQ5_TOLERANCE  # noqa: E402
 from esail_ocp.studies.records import PHYSICS_COLUMNS as PHYSICS  # noqa: E402
 
 

@@ -32,12 +32,12 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from esail_ocp.analysis.bands import eq5_bands  # noqa: E402
 from esail_ocp.constants import DAY, MM_PER_S2  # noqa: E402
 from esail_ocp.mintime import MinTimeResult  # noqa: E402
 from esail_ocp.mintime.plot import plot_states_controls, plot_switching_function  # noqa: E402
 from esail_ocp.problems.studies import get_study  # noqa: E402
 from esail_ocp.studies import read_summary  # noqa: E402
-from esail_ocp.studies.refine import eq5_bands  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[1]
 STUDY = REPO / "results" / "studies" / "eq5-bands"

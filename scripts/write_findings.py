@@ -14,10 +14,11 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+from esail_ocp.analysis.bands import band_rows, edge_text
+from esail_ocp.analysis.maps import EQ5_TOLERANCE
 from esail_ocp.problems.studies import get_study
 from esail_ocp.studies import read_summary
-from esail_ocp.studies.bands import band_rows, edge_text, monotonicity_violations
-from esail_ocp.studies.maps import EQ5_TOLERANCE
+from esail_ocp.studies.refine import monotonicity_violations
 
 REPO = Path(__file__).resolve().parents[1]
 STUDY = REPO / "results" / "studies" / "eq5-bands"
@@ -247,8 +248,8 @@ def map_findings(link_prefix: str, tables: bool) -> str:
     """The Markdown block on the two 2-D maps: sampling, outcome, repairs, where Eq. (5) holds (per row if
     ``tables``)."""
 
-    from esail_ocp.studies.bands import continuity_jumps
-    from esail_ocp.studies.maps import eq5_rows, map_grids
+    from esail_ocp.analysis.bands import continuity_jumps
+    from esail_ocp.analysis.maps import eq5_rows, map_grids
 
     out = [MAP_BEGIN]
     total = 0

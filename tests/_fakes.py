@@ -106,10 +106,16 @@ def ac_values(*mm_s2):
 
 
 def small_study(**kw) -> Study:
-    defaults = dict(name="fake", problem=(EARTH_MARS, EARTH_VENUS),
-                    characteristic_acceleration=ac_values(0.05, 0.08, 0.1, 0.15, 0.2, 0.25), chain_length=3)
+    """Two targets over six a_c; an axis given as a keyword (``alpha_max=...``) replaces or adds that axis."""
+    axes = {"characteristic_acceleration": ac_values(0.05, 0.08, 0.1, 0.15, 0.2, 0.25)}
+    axes.update((a, kw.pop(a)) for a in list(kw) if a in _AXES)
+    defaults = dict(name="fake", problem=(EARTH_MARS, EARTH_VENUS), chain_length=3,
+                    axes={a: axes[a] for a in _AXES if a in axes})
     defaults.update(kw)
     return Study(**defaults)
+
+
+_AXES = ("characteristic_acceleration", "target_radius", "alpha_max", "target_phase")
 
 
 def summary_text(directory: Path) -> str:

@@ -93,7 +93,7 @@ def test_a_swallowed_interrupt_is_raised_before_a_case_is_recorded(monkeypatch):
     from esail_ocp.studies import tasks
     from esail_ocp.studies.definition import Study
 
-    case = Study("x", "earth-mars", characteristic_acceleration=(1e-4,)).cases()[0]
+    case = Study("x", "earth-mars", axes={"characteristic_acceleration": (1e-4,)}).cases()[0]
 
     def swallowing_solve(problem, warm_start):
         # what CasADi's SWIG layer makes of a Ctrl-C during an argument conversion
@@ -101,7 +101,7 @@ def test_a_swallowed_interrupt_is_raised_before_a_case_is_recorded(monkeypatch):
         raise NotImplementedError("Wrong number or type of arguments for function 'Function_call'")
 
     with pytest.raises(KeyboardInterrupt):
-        tasks._solve_once(swallowing_solve, "x", case, None, "", tasks._Provenance("fake", "0"))
+        tasks._solve_once(swallowing_solve, "x", case, None, "", tasks.Provenance("fake", "0"))
     assert interrupts._pending == []
 
 

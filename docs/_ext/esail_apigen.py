@@ -27,7 +27,7 @@ from types import ModuleType
 PACKAGE = "esail_ocp"
 # Reading order of the wings, lowest first (the order of the package docstring); a wing not named here
 # is appended, so a new subpackage shows up without an edit.
-ORDER = ["constants", "validation", "dynamics", "collocation", "mintime", "studies", "paper", "cli",
+ORDER = ["constants", "validation", "dynamics", "collocation", "mintime", "studies", "analysis", "paper", "cli",
          "problems"]
 MAPPED = [f"{PACKAGE}.problems"]  # installed from the top-level problems/ folder (pyproject's package-dir)
 SKIP = {f"{PACKAGE}.__main__"}  # runs the command line when imported

@@ -159,14 +159,16 @@ def _study_from_args(args: argparse.Namespace):
 
     study = get_study(args.name)
     changes: dict[str, Any] = {}
-    if args.ac:
-        changes["characteristic_acceleration"] = tuple(v * MM_PER_S2 for v in parse_values(args.ac, "--ac"))
-    if args.alpha_max:
-        changes["alpha_max"] = tuple(math.radians(v) for v in parse_values(args.alpha_max, "--alpha-max"))
-    if args.target_radius:
-        changes["target_radius"] = tuple(v * AU for v in parse_values(args.target_radius, "--target-radius"))
-    if args.phase:
-        changes["target_phase"] = tuple(math.radians(v) for v in parse_values(args.phase, "--phase"))
+    given = {axis: (tokens, flag, unit) for axis, tokens, flag, unit in (
+        ("characteristic_acceleration", args.ac, "--ac", MM_PER_S2),
+        ("target_radius", args.target_radius, "--target-radius", AU),
+        ("alpha_max", args.alpha_max, "--alpha-max", math.radians(1.0)),
+        ("target_phase", args.phase, "--phase", math.radians(1.0)))}
+    overrides = {axis: tuple(v * unit for v in parse_values(tokens, flag))
+                 for axis, (tokens, flag, unit) in given.items() if tokens}
+    if overrides:  # the axes of these four flags in this order, then the study's other axes
+        order = [a for a in given if a in overrides or a in study.axes] + [a for a in study.axes if a not in given]
+        changes["axes"] = {axis: overrides.get(axis, study.axes.get(axis)) for axis in order}
     if getattr(args, "thrust_model", None):
         changes["problem"] = tuple(
             p.with_overrides(thrust_model=law, name=p.name if law == DEFAULT_THRUST_LAW else f"{p.name}-{law}")
@@ -180,11 +182,9 @@ def _study_from_args(args: argparse.Namespace):
 
         base = study.options if study.options is not None else Collocation()
         changes["options"] = base.with_overrides(**_collocation_overrides(args.collocation))
-    if any(k in ("characteristic_acceleration", "alpha_max", "target_radius", "target_phase") for k in changes) \
-            and study.product == "zip":
+    if overrides and study.product == "zip":
         changes["product"] = "grid"
-    axes = ("characteristic_acceleration", "target_radius", "alpha_max", "target_phase")
-    lengths = {axis: len(changes.get(axis, getattr(study, axis, None)) or ()) for axis in axes}
+    lengths = {axis: len(values) for axis, values in changes.get("axes", study.axes).items()}
     check_study_size(lengths, changes.get("product", study.product), len(changes.get("problem", study.base_problems)))
     try:
         return study.with_overrides(**changes) if changes else study
@@ -225,6 +225,7 @@ def main(args: argparse.Namespace) -> int:
 
 
 def _run(args: argparse.Namespace, study, solver, out: Path, executor) -> int:
+    from esail_ocp.analysis import write_study_outputs
     from esail_ocp.interrupts import exit_code, signal_name
     from esail_ocp.studies.run import StudyExecutionError, run_study
 
@@ -232,8 +233,8 @@ def _run(args: argparse.Namespace, study, solver, out: Path, executor) -> int:
           file=sys.stderr)
     try:
         result = run_study(study, out, solve_case=solver, executor=executor, workers=args.workers,
-                           resume=not args.fresh, retry_failed=args.retry_failed, progress=not args.no_progress,
-                           plots=not args.no_plots)
+                           resume=not args.fresh, retry_failed=args.retry_failed, progress=not args.no_progress)
+        outputs = write_study_outputs(result, plots=not args.no_plots)
     except StudyExecutionError as exc:
         print(f"esail-ocp study: {exc}", file=sys.stderr)
         return 3
@@ -253,7 +254,7 @@ def _run(args: argparse.Namespace, study, solver, out: Path, executor) -> int:
     except OSError as exc:
         print(f"esail-ocp study: error: --out {out}: {exc}", file=sys.stderr)
         return 3
-    print(result.summary())
+    print("\n".join([result.summary()] + [f"figure: {p}" for p in outputs]))
     return 0 if result.count("ok") == len(result.records) == len(study.cases()) else 1
 
 

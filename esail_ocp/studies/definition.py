@@ -10,32 +10,30 @@ import hashlib
 import itertools
 import json
 import math
-from collections.abc import Sequence
-from dataclasses import asdict, dataclass, field, is_dataclass, replace
+from collections.abc import Mapping, Sequence
+from dataclasses import asdict, dataclass, field, fields, is_dataclass, replace
 from typing import Any
 
 from esail_ocp.problems import get_problem
 
-__all__ = ["AXES", "Case", "Study"]
-
-AXES: tuple[str, ...] = ("characteristic_acceleration", "target_radius", "alpha_max", "target_phase")
-"""Sweepable fields of :class:`esail_ocp.mintime.problem.Transfer`, in grid order."""
+__all__ = ["Case", "Study", "case_key"]
 
 
 # --------------------------------------------------------------------------- definition
 
 
-def _axis_values(name: str, values: Any) -> tuple[float, ...] | None:
-    if values is None:
-        return None
+def _axis_values(name: str, values: Any, bases: Sequence[Any]) -> tuple[float, ...]:
+    """The values of one axis as distinct finite floats, each accepted by every base transfer."""
+    if not all(is_dataclass(base) and name in {f.name for f in fields(base)} for base in bases):
+        raise ValueError(f"axes: {name!r} is not a field of the base transfer {bases[0]!r}")
     if isinstance(values, (int, float)):
         values = (values,)
     try:
         values = tuple(values)
     except TypeError:
-        raise ValueError(f"{name} must be a sequence of numbers or None, got {values!r}") from None
+        raise ValueError(f"{name} must be a sequence of numbers, got {values!r}") from None
     if not values:
-        raise ValueError(f"{name}: the axis is empty; give at least one value or None to keep the base value")
+        raise ValueError(f"{name}: the axis is empty; give at least one value, or leave it out to keep the base value")
     out = []
     for k, v in enumerate(values):
         try:
@@ -44,6 +42,11 @@ def _axis_values(name: str, values: Any) -> tuple[float, ...] | None:
             raise ValueError(f"{name}[{k}] must be a real number, got {v!r}") from None
         if not math.isfinite(v):
             raise ValueError(f"{name}[{k}] must be finite, got {v!r}")
+        for base in bases:  # the transfer's own check, value by value, so that the message names the value
+            try:
+                base.with_overrides(**{name: v})
+            except ValueError as exc:
+                raise ValueError(f"{name}[{k}] = {v!r}: {exc}") from None
         out.append(v)
     if len(set(out)) != len(out):
         raise ValueError(f"{name} has repeated values {out}; each case must be distinct")
@@ -100,17 +103,15 @@ class Study:
         Base transfer(s), by name (see :data:`esail_ocp.problems.PROBLEMS`) or as
         objects.  Several base problems are an outermost axis (for instance
         Earth-Mars and Earth-Venus over the same a_c grid).
-    characteristic_acceleration : sequence of float, optional
-        a_c values [m/s^2], each > 0.
-    target_radius : sequence of float, optional
-        Target orbit radii [m].
-    alpha_max : sequence of float, optional
-        Pitch limits [rad], each in (0, 90) deg.
-    target_phase : sequence of float, optional
-        Initial phase angles of the target body [rad] (phased rendezvous).
+    axes : mapping of str to sequence of float
+        The swept fields of the base :class:`~esail_ocp.mintime.problem.Transfer`
+        and their values in SI units, e.g. ``{"characteristic_acceleration":
+        (1e-4, 2e-4), "alpha_max": (0.4, 0.5)}``; a field not given keeps the
+        base value.  Each value is checked by the transfer itself.
     product : {"grid", "zip"}
-        ``"grid"``: every combination of the given axes; ``"zip"``: the axes
-        taken together, element by element (all of the same length).
+        ``"grid"``: every combination of the axes, in the order given (the last
+        varies fastest); ``"zip"``: the axes taken together, element by element
+        (all of the same length).
     continuation_axis : str, optional
         Axis along which each case warm-starts from its solved neighbour; by
         default the longest given axis.
@@ -153,10 +154,7 @@ class Study:
 
     name: str
     problem: Any
-    characteristic_acceleration: Sequence[float] | None = None
-    target_radius: Sequence[float] | None = None
-    alpha_max: Sequence[float] | None = None
-    target_phase: Sequence[float] | None = None
+    axes: Mapping[str, Sequence[float]] = field(default_factory=dict)
     product: str = "grid"
     continuation_axis: str | None = None
     descending: bool = True
@@ -176,20 +174,9 @@ class Study:
             raise ValueError("problem: the list of base problems is empty")
         resolved = tuple(_resolve_problem(p) for p in problems)
         set_("problem", resolved if len(resolved) > 1 else resolved[0])
-        for axis in AXES:
-            set_(axis, _axis_values(axis, getattr(self, axis)))
-        if self.characteristic_acceleration is not None:
-            for k, a_c in enumerate(self.characteristic_acceleration):
-                if a_c <= 0.0:
-                    raise ValueError(f"characteristic_acceleration[{k}] must be > 0 m/s^2, got {a_c!r}")
-        if self.target_radius is not None:
-            for k, r in enumerate(self.target_radius):
-                if r <= 0.0:
-                    raise ValueError(f"target_radius[{k}] must be > 0 m, got {r!r}")
-        if self.alpha_max is not None:
-            for k, a in enumerate(self.alpha_max):
-                if not 0.0 < a < 0.5 * math.pi:
-                    raise ValueError(f"alpha_max[{k}] must be in (0, 90) deg, got {math.degrees(a):.6g} deg")
+        if not isinstance(self.axes, Mapping):
+            raise ValueError(f"axes must be a mapping of Transfer field names to values, got {self.axes!r}")
+        set_("axes", {str(axis): _axis_values(str(axis), values, resolved) for axis, values in self.axes.items()})
         if self.product not in ("grid", "zip"):
             raise ValueError(f"product must be 'grid' or 'zip', got {self.product!r}")
         if self.options is not None:
@@ -228,17 +215,12 @@ class Study:
         return self.problem if isinstance(self.problem, tuple) else (self.problem,)
 
     @property
-    def axes(self) -> dict[str, tuple[float, ...]]:
-        """The given (non-None) axes, by field name."""
-        return {axis: getattr(self, axis) for axis in AXES if getattr(self, axis) is not None}
-
-    @property
     def sweep_axis(self) -> str | None:
         """The continuation axis (given, or the longest given axis)."""
         given = self.axes
         if self.continuation_axis is not None or not given:
             return self.continuation_axis
-        return max(given, key=lambda axis: len(given[axis]))  # first of the longest, in AXES order
+        return max(given, key=lambda axis: len(given[axis]))  # the first of the longest
 
     def _build_cases(self) -> tuple[Case, ...]:
         given = self.axes
@@ -257,7 +239,7 @@ class Study:
                 except ValueError as exc:
                     shown = ", ".join(f"{k}={v:.6g}" for k, v in overrides.items())
                     raise ValueError(f"study {self.name!r}, case {len(cases)} ({base.name}; {shown}): {exc}") from None
-                cases.append(Case(index=len(cases), case_id=_case_key(transfer, self.options), problem=transfer))
+                cases.append(self.case(transfer, len(cases)))
                 base_of.append(b)
         if len({c.case_id for c in cases}) != len(cases):
             raise ValueError(f"study {self.name!r} defines the same case twice; check the axes and base problems")
@@ -289,8 +271,12 @@ class Study:
         return tuple(out[k] for k in range(len(cases)))
 
     def cases(self) -> tuple[Case, ...]:
-        """All cases, in table order (base problem, then the axes in :data:`AXES` order)."""
+        """All cases, in table order (base problem, then the axes in the order given)."""
         return self._cases
+
+    def case(self, problem: Any, index: int, **placement: int) -> Case:
+        """A case of ``problem`` under this study's numerics (``placement``: chain, position, refinement round)."""
+        return Case(index=index, case_id=case_key(problem, self.options), problem=problem, **placement)
 
     def chains(self) -> tuple[tuple[Case, ...], ...]:
         """The continuation chains, each in solve order."""
@@ -330,7 +316,7 @@ def _asdict(obj: Any) -> Any:
     return repr(obj)
 
 
-def _case_key(problem: Any, options: Any) -> str:
+def case_key(problem: Any, options: Any) -> str:
     """Hash of the physics and the effective numerics of a case: the key of its record.
 
     ``options=None`` is hashed as the solver's default ``Collocation()``, so that

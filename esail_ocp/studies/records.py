@@ -1,4 +1,4 @@
-"""The record of one study case and the summary table: columns, the flat record, the CSV format.
+"""The record of one study case and the summary table: columns, the flat record, the CSV format, the result.
 
 A case record is the result's record (:data:`esail_ocp.mintime.record.RESULT_COLUMNS`,
 the same as ``esail-ocp solve`` writes) plus the study's own columns
@@ -13,13 +13,14 @@ import io
 import math
 import os
 from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from esail_ocp.mintime.record import RESULT_COLUMNS, constant_pitch_comparison, problem_record, result_record
 
-__all__ = ["CASE_COLUMNS", "PHYSICS_COLUMNS", "RECORD_COLUMNS", "TIMING_COLUMNS", "case_record", "read_summary",
-           "summary_csv"]
+__all__ = ["CASE_COLUMNS", "PHYSICS_COLUMNS", "RECORD_COLUMNS", "TIMING_COLUMNS", "StudyResult", "case_record",
+           "csv_cell", "is_finite", "read_summary", "summary_csv"]
 
 PHYSICS_COLUMNS: tuple[str, ...] = ("problem", "a_c_mm_s2", "target_radius_au", "alpha_max_deg", "target_phase_deg")
 """The summary columns that name a case's physics: two runs of a study are matched case by case on them, not on
@@ -66,7 +67,7 @@ RECORD_COLUMNS: tuple[str, ...] = (
     "iterations", "wall_time_s", "solver",
     # provenance
     "package_version", "solver_source_hash",
-    # adaptive refinement (esail_ocp.studies.refine) and monotonicity repair (esail_ocp.studies.bands)
+    # adaptive refinement and monotonicity repair (esail_ocp.studies.refine)
     "refinement_round", "t_f_before_repair_days", "status_before_repair",
 )
 """Columns of the summary table, in order; also the keys of every case record.
@@ -88,6 +89,11 @@ _TEXT_COLUMNS = frozenset({
     "constant_pitch_note", "solver", "package_version", "solver_source_hash", "status_before_repair",
 })
 """Read back as text even where they look like numbers (a version "1.0", an all-digit hash)."""
+
+
+def is_finite(value: Any) -> bool:
+    """True for a record cell holding a finite number (an int or a float, not a bool)."""
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
 
 def _package_version() -> str:
@@ -135,7 +141,8 @@ def case_record(study_name: str, case: Any, result: Any, error: str | None, wall
 # --------------------------------------------------------------------------- the CSV table
 
 
-def _csv_cell(value: Any) -> str:
+def csv_cell(value: Any) -> str:
+    """A value as a CSV cell: empty for None or a non-finite float, ``true``/``false``, ``;``-separated lists."""
     if value is None:
         return ""
     if isinstance(value, bool):
@@ -143,7 +150,7 @@ def _csv_cell(value: Any) -> str:
     if isinstance(value, float):
         return repr(value) if math.isfinite(value) else ""
     if isinstance(value, (list, tuple)):
-        return ";".join(_csv_cell(v) for v in value)
+        return ";".join(csv_cell(v) for v in value)
     return str(value)
 
 
@@ -157,7 +164,7 @@ def summary_csv(records: Iterable[Mapping[str, Any]]) -> str:
     writer = csv.writer(buffer, lineterminator="\n")
     writer.writerow(RECORD_COLUMNS)
     for record in records:
-        writer.writerow([_csv_cell(record.get(column)) for column in RECORD_COLUMNS])
+        writer.writerow([csv_cell(record.get(column)) for column in RECORD_COLUMNS])
     return buffer.getvalue()
 
 
@@ -192,3 +199,50 @@ def read_summary(path: str | os.PathLike) -> list[dict[str, Any]]:
     with open(path, newline="", encoding="utf-8") as handle:
         rows = list(csv.DictReader(handle))
     return [{column: _parse_cell(column, value) for column, value in row.items()} for row in rows]
+
+
+@dataclass(frozen=True)
+class StudyResult:
+    """What :func:`run_study` leaves: the records, in case order, and the files."""
+
+    study: Any
+    """The :class:`~esail_ocp.studies.definition.Study` that ran."""
+    directory: Path
+    records: tuple[dict[str, Any], ...]
+    solved_now: int
+    stale: int = 0
+    """Stored records found on resume from another solver source (or from before the hash was recorded)."""
+    resume_stale: bool = True
+    """Whether those were kept (True) or solved again (False)."""
+    repaired: int = 0
+    """Cases that a re-solve from a neighbour improved (Study.refine): cross-solves and monotonicity repairs."""
+
+    @property
+    def summary_path(self) -> Path:
+        """The CSV summary table."""
+        return self.directory / "summary.csv"
+
+    def count(self, status: str) -> int:
+        """Number of cases with the given status ('ok', 'failed', 'unverified', 'error')."""
+        return sum(1 for r in self.records if r.get("status") == status)
+
+    @property
+    def complete(self) -> bool:
+        """True if every case of the study's grid has a record (refined cases come on top)."""
+        return {c.case_id for c in self.study.cases()} <= {r.get("case_id") for r in self.records}
+
+    def column(self, name: str) -> list[Any]:
+        """One column of the table, in case order."""
+        return [r.get(name) for r in self.records]
+
+    def summary(self) -> str:
+        """A few lines a person can read."""
+        ok = self.count("ok")
+        bad = {s: self.count(s) for s in ("failed", "unverified", "error") if self.count(s)}
+        lines = [f"study {self.study.name}: {len(self.records)}/{len(self.study.cases())} cases, {ok} ok"
+                 + (", " + ", ".join(f"{n} {s}" for s, n in bad.items()) if bad else "")
+                 + f" ({self.solved_now} solved in this run)", f"table: {self.summary_path}"]
+        if self.stale:
+            lines.append(f"{self.stale} stored cases were solved by another solver source: "
+                         + ("kept (resume_stale=False solves them again)" if self.resume_stale else "solved again"))
+        return "\n".join(lines)

@@ -8,7 +8,9 @@ looks at the solved cases of every line of the grid (all axes fixed but the
 refined one), finds each pair of neighbours whose indicators disagree, and
 returns the midpoints to solve next.  Rounds repeat until every disagreeing
 pair is narrower than ``Refinement.width``; the edge of a band is then
-bracketed by two solved cases, one on each side.
+bracketed by two solved cases, one on each side.  :func:`bisection_cases` turns
+a round's plan into the cases the run solves, and the repairs after the rounds
+are planned here too (:func:`monotonicity_violations`, :func:`failed_case_pairs`).
 
 The plan depends on the records only (never on the executor or the order in
 which cases finished), so a refined study gives the same cases and numbers on
@@ -25,16 +27,23 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
-__all__ = ["AXIS_COLUMNS", "INDICATORS", "SPLITS", "Band", "BandEdge", "Refinement", "disagreeing_pairs", "eq5_bands",
-           "indicator_values", "lines", "midpoint", "plan_round", "structure_changes"]
+from esail_ocp.constants import AU, MM_PER_S2
+from esail_ocp.studies.records import is_finite
+
+if TYPE_CHECKING:
+    from esail_ocp.studies.definition import Case, Study
+
+__all__ = ["AXIS_COLUMNS", "INDICATORS", "MONOTONE_AXES", "MONOTONE_TOLERANCE", "SPLITS", "Refinement",
+           "bisection_cases", "disagreeing_pairs", "failed_case_pairs", "indicator_values", "lines", "midpoint",
+           "monotonicity_violations", "plan_round", "stored_refined_cases", "structure_changes"]
 
 AXIS_COLUMNS: dict[str, tuple[str, float]] = {
-    "characteristic_acceleration": ("a_c_mm_s2", 1e-3),
-    "target_radius": ("target_radius_au", 149_597_870_700.0),
-    "alpha_max": ("alpha_max_deg", math.pi / 180.0),
-    "target_phase": ("target_phase_deg", math.pi / 180.0),
+    "characteristic_acceleration": ("a_c_mm_s2", MM_PER_S2),
+    "target_radius": ("target_radius_au", AU),
+    "alpha_max": ("alpha_max_deg", math.radians(1.0)),
+    "target_phase": ("target_phase_deg", math.radians(1.0)),
 }
 """Study axis -> (record column, SI value of one unit of that column)."""
 
@@ -77,7 +86,7 @@ class Refinement:
     repair_monotone : bool
         After the rounds, re-solve every case whose t_f grows with a_c, or
         with alpha_max, against its neighbour from that neighbour's solution
-        (:func:`esail_ocp.studies.bands.monotonicity_violations`), along each
+        (:func:`monotonicity_violations`), along each
         of the two that the study sweeps.
     repair_failed : bool
         After the rounds, re-solve every case that failed or was not verified
@@ -137,10 +146,6 @@ class Refinement:
         return value * AXIS_COLUMNS[self.axis][1]
 
 
-def _finite(value: Any) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
-
-
 def indicator_values(record: Mapping[str, Any], refinement: Refinement) -> tuple | None:
     """The pointwise indicators of a solved case (``slope`` is a pair property), or None if unusable."""
     if record.get("status") != "ok":
@@ -149,14 +154,14 @@ def indicator_values(record: Mapping[str, Any], refinement: Refinement) -> tuple
     for name in refinement.indicators:
         if name == "eq5":
             ratio = record.get("thrust_ratio_eq5")
-            if not _finite(ratio):
+            if not is_finite(ratio):
                 return None
             out.append(abs(ratio - 1.0) <= refinement.ratio_tolerance)
         elif name == "coast_arcs":
             out.append(record.get("coast_arcs"))
         elif name == "revolutions":
             rev = record.get("revolutions")
-            if not _finite(rev):
+            if not is_finite(rev):
                 return None
             out.append(math.floor(rev))
     return tuple(out)
@@ -171,7 +176,7 @@ def lines(records: Iterable[Mapping[str, Any]], refinement: Refinement) -> dict[
     """The records grouped into lines of the refined axis (all else fixed), each sorted along it."""
     out: dict[tuple, list[Mapping[str, Any]]] = {}
     for r in records:
-        if _finite(r.get(refinement.column)):
+        if is_finite(r.get(refinement.column)):
             out.setdefault(_line_key(r, refinement.column), []).append(r)
     for line in out.values():
         line.sort(key=lambda r: r[refinement.column])
@@ -187,7 +192,7 @@ def _slope_jumps(line: Sequence[Mapping[str, Any]], refinement: Refinement) -> s
     once bisected.
     """
     column = refinement.column
-    ok = [i for i, r in enumerate(line) if r.get("status") == "ok" and _finite(r.get("t_f_days"))]
+    ok = [i for i, r in enumerate(line) if r.get("status") == "ok" and is_finite(r.get("t_f_days"))]
     pairs = [(i, j) for i, j in zip(ok[:-1], ok[1:]) if j == i + 1]
     slopes = {i: (line[j]["t_f_days"] - line[i]["t_f_days"]) / (line[j][column] - line[i][column]) for i, j in pairs}
     flagged = set()
@@ -256,7 +261,7 @@ def plan_round(records: Iterable[Mapping[str, Any]], refinement: Refinement) -> 
     the plan, and therefore every number, is the same on any executor.
     """
     records = list(records)
-    taken = [refinement.to_si(r[refinement.column]) for r in records if _finite(r.get(refinement.column))]
+    taken = [refinement.to_si(r[refinement.column]) for r in records if is_finite(r.get(refinement.column))]
     plan = []
     for a, b in disagreeing_pairs(records, refinement):
         value = midpoint(a, b, refinement, taken)
@@ -265,65 +270,102 @@ def plan_round(records: Iterable[Mapping[str, Any]], refinement: Refinement) -> 
     return plan
 
 
-@dataclass(frozen=True)
-class BandEdge:
-    """An edge of a band, bracketed by two solved cases (axis values in the record column's unit)."""
+def bisection_cases(study: Study, cases: Sequence[Case], records: Iterable[Mapping[str, Any]],
+                    round_: int) -> list[tuple[Case, str]]:
+    """The new cases of bisection round ``round_``: ``(case, case id of the neighbour it warm-starts from)``.
 
-    outside: float
-    inside: float
-
-    @property
-    def location(self) -> float:
-        """The midpoint of the bracket."""
-        return 0.5 * (self.outside + self.inside)
-
-    @property
-    def half_width(self) -> float:
-        """Half the bracket: the edge lies within ``location +- half_width``."""
-        return 0.5 * abs(self.inside - self.outside)
-
-
-@dataclass(frozen=True)
-class Band:
-    """A contiguous interval of the axis where Eq. (5) fails (the thrust ratio leaves 1).
-
-    ``lower`` / ``upper`` are None where the band reaches the end of the sampled range.
+    One case per pair of :func:`plan_round` whose midpoint is not a case yet,
+    indexed after the last of ``cases``; the run gives each a chain of its own.
     """
+    by_id = {c.case_id: c for c in cases}
+    index = max(c.index for c in cases)
+    out = []
+    for neighbour, value in plan_round(records, study.refine):
+        left = by_id[neighbour["case_id"]]
+        case = study.case(left.problem.with_overrides(**{study.refine.axis: value}), index + 1, chain_position=1,
+                          refinement_round=round_)
+        if case.case_id not in by_id:
+            by_id[case.case_id] = case
+            index += 1
+            out.append((case, left.case_id))
+    return out
 
-    line: tuple
-    lower: BandEdge | None
-    upper: BandEdge | None
-    cases: int
-    largest_ratio: float
-    at: float
-    problem: str = ""
-    alpha_max_deg: float = math.nan
-    target_radius_au: float = math.nan
 
+def stored_refined_cases(study: Study, cases: Sequence[Case], known: Mapping[str, Mapping[str, Any]]) -> list[Case]:
+    """The refined cases a previous run of this study stored, as cases, in their old places where free.
 
-def eq5_bands(records: Iterable[Mapping[str, Any]], refinement: Refinement) -> list[Band]:
-    """Every interval of the refined axis where ``|thrust_ratio_eq5 - 1| > ratio_tolerance``, per line.
-
-    Only verified (``ok``) cases count; an edge is bracketed by the last case
-    where Eq. (5) holds and the first where it fails (or the reverse).
+    The plan of a resumed run starts from records that earlier cross-solves
+    may have changed, so it need not reach every case the first run added;
+    without these, their records would drop out of the table.
     """
-    bands = []
-    for key, line in lines(records, refinement).items():
-        ok = [r for r in line if r.get("status") == "ok" and _finite(r.get("thrust_ratio_eq5"))]
-        column = refinement.column
-        k = 0
-        while k < len(ok):
-            if abs(ok[k]["thrust_ratio_eq5"] - 1.0) <= refinement.ratio_tolerance:
-                k += 1
+    refinement = study.refine
+    bases = {b.name: b for b in study.base_problems}
+    have = {c.case_id for c in cases}
+    indices = {c.index for c in cases}
+    out: list[Case] = []
+    for record in sorted(known.values(), key=lambda r: r.get("index") or 0):
+        base = bases.get(record.get("problem"))
+        if (record.get("study") != study.name or not record.get("refinement_round") or base is None
+                or record["case_id"] in have or record.get(refinement.column) is None):
+            continue
+        problem = base.with_overrides(**{refinement.axis: float(f"{refinement.to_si(record[refinement.column]):.9g}")})
+        index = int(record["index"]) if int(record["index"]) not in indices else max(indices) + 1
+        case = study.case(problem, index, chain_position=1, refinement_round=int(record["refinement_round"]))
+        if case.case_id != record["case_id"]:
+            continue  # not this study's numerics: another definition wrote it
+        have.add(case.case_id)
+        indices.add(index)
+        out.append(case)
+    return out
+
+
+MONOTONE_AXES: tuple[str, ...] = ("characteristic_acceleration", "alpha_max")
+"""Axes along which the minimum t_f cannot grow: a sail can throttle down to a weaker sail's thrust, and a
+wider pitch bound admits every pitch history of a narrower one."""
+
+MONOTONE_TOLERANCE = 1e-6
+"""Relative growth of t_f with a_c that counts as a violation: three orders above the solver's accuracy
+(t_f changes by ~1e-8 relative between the default and a much finer mesh) and far below the
+difference between two local optima (days)."""
+
+
+def monotonicity_violations(records: Iterable[Mapping[str, Any]], tolerance: float = MONOTONE_TOLERANCE,
+                            axis: str = "characteristic_acceleration",
+                            ) -> list[tuple[Mapping[str, Any], Mapping[str, Any]]]:
+    """Pairs ``(better, worse)`` of verified neighbours along ``axis`` where t_f grows with it.
+
+    ``worse`` has the larger value of ``axis`` (one of :data:`MONOTONE_AXES`) and a t_f above
+    ``better``'s by more than ``tolerance`` (relative): it stopped in a worse local optimum and can be
+    re-solved from ``better``'s solution.  Only ``ok`` cases count, neighbours in a line of fixed other axes.
+    """
+    if axis not in MONOTONE_AXES:
+        raise ValueError(f"axis must be one of {MONOTONE_AXES}, got {axis!r}")
+    out = []
+    for line in lines(records, Refinement(axis=axis)).values():
+        ok = [r for r in line if r.get("status") == "ok" and isinstance(r.get("t_f_days"), float)
+              and math.isfinite(r["t_f_days"])]
+        for better, worse in zip(ok[:-1], ok[1:]):
+            if worse["t_f_days"] > better["t_f_days"] * (1.0 + tolerance):
+                out.append((better, worse))
+    return out
+
+
+def failed_case_pairs(records: Iterable[Mapping[str, Any]],
+                      refinement: Refinement) -> list[tuple[Mapping[str, Any], Mapping[str, Any]]]:
+    """``(source, target)``: each failed or unverified case with its nearest verified neighbour on either side.
+
+    Continuation hands a case the solution of one neighbour; where that start
+    leads Ipopt astray, the neighbour on the other side (or a farther one
+    past a run of failures) may not.  Cases the budget refused before any
+    solve (their reason names a ``MAX_`` limit) are left out: they would be refused again.
+    """
+    pairs = []
+    for line in lines(records, refinement).values():
+        ok = [k for k, r in enumerate(line) if r.get("status") == "ok"]
+        for k, r in enumerate(line):
+            if r.get("status") == "ok" or "MAX_" in str(r.get("reason") or ""):
                 continue
-            start = k
-            while k < len(ok) and abs(ok[k]["thrust_ratio_eq5"] - 1.0) > refinement.ratio_tolerance:
-                k += 1
-            inside = ok[start:k]
-            worst = max(inside, key=lambda r: r["thrust_ratio_eq5"])
-            lower = BandEdge(ok[start - 1][column], ok[start][column]) if start > 0 else None
-            upper = BandEdge(ok[k][column], ok[k - 1][column]) if k < len(ok) else None
-            bands.append(Band(key, lower, upper, len(inside), float(worst["thrust_ratio_eq5"]), float(worst[column]),
-                              str(worst.get("problem")), worst.get("alpha_max_deg", math.nan),
-                              worst.get("target_radius_au", math.nan)))
-    return bands
+            left = [j for j in ok if j < k]
+            right = [j for j in ok if j > k]
+            pairs += [(line[j], r) for j in (left[-1:] + right[:1])]
+    return pairs

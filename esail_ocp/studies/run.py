@@ -1,11 +1,13 @@
 """Scripted studies: parameter sweeps with warm-started continuation.
 
-A :class:`Study` is a base transfer (or several) plus the axes to sweep: the
-characteristic acceleration, the target radius, the pitch limit alpha_max and,
-for a phased rendezvous, the target's initial phase angle.  :func:`run_study`
-solves every case, each warm-started from the nearest solved neighbour along
+A :class:`Study` is a base transfer (or several) plus the axes to sweep, any
+fields of the transfer (a_c, the target radius, alpha_max, the target's initial
+phase angle, ...).  :func:`run_study` solves every case, each warm-started from the nearest solved neighbour along
 the sweep, on any executor, and writes each finished case at once to a
-resumable store (:mod:`esail_ocp.studies.store`).
+resumable store (:mod:`esail_ocp.studies.store`).  With :attr:`Study.refine`
+it then adds the cases that :mod:`esail_ocp.studies.refine` plans (bisection,
+cross-solves at changes of structure, repairs).  The figures and the band table
+are the analysis wing's (:mod:`esail_ocp.analysis`), written after the run.
 
 The case solver is injectable: any picklable top-level callable
 ``solve_case(problem, warm_start) -> result`` whose result has the attributes
@@ -25,12 +27,6 @@ cold, and distinct chains run at the same time, the one with the most
 estimated work left first.  The cut depends on the study only, never on the
 executor or the number of workers, so the numbers are the same whichever runs
 them.
-
-References
-----------
-Quarta & Mengali, "Trajectory Approximation for Low-Performance Electric Sail
-with Constant Thrust Angle": Eq. (5) (thrust time of a bang-coast optimum) and
-Eqs. (5)-(6) (constant-pitch flight time to a radius).
 """
 
 from __future__ import annotations
@@ -39,22 +35,30 @@ import concurrent.futures as cf
 import os
 import time
 import warnings
-from dataclasses import dataclass
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
 from esail_ocp.mintime.record import constant_pitch_comparison
-from esail_ocp.studies.adaptive import AdaptiveRounds
 from esail_ocp.studies.balance import case_cost
-from esail_ocp.studies.definition import AXES, Case, Study
+from esail_ocp.studies.definition import Case, Study
 from esail_ocp.studies.executors import ProgressBar, SerialExecutor, resolve_executor, usable_cores
 from esail_ocp.studies.provenance import solver_source_hash
+from esail_ocp.studies.records import StudyResult
+from esail_ocp.studies.refine import (
+    MONOTONE_AXES,
+    bisection_cases,
+    failed_case_pairs,
+    monotonicity_violations,
+    stored_refined_cases,
+    structure_changes,
+)
 from esail_ocp.studies.store import JSONWarmStart, ResultStore
-from esail_ocp.studies.tasks import MinTimeSolver, SolveCase, _Provenance, _run_case, _solver_id
+from esail_ocp.studies.tasks import MinTimeSolver, Provenance, SolveCase, run_case, solver_id
 
 __all__ = [
-    "AXES", "Case", "MinTimeSolver", "ProgressBar", "SerialExecutor", "Study", "StudyExecutionError",
-    "StudyResult", "constant_pitch_comparison", "run_study",
+    "Case", "MinTimeSolver", "ProgressBar", "SerialExecutor", "Study", "StudyExecutionError", "StudyResult",
+    "StudyRun", "constant_pitch_comparison", "run_study",
 ]
 
 _SUMMARY_EVERY_CASE = 500
@@ -65,54 +69,6 @@ _SUMMARY_INTERVAL = 5.0
 
 class StudyExecutionError(RuntimeError):
     """The executor itself failed (lost worker, broken pool); finished cases are kept."""
-
-
-@dataclass(frozen=True)
-class StudyResult:
-    """What :func:`run_study` leaves: the records, in case order, and the files."""
-
-    study: Study
-    directory: Path
-    records: tuple[dict[str, Any], ...]
-    solved_now: int
-    figures: tuple[Path, ...] = ()
-    stale: int = 0
-    """Stored records found on resume from another solver source (or from before the hash was recorded)."""
-    resume_stale: bool = True
-    """Whether those were kept (True) or solved again (False)."""
-    repaired: int = 0
-    """Cases that a re-solve from a neighbour improved (Study.refine): cross-solves and monotonicity repairs."""
-
-    @property
-    def summary_path(self) -> Path:
-        """The CSV summary table."""
-        return self.directory / "summary.csv"
-
-    def count(self, status: str) -> int:
-        """Number of cases with the given status ('ok', 'failed', 'unverified', 'error')."""
-        return sum(1 for r in self.records if r.get("status") == status)
-
-    @property
-    def complete(self) -> bool:
-        """True if every case of the study's grid has a record (refined cases come on top)."""
-        return {c.case_id for c in self.study.cases()} <= {r.get("case_id") for r in self.records}
-
-    def column(self, name: str) -> list[Any]:
-        """One column of the table, in case order."""
-        return [r.get(name) for r in self.records]
-
-    def summary(self) -> str:
-        """A few lines a person can read."""
-        ok = self.count("ok")
-        bad = {s: self.count(s) for s in ("failed", "unverified", "error") if self.count(s)}
-        lines = [f"study {self.study.name}: {len(self.records)}/{len(self.study.cases())} cases, {ok} ok"
-                 + (", " + ", ".join(f"{n} {s}" for s, n in bad.items()) if bad else "")
-                 + f" ({self.solved_now} solved in this run)", f"table: {self.summary_path}"]
-        if self.stale:
-            lines.append(f"{self.stale} stored cases were solved by another solver source: "
-                         + ("kept (resume_stale=False solves them again)" if self.resume_stale else "solved again"))
-        lines += [f"figure: {p}" for p in self.figures]
-        return "\n".join(lines)
 
 
 def run_study(
@@ -126,7 +82,6 @@ def run_study(
     retry_failed: bool = False,
     resume_stale: bool = True,
     progress: bool | Any = True,
-    plots: bool = True,
 ) -> StudyResult:
     """Solve every case of a study, writing each result as soon as it is known.
 
@@ -167,8 +122,6 @@ def run_study(
         stale cases again after a change that matters.
     progress : bool or file
         Draw a progress bar on stderr (or on the given stream).
-    plots : bool
-        Write the study's figures beside the table at the end.
 
     Returns
     -------
@@ -183,58 +136,48 @@ def run_study(
         If another run is writing to the same folder.
     """
     solver = MinTimeSolver(study.options) if solve_case is None else solve_case
-    provenance = _Provenance(_solver_id(solver), solver_source_hash(solver))
     directory = Path(out_dir) if out_dir is not None else Path("results") / "studies" / study.name
     store = ResultStore(directory, JSONWarmStart(getattr(solver, "result_type", None)))
     with store:
-        run = _StudyRun(study, store, solver, provenance, progress)
-        known = store.load_records() if resume else {}
-        run.attempted = store.load_attempts() if resume else set()
-        stale = run.reuse(known, retry_failed, resume_stale)
+        run = StudyRun(study, store, solver, progress, resume=resume, retry_failed=retry_failed,
+                       resume_stale=resume_stale)
         close = lambda: None  # noqa: E731
         if study.refine is not None and executor in (None, "process"):
             # one long-lived pool for the grid and every refinement round: its workers keep their solver caches
             executor, close = resolve_executor(executor, workers, max(len(run.chains), workers or usable_cores()))
         try:
-            solved_now = run.solve_pending(executor, workers)
-            repaired = 0
-            if study.refine is not None:  # the refined cases a stopped run stored, back in their rows
-                run.adopt_refined(known, retry_failed, resume_stale)
-            for _ in range(study.refine.passes if study.refine is not None else 0):
-                # bisect, then let the two sides of every structure change compete; repeat while that helps
-                solved_now += run.refine(executor, workers, known, retry_failed, resume_stale)
-                improved = run.cross_solve(executor, workers) if study.refine.cross_solve else 0
-                if study.refine.repair_monotone:
-                    improved += run.repair_monotone(executor, workers)
-                if study.refine.repair_failed:
-                    improved += run.repair_failed(executor, workers)
-                repaired += improved
-                if not improved:
-                    break
+            run.run(executor, workers)
         finally:
             close()
-        solved_now += run.neighbour_solves
-        stale += run.adopted_stale
-        records = tuple(run.ordered())
-        figures: tuple[Path, ...] = ()
-        if plots and records:
-            from esail_ocp.studies.plot import write_study_figures
-
-            figures = tuple(write_study_figures(list(records), store.directory))
-        if study.refine is not None and study.refine.axis == "characteristic_acceleration" and records:
-            from esail_ocp.studies.bands import write_band_table
-
-            figures += tuple(write_band_table(records, study.refine, store.directory))
-    return StudyResult(study=study, directory=store.directory, records=records, solved_now=solved_now,
-                       figures=figures, stale=stale, resume_stale=resume_stale, repaired=repaired)
+    return StudyResult(study=study, directory=store.directory, records=tuple(run.ordered()),
+                       solved_now=run.solved_now, stale=run.stale, resume_stale=resume_stale, repaired=run.repaired)
 
 
-class _StudyRun(AdaptiveRounds):
-    """The cases of one run on a locked store: what is reused, what is solved, in which order."""
+class StudyRun:
+    """The cases of one run on a locked store: what is reused, what is solved, in which order.
 
-    def __init__(self, study: Study, store: ResultStore, solver: SolveCase, provenance: _Provenance,
-                 progress: bool | Any) -> None:
-        self.study, self.store, self.solver, self.provenance, self.progress = study, store, solver, provenance, progress
+    The grid's chains run first (:meth:`solve_pending`); with :attr:`Study.refine`
+    the rounds of :meth:`run` then add the cases that :mod:`esail_ocp.studies.refine`
+    plans, and re-solve cases from their neighbours where that finds a faster
+    optimum.  Every plan is made from the records in axis order and every
+    re-solve is read in submission order, so the outcome does not depend on the executor.
+
+    Parameters
+    ----------
+    study, store, solver, progress
+        As for :func:`run_study` (``store`` locked by the caller).
+    resume, retry_failed, resume_stale : bool
+        Which stored records to take (:func:`run_study`).
+    """
+
+    def __init__(self, study: Study, store: ResultStore, solver: SolveCase, progress: bool | Any = False, *,
+                 resume: bool = True, retry_failed: bool = False, resume_stale: bool = True) -> None:
+        self.study, self.store, self.solver, self.progress = study, store, solver, progress
+        self.provenance = Provenance(solver_id(solver), solver_source_hash(solver))
+        self.retry_failed, self.resume_stale = retry_failed, resume_stale
+        self.known = store.load_records() if resume else {}
+        self.attempted: set[str] = store.load_attempts() if resume else set()
+        """``"source>target"`` pairs already re-solved from a neighbour (kept in the store across restarts)."""
         self.cases = list(study.cases())
         self.chains = list(study.chains())
         self.records: dict[str, dict[str, Any]] = {}
@@ -242,32 +185,67 @@ class _StudyRun(AdaptiveRounds):
         self.warm: list[tuple[str, Any]] = [("", None)] * len(self.chains)
         self.in_flight: dict[cf.Future, int] = {}
         self.bar: ProgressBar | None = None
-        self.attempted: set[str] = set()
-        store.write_definition({**study.to_dict(), "solver": provenance.solver_id})
+        self.solved_now = 0
+        """Solves made by this run: cases, and re-solves from a neighbour."""
+        self.stale = 0
+        """Stored records taken from another solver source (:attr:`StudyResult.stale`)."""
+        self.repaired = 0
+        """Cases that a re-solve from a neighbour improved."""
+        store.write_definition({**study.to_dict(), "solver": self.provenance.solver_id})
 
     def ordered(self) -> list[dict[str, Any]]:
         """The records known so far, in case order."""
         return [self.records[c.case_id] for c in self.cases if c.case_id in self.records]
 
-    def reuse(self, known: dict[str, dict[str, Any]], retry_failed: bool, resume_stale: bool) -> int:
-        """Take the stored records that need no new solve; returns the number of stale ones found."""
-        stale = sum(self._reuse(c, known, retry_failed, resume_stale) for c in self.cases)
-        if stale and resume_stale:
-            warnings.warn(f"study {self.study.name!r}: {stale} stored cases in {self.store.directory} were solved by "
-                          "another solver source (solver_source_hash differs or is missing) and are kept; "
-                          "run_study(..., resume_stale=False) solves them again", stacklevel=3)
+    def run(self, executor: Any, workers: int | None) -> None:
+        """Take the stored records, solve the grid, then the rounds of :attr:`Study.refine`."""
+        self.stale = sum(self._reuse(c) for c in self.cases)
+        if self.stale and self.resume_stale:
+            warnings.warn(f"study {self.study.name!r}: {self.stale} stored cases in {self.store.directory} were "
+                          "solved by another solver source (solver_source_hash differs or is missing) and are kept; "
+                          "run_study(..., resume_stale=False) solves them again", stacklevel=4)
         self.store.write_summary(self.ordered())
-        return stale
+        self.solved_now += self.solve_pending(executor, workers)
+        refinement = self.study.refine
+        if refinement is None:
+            return
+        # the refined cases a stopped run stored, back in their rows
+        for case in stored_refined_cases(self.study, self.cases, self.known):
+            self.stale += self._add(case)
+        self.cases.sort(key=lambda c: c.index)
+        self.store.write_summary(self.ordered())
+        for _ in range(refinement.passes):
+            # bisect, then let the two sides of every structure change compete; repeat while that helps
+            self.bisect(executor, workers)
+            improved = 0
+            if refinement.cross_solve:  # continuation follows one branch of local optima: try the other side's
+                pairs = structure_changes(self.ordered(), refinement)
+                improved += self.improve(executor, workers, [p for a, b in pairs for p in ((a, b), (b, a))])
+            if refinement.repair_monotone:
+                improved += self.repair_monotone(executor, workers)
+            if refinement.repair_failed:
+                improved += self.improve(executor, workers, failed_case_pairs(self.ordered(), refinement))
+            self.repaired += improved
+            if not improved:
+                break
 
-    def _reuse(self, c: Case, known: dict[str, dict[str, Any]], retry_failed: bool, resume_stale: bool) -> bool:
+    def _add(self, case: Case, warm_from: str = "") -> bool:
+        """Make ``case`` a chain of its own, warm-started from the stored solution of ``warm_from``; True if stale."""
+        self.cases.append(replace(case, chain=len(self.chains)))
+        self.chains.append((self.cases[-1],))
+        self.position.append(0)
+        self.warm.append((warm_from, self.store.load_solution(warm_from) if warm_from else None))
+        return self._reuse(self.cases[-1])
+
+    def _reuse(self, c: Case) -> bool:
         """Take the stored record of case ``c`` if it needs no new solve; True if it is stale."""
-        r = known.get(c.case_id)
+        r = self.known.get(c.case_id)
         if r is None or r.get("solver") != self.provenance.solver_id:
             return False
-        if r.get("status") != "ok" and retry_failed:
+        if r.get("status") != "ok" and self.retry_failed:
             return False
         stale = r.get("solver_source_hash") != self.provenance.source_hash
-        if stale and not resume_stale:
+        if stale and not self.resume_stale:
             return True
         self.records[c.case_id] = {**r, "index": c.index, "study": self.study.name, "chain": c.chain,
                                    "chain_position": c.chain_position, "refinement_round": c.refinement_round}
@@ -309,6 +287,79 @@ class _StudyRun(AdaptiveRounds):
                 self.bar.close()
         return solved_now
 
+    def bisect(self, executor: Any, workers: int | None) -> None:
+        """Rounds of :attr:`Study.refine`: bisect disagreeing neighbours until none is wider than its width.
+
+        Each planned case (:func:`~esail_ocp.studies.refine.bisection_cases`) is a
+        chain of its own, warm-started from the stored solution of its left
+        neighbour; the plan depends on the records only, so the cases and numbers
+        do not depend on the executor.
+        """
+        for round_ in range(1, self.study.refine.max_rounds + 1):
+            planned = bisection_cases(self.study, self.cases, self.ordered(), round_)
+            if not planned:
+                break
+            for case, warm_from in planned:
+                self._add(case, warm_from)
+            self.solved_now += self.solve_pending(executor, workers)
+
+    def improve(self, executor: Any, workers: int | None, pairs: list[tuple[dict, dict]]) -> int:
+        """Re-solve each ``target`` of ``(source, target)`` from ``source``'s solution; returns how many improved.
+
+        A re-solve is kept only if it is verified and faster (its record then
+        says ``t_f_before_repair_days``).  Futures are read in submission
+        order, so the outcome does not depend on the executor.
+        """
+        by_id = {c.case_id: c for c in self.cases}
+        key = lambda s, t: f"{s['case_id']}>{t['case_id']}"  # noqa: E731
+        # a pair tried before (by this run or one that was stopped) is not solved again
+        pairs = [(s, t) for s, t in pairs if s.get("status") == "ok" and key(s, t) not in self.attempted]
+        if not pairs:
+            return 0
+        self.solved_now += len(pairs)
+        pool, close = resolve_executor(executor, workers, len(pairs))
+        improved = 0
+        try:
+            futures = [(pool.submit(run_case, self.solver, self.study.name, by_id[target["case_id"]],
+                                    self.store.load_solution(source["case_id"]), source["case_id"],
+                                    self.provenance), source["case_id"], target["case_id"]) for source, target in pairs]
+            for future, source_id, case_id in futures:
+                record, solution = future.result()
+                old = self.records[case_id]
+                better = old.get("status") != "ok" or record["t_f_days"] < old["t_f_days"] * (1.0 - 1e-9)
+                if record["status"] == "ok" and better:
+                    record["t_f_before_repair_days"] = old.get("t_f_before_repair_days") or old.get("t_f_days")
+                    record["status_before_repair"] = old.get("status_before_repair") or old.get("status")
+                    record["refinement_round"] = old.get("refinement_round", 0)
+                    self.store.write_record(record, solution)
+                    self.records[case_id] = record
+                    improved += 1
+                self.attempted.add(f"{source_id}>{case_id}")
+        finally:
+            close()
+            self.store.write_summary(self.ordered())
+            self.store.write_attempts(self.attempted)
+        return improved
+
+    def repair_monotone(self, executor: Any, workers: int | None, passes: int = 3) -> int:
+        """Re-solve each case whose t_f grows with a_c or alpha_max from its better neighbour; count the improved.
+
+        A sail can throttle down to fly a weaker sail's trajectory, and a wider
+        pitch bound admits every pitch history of a narrower one, so the
+        minimum t_f grows with neither: a case that does stopped in a worse
+        local optimum.  Each swept axis of :data:`~esail_ocp.studies.refine.MONOTONE_AXES`
+        is checked; passes repeat while they improve something.
+        """
+        axes = [a for a in MONOTONE_AXES if len(self.study.axes.get(a) or ()) > 1 or a == self.study.refine.axis]
+        repaired = 0
+        for _ in range(passes):
+            improved = sum(self.improve(executor, workers, monotonicity_violations(self.ordered(), axis=axis))
+                           for axis in axes)
+            repaired += improved
+            if not improved:
+                break
+        return repaired
+
     def _submit_next(self, pool: cf.Executor, k: int) -> None:
         """Submit the next case of chain ``k`` without a record, warm-started from its nearest solved neighbour."""
         chain = self.chains[k]
@@ -321,7 +372,7 @@ class _StudyRun(AdaptiveRounds):
             self.position[k] += 1
         if self.position[k] < len(chain):
             source, guess = self.warm[k]
-            future = pool.submit(_run_case, self.solver, self.study.name, chain[self.position[k]], guess, source,
+            future = pool.submit(run_case, self.solver, self.study.name, chain[self.position[k]], guess, source,
                                  self.provenance, self.study.compare_cold)
             self.in_flight[future] = k
 

@@ -37,7 +37,7 @@ from typing import Any
 
 from esail_ocp.studies.records import summary_csv
 
-__all__ = ["JSONWarmStart", "ResultStore", "atomic_write", "atomic_write_bytes", "atomic_write_text"]
+__all__ = ["JSONWarmStart", "ResultStore", "atomic_write", "atomic_write_text"]
 
 
 def _current_umask() -> int:
@@ -89,14 +89,9 @@ def atomic_write(path: str | os.PathLike, write: Callable[[Path], Any]) -> Path:
     return path
 
 
-def atomic_write_bytes(path: str | os.PathLike, data: bytes) -> Path:
-    """Write ``data`` to ``path`` atomically (temporary file, fsync, os.replace)."""
-    return atomic_write(path, lambda tmp: tmp.write_bytes(data))
-
-
 def atomic_write_text(path: str | os.PathLike, text: str) -> Path:
-    """Write ``text`` (UTF-8) to ``path`` atomically."""
-    return atomic_write_bytes(path, text.encode("utf-8"))
+    """Write ``text`` (UTF-8) to ``path`` atomically (temporary file, fsync, os.replace)."""
+    return atomic_write(path, lambda tmp: tmp.write_bytes(text.encode("utf-8")))
 
 
 def _json_safe(value: Any) -> Any:
@@ -278,7 +273,7 @@ class ResultStore:
 
     @property
     def attempts_path(self) -> Path:
-        """The re-solves from a neighbour already tried (:mod:`esail_ocp.studies.adaptive`), one per line."""
+        """The re-solves from a neighbour already tried (:meth:`.StudyRun.improve`), one per line."""
         return self.directory / "neighbour_attempts.txt"
 
     def load_attempts(self) -> set[str]:

@@ -17,7 +17,7 @@ from esail_ocp.interrupts import raise_if_interrupted
 from esail_ocp.studies.definition import Case
 from esail_ocp.studies.records import case_record
 
-__all__ = ["MinTimeSolver", "SolveCase"]
+__all__ = ["MinTimeSolver", "Provenance", "SolveCase", "run_case", "solver_id"]
 
 SolveCase = Callable[[Any, Any], Any]
 """``solve_case(problem, warm_start) -> result`` with the attributes of a MinTimeResult."""
@@ -49,7 +49,8 @@ class MinTimeSolver:
         return "esail_ocp.mintime.solve_min_time"
 
 
-def _solver_id(solver: Any) -> str:
+def solver_id(solver: Any) -> str:
+    """The ``solver`` column of a record: ``module.name`` of the case solver."""
     if isinstance(solver, MinTimeSolver):
         return str(solver)
     module = getattr(solver, "__module__", None) or type(solver).__module__
@@ -61,7 +62,7 @@ def _solver_id(solver: Any) -> str:
 
 
 @dataclass(frozen=True)
-class _Provenance:
+class Provenance:
     """Which solver a record comes from: ``solver`` and ``solver_source_hash``."""
 
     solver_id: str
@@ -69,7 +70,7 @@ class _Provenance:
 
 
 def _solve_once(solve_case: SolveCase, study_name: str, case: Case, guess: Any, source: str,
-                solver: _Provenance) -> tuple[dict[str, Any], Any]:
+                solver: Provenance) -> tuple[dict[str, Any], Any]:
     start = time.perf_counter()
     try:
         result, error = solve_case(case.problem, guess), None
@@ -87,8 +88,8 @@ def _solve_once(solve_case: SolveCase, study_name: str, case: Case, guess: Any, 
     return record, (result if record["status"] == "ok" else None)
 
 
-def _run_case(solve_case: SolveCase, study_name: str, case: Case, warm_start: Any, warm_start_from: str,
-              solver: _Provenance, compare_cold: bool = False) -> tuple[dict[str, Any], Any]:
+def run_case(solve_case: SolveCase, study_name: str, case: Case, warm_start: Any, warm_start_from: str,
+              solver: Provenance, compare_cold: bool = False) -> tuple[dict[str, Any], Any]:
     """Worker task: solve one case; never raises for a failure of the case itself.
 
     With ``compare_cold`` a warm-started case is solved cold as well and the

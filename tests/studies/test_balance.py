@@ -40,7 +40,7 @@ def test_case_cost_grows_with_the_revolutions():
 
 def test_the_slow_end_of_an_a_c_line_gets_the_shorter_chain():
     acs = tuple(float(v) * MM_PER_S2 for v in np.geomspace(0.1, 1.0, 20))
-    study = Study("balanced", "earth-mars", characteristic_acceleration=acs, chain_length=10)
+    study = Study("balanced", "earth-mars", axes={"characteristic_acceleration": acs}, chain_length=10)
     fast, slow = study.chains()  # descending a_c: the first chain holds the large a_c
     assert len(fast) + len(slow) == 20 and len(slow) < len(fast)
     work = [sum(case_cost(c.problem) for c in chain) for chain in (fast, slow)]

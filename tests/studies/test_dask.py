@@ -30,10 +30,9 @@ def tcp_cluster():
 def test_dask_client_gives_the_serial_table(tmp_path, cluster):
     study = _fakes.small_study()
     serial = run_study(study, tmp_path / "serial", solve_case=_fakes.fake_solve, executor="serial",
-                       progress=False, plots=False)
+                       progress=False)
     with distributed.Client(cluster) as client:
-        dask = run_study(study, tmp_path / "dask", solve_case=_fakes.fake_solve, executor=client, progress=False,
-                         plots=False)
+        dask = run_study(study, tmp_path / "dask", solve_case=_fakes.fake_solve, executor=client, progress=False)
         assert client.status == "running"  # a client handed in is left open
     assert dask.solved_now == 12 and dask.count("ok") == 12
     assert (tmp_path / "serial" / "summary.csv").read_text() == (tmp_path / "dask" / "summary.csv").read_text()
@@ -42,22 +41,22 @@ def test_dask_client_gives_the_serial_table(tmp_path, cluster):
 
 def test_dask_scheduler_address_and_resume(tmp_path, cluster):
     study = _fakes.small_study()
-    first = run_study(study.with_overrides(characteristic_acceleration=study.characteristic_acceleration[:3]),
+    first = run_study(study.with_overrides(axes={"characteristic_acceleration": _fakes.ac_values(0.05, 0.08, 0.1)}),
                       tmp_path, solve_case=_fakes.fake_solve, executor=cluster.scheduler_address,
-                      progress=False, plots=False)
+                      progress=False)
     assert first.solved_now == 6
     rest = run_study(study, tmp_path, solve_case=_fakes.fake_solve, executor=cluster.scheduler_address,
-                     progress=False, plots=False)
+                     progress=False)
     assert rest.solved_now == 6 and rest.complete and rest.count("ok") == 12
 
 
 def test_dask_failures_are_recorded(tmp_path, cluster):
     from esail_ocp.studies.run import Study
 
-    study = Study("f", "earth-mars", characteristic_acceleration=_fakes.ac_values(0.5, 0.4, 0.3, 0.2), chain_length=2)
+    study = Study("f", "earth-mars",
+                  axes={"characteristic_acceleration": _fakes.ac_values(0.5, 0.4, 0.3, 0.2)}, chain_length=2)
     with distributed.Client(cluster) as client:
-        result = run_study(study, tmp_path, solve_case=_fakes.fake_solve, executor=client, progress=False,
-                           plots=False)
+        result = run_study(study, tmp_path, solve_case=_fakes.fake_solve, executor=client, progress=False)
     assert [r["status"] for r in result.records] == ["ok", "error", "failed", "ok"]
 
 

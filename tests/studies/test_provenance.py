@@ -18,7 +18,7 @@ from tests._fakes import fake_solve, small_study
 
 
 def _run(study, directory, **kw):
-    return run_study(study, directory, solve_case=fake_solve, executor="serial", progress=False, plots=False, **kw)
+    return run_study(study, directory, solve_case=fake_solve, executor="serial", progress=False, **kw)
 
 
 def _edit_records(directory: Path, change) -> None:

@@ -90,9 +90,9 @@ def test_cli_record_and_study_record_of_one_result_agree(tmp_path, monkeypatch, 
     capsys.readouterr()
     cli = json.loads((tmp_path / "cli" / "earth-mars_record.json").read_text())
 
-    study = Study("one", "earth-mars", characteristic_acceleration=(result.problem.characteristic_acceleration,))
-    run = run_study(study, tmp_path / "study", solve_case=load_earth_mars, executor="serial", progress=False,
-                    plots=False)
+    study = Study("one", "earth-mars",
+                  axes={"characteristic_acceleration": (result.problem.characteristic_acceleration,)})
+    run = run_study(study, tmp_path / "study", solve_case=load_earth_mars, executor="serial", progress=False)
     (stored,) = run.records
     from_json = json.loads((tmp_path / "study" / "cases" / f"{stored['case_id']}.json").read_text())
     (from_csv,) = read_summary(tmp_path / "study")

@@ -6,7 +6,8 @@ import math
 
 import pytest
 
-from esail_ocp.studies.refine import Refinement, disagreeing_pairs, eq5_bands, plan_round
+from esail_ocp.analysis.bands import eq5_bands
+from esail_ocp.studies.refine import Refinement, disagreeing_pairs, plan_round
 
 EDGES = (0.1873, 0.2411)  # mm/s^2: Eq. (5) fails strictly between them in the synthetic records
 

@@ -4,20 +4,22 @@ from __future__ import annotations
 
 import pytest
 
+from esail_ocp.analysis.bands import eq5_bands
 from esail_ocp.constants import MM_PER_S2
 from esail_ocp.studies import Study, read_summary, run_study
-from esail_ocp.studies.refine import Refinement, eq5_bands
+from esail_ocp.studies.refine import Refinement
 from tests._fakes import BAND_AC, ac_values, band_solve, summary_text
 
 
 def _study(**kw) -> Study:
-    return Study("band", "earth-mars", characteristic_acceleration=ac_values(0.1, 0.15, 0.2, 0.25, 0.32, 0.35),
+    return Study("band", "earth-mars",
+                 axes={"characteristic_acceleration": ac_values(0.1, 0.15, 0.2, 0.25, 0.32, 0.35)},
                  chain_length=3, refine=Refinement(width=1e-3 * MM_PER_S2), **kw)
 
 
 def test_refined_study_brackets_the_band_edges(tmp_path):
     study = _study()
-    result = run_study(study, tmp_path, solve_case=band_solve, executor="serial", progress=False, plots=False)
+    result = run_study(study, tmp_path, solve_case=band_solve, executor="serial", progress=False)
     assert result.complete and len(result.records) > len(study.cases())
     assert {r["refinement_round"] for r in result.records} >= {0, 1, 2, 3, 4, 5}
     rows = read_summary(tmp_path)
@@ -32,44 +34,47 @@ def test_refined_study_brackets_the_band_edges(tmp_path):
 
 def test_refinement_does_not_depend_on_the_executor_and_resumes(tmp_path):
     study = _study()
-    serial = run_study(study, tmp_path / "serial", solve_case=band_solve, executor="serial", progress=False,
-                       plots=False)
-    pool = run_study(study, tmp_path / "pool", solve_case=band_solve, workers=2, progress=False, plots=False)
+    serial = run_study(study, tmp_path / "serial", solve_case=band_solve, executor="serial", progress=False)
+    pool = run_study(study, tmp_path / "pool", solve_case=band_solve, workers=2, progress=False)
     assert summary_text(tmp_path / "serial") == summary_text(tmp_path / "pool")
-    again = run_study(study, tmp_path / "pool", solve_case=band_solve, workers=2, progress=False, plots=False)
+    again = run_study(study, tmp_path / "pool", solve_case=band_solve, workers=2, progress=False)
     assert again.solved_now == 0 and len(again.records) == len(serial.records) == len(pool.records)
 
 
 def test_refine_must_name_a_given_axis():
     with pytest.raises(ValueError, match="refine.axis"):
-        Study("x", "earth-mars", characteristic_acceleration=ac_values(0.1, 0.2), refine=Refinement(axis="alpha_max"))
+        Study("x", "earth-mars",
+              axes={"characteristic_acceleration": ac_values(0.1, 0.2)}, refine=Refinement(axis="alpha_max"))
     with pytest.raises(ValueError, match="refine must be"):
-        Study("x", "earth-mars", characteristic_acceleration=ac_values(0.1, 0.2), refine="yes")
+        Study("x", "earth-mars", axes={"characteristic_acceleration": ac_values(0.1, 0.2)}, refine="yes")
 
 
 def test_monotonicity_repair_finds_and_fixes_an_injected_bad_case(tmp_path):
-    from esail_ocp.studies.bands import monotonicity_violations
+    from esail_ocp.studies.refine import monotonicity_violations
     from tests._fakes import BAD_AC, monotone_bad_solve
 
-    study = Study("mono", "earth-mars", characteristic_acceleration=ac_values(0.1, 0.15, 0.2, 0.25, 0.28, 0.32),
+    study = Study("mono", "earth-mars",
+                  axes={"characteristic_acceleration": ac_values(0.1, 0.15, 0.2, 0.25, 0.28, 0.32)},
                   chain_length=6, refine=Refinement(width=1e-3 * MM_PER_S2))
     plain = run_study(study.with_overrides(refine=Refinement(width=1e-3 * MM_PER_S2, repair_monotone=False)),
-                      tmp_path / "plain", solve_case=monotone_bad_solve, executor="serial", progress=False,
-                      plots=False)
+                      tmp_path / "plain", solve_case=monotone_bad_solve, executor="serial", progress=False)
     (pair,) = monotonicity_violations(plain.records)
     assert pair[1]["a_c_mm_s2"] == pytest.approx(BAD_AC / MM_PER_S2)
-    fixed = run_study(study, tmp_path / "fixed", solve_case=monotone_bad_solve, executor="serial", progress=False,
-                      plots=False)
+    fixed = run_study(study, tmp_path / "fixed", solve_case=monotone_bad_solve, executor="serial", progress=False)
     assert fixed.repaired == 1 and monotonicity_violations(fixed.records) == []
     (row,) = [r for r in read_summary(tmp_path / "fixed") if r["t_f_before_repair_days"] is not None]
     assert row["t_f_before_repair_days"] - row["t_f_days"] == pytest.approx(300.0)
 
 
 def test_band_table_is_written_with_the_figures(tmp_path):
-    result = run_study(_study(), tmp_path, solve_case=band_solve, executor="serial", progress=False, plots=True)
+    from esail_ocp.analysis import write_study_outputs
+
+    result = run_study(_study(), tmp_path, solve_case=band_solve, executor="serial", progress=False)
+    assert not (tmp_path / "eq5_bands.md").exists()  # the run writes the records and the table only
+    written = write_study_outputs(result)
     table = (tmp_path / "eq5_bands.md").read_text()
     assert "| earth-mars | 30.0 | 0.187" in table and "0.241" in table
-    assert tmp_path / "eq5_bands.csv" in result.figures
+    assert tmp_path / "eq5_bands.csv" in written
 
 
 @pytest.mark.parametrize("cross", [True, False])
@@ -78,7 +83,7 @@ def test_cross_solve_puts_the_edge_where_the_two_branches_cross(tmp_path, cross)
 
     refinement = Refinement(width=1e-3 * MM_PER_S2, cross_solve=cross, repair_monotone=False)
     study = _study().with_overrides(refine=refinement)
-    result = run_study(study, tmp_path, solve_case=crossing_solve, executor="serial", progress=False, plots=False)
+    result = run_study(study, tmp_path, solve_case=crossing_solve, executor="serial", progress=False)
     (band,) = eq5_bands(result.records, refinement)
     brackets = min(band.upper.inside, band.upper.outside) <= BAND_AC[1] / MM_PER_S2 <= max(band.upper.inside,
                                                                                            band.upper.outside)
@@ -91,10 +96,10 @@ def test_a_finished_refined_study_run_again_solves_nothing(tmp_path):
 
     # the wrong branch moves the edge by one bisection step per pass: enough passes to finish in one run
     study = _study().with_overrides(refine=Refinement(width=1e-3 * MM_PER_S2, passes=10))
-    first = run_study(study, tmp_path, solve_case=crossing_solve, executor="serial", progress=False, plots=False)
+    first = run_study(study, tmp_path, solve_case=crossing_solve, executor="serial", progress=False)
     assert first.repaired > 0 and (tmp_path / "neighbour_attempts.txt").exists()
     table = summary_text(tmp_path)
-    again = run_study(study, tmp_path, solve_case=crossing_solve, executor="serial", progress=False, plots=False)
+    again = run_study(study, tmp_path, solve_case=crossing_solve, executor="serial", progress=False)
     assert first.solved_now > len(first.records)  # the neighbour re-solves count too
     assert again.solved_now == 0 and again.repaired == 0 and summary_text(tmp_path) == table
 
@@ -104,8 +109,8 @@ def test_a_real_band_edge_lies_between_two_verified_cases(tmp_path):  # about 3 
     from esail_ocp.problems import EARTH_MARS
 
     refinement = Refinement(width=2e-3 * MM_PER_S2, indicators=("eq5",))
-    study = Study("edge", EARTH_MARS, characteristic_acceleration=ac_values(0.17, 0.2), refine=refinement)
-    result = run_study(study, tmp_path, workers=1, progress=False, plots=False)
+    study = Study("edge", EARTH_MARS, axes={"characteristic_acceleration": ac_values(0.17, 0.2)}, refine=refinement)
+    result = run_study(study, tmp_path, workers=1, progress=False)
     (band,) = eq5_bands(result.records, refinement)
     by_ac = {r["a_c_mm_s2"]: r for r in result.records}
     outside, inside = by_ac[band.lower.outside], by_ac[band.lower.inside]
@@ -124,7 +129,7 @@ from tests._fakes import crossing_solve
 from tests.studies.test_refine_run import _study
 study = _study().with_overrides(refine=Refinement(width=1e-3 * MM_PER_S2, passes=10))
 from esail_ocp.studies import run_study
-run_study(study, {out!r}, solve_case=crossing_solve, workers=2, progress=False, plots=False)
+run_study(study, {out!r}, solve_case=crossing_solve, workers=2, progress=False)
 """
 
 
@@ -146,8 +151,7 @@ def test_a_refined_study_killed_with_kill_9_resumes_to_the_same_cases(tmp_path, 
 
     repo = Path(__file__).resolve().parents[2]
     study = _study().with_overrides(refine=Refinement(width=1e-3 * MM_PER_S2, passes=10))
-    run_study(study, tmp_path / "reference", solve_case=crossing_solve, executor="serial", progress=False,
-              plots=False)
+    run_study(study, tmp_path / "reference", solve_case=crossing_solve, executor="serial", progress=False)
     out = tmp_path / "killed"
     env = {**os.environ, "ESAIL_FAKE_DELAY": "0.1"}
     proc = subprocess.Popen([sys.executable, "-c", _KILL_REFINED.format(repo=str(repo), out=str(out))], env=env,
@@ -162,7 +166,7 @@ def test_a_refined_study_killed_with_kill_9_resumes_to_the_same_cases(tmp_path, 
     finally:
         os.killpg(proc.pid, signal.SIGKILL)
         proc.wait()
-    resumed = run_study(study, out, solve_case=crossing_solve, workers=2, progress=False, plots=False)
+    resumed = run_study(study, out, solve_case=crossing_solve, workers=2, progress=False)
     assert resumed.solved_now > 0
     # the same cases and numbers; the bookkeeping columns (row order, refinement_round, the warm-start source of
     # a case planned in another round than the uninterrupted run planned it) may differ

@@ -60,8 +60,9 @@ def test_grid_cases_and_chains():
 
 
 def test_grid_of_two_axes_continues_along_the_longest():
-    study = Study("g", "earth-mars", characteristic_acceleration=ac_values(0.1, 0.2, 0.3),
-                  alpha_max=tuple(math.radians(d) for d in (20, 30)))
+    study = Study("g", "earth-mars",
+                  axes={"characteristic_acceleration": ac_values(0.1, 0.2, 0.3),
+                        "alpha_max": tuple(math.radians(d) for d in (20, 30))})
     assert study.sweep_axis == "characteristic_acceleration"
     assert len(study.cases()) == 6 and len(study.chains()) == 2
     for chain in study.chains():
@@ -69,8 +70,10 @@ def test_grid_of_two_axes_continues_along_the_longest():
 
 
 def test_zip_product():
-    study = Study("z", "earth-mars", characteristic_acceleration=ac_values(0.1, 0.2),
-                  alpha_max=(math.radians(20), math.radians(25)), product="zip")
+    study = Study("z", "earth-mars",
+                  axes={"characteristic_acceleration": ac_values(0.1, 0.2),
+                        "alpha_max": (math.radians(20), math.radians(25))},
+                  product="zip")
     assert [(c.problem.characteristic_acceleration, c.problem.alpha_max) for c in study.cases()] == [
         (0.1 * MM_PER_S2, math.radians(20)), (0.2 * MM_PER_S2, math.radians(25))]
 
@@ -111,7 +114,7 @@ def test_bad_definitions_fail_before_any_solve_naming_the_field(kw, field):
 
 def test_unknown_problem_message_lists_known_names():
     with pytest.raises(ValueError, match="problem: unknown problem 'earth-jupiter'.*earth-mars"):
-        Study("x", "earth-jupiter", characteristic_acceleration=ac_values(0.1))
+        Study("x", "earth-jupiter", axes={"characteristic_acceleration": ac_values(0.1)})
 
 
 # --------------------------------------------------------------------------- execution
@@ -119,12 +122,10 @@ def test_unknown_problem_message_lists_known_names():
 
 def test_same_table_whatever_the_executor(tmp_path):
     study = small_study()
-    serial = run_study(study, tmp_path / "serial", solve_case=fake_solve, executor="serial", progress=False,
-                       plots=False)
-    pool = run_study(study, tmp_path / "pool", solve_case=fake_solve, workers=2, progress=False, plots=False)
+    serial = run_study(study, tmp_path / "serial", solve_case=fake_solve, executor="serial", progress=False)
+    pool = run_study(study, tmp_path / "pool", solve_case=fake_solve, workers=2, progress=False)
     with cf.ThreadPoolExecutor(3) as threads:
-        threaded = run_study(study, tmp_path / "threads", solve_case=fake_solve, executor=threads, progress=False,
-                             plots=False)
+        threaded = run_study(study, tmp_path / "threads", solve_case=fake_solve, executor=threads, progress=False)
     assert serial.count("ok") == 12 and serial.solved_now == 12
     assert summary_text(tmp_path / "serial") == summary_text(tmp_path / "pool") == summary_text(tmp_path / "threads")
     assert serial.records == pool.records == threaded.records
@@ -135,8 +136,7 @@ def test_same_table_whatever_the_executor(tmp_path):
 
 
 def test_records_have_the_promised_fields(tmp_path):
-    result = run_study(small_study(), tmp_path, solve_case=fake_solve, executor="serial", progress=False,
-                       plots=False)
+    result = run_study(small_study(), tmp_path, solve_case=fake_solve, executor="serial", progress=False)
     r = result.records[2]
     assert set(RECORD_COLUMNS) <= set(r)
     assert r["status"] == "ok" and r["reason"] == ""
@@ -163,8 +163,9 @@ def test_constant_pitch_comparison_matches_the_paper():
 
 
 def test_failed_cases_are_recorded_and_the_study_goes_on(tmp_path):
-    study = Study("f", "earth-mars", characteristic_acceleration=ac_values(0.5, 0.4, 0.3, 0.2, 0.1), chain_length=5)
-    result = run_study(study, tmp_path, solve_case=fake_solve, executor="serial", progress=False, plots=False)
+    study = Study("f", "earth-mars",
+                  axes={"characteristic_acceleration": ac_values(0.5, 0.4, 0.3, 0.2, 0.1)}, chain_length=5)
+    result = run_study(study, tmp_path, solve_case=fake_solve, executor="serial", progress=False)
     by_ac = {round(r["a_c_mm_s2"], 6): r for r in result.records}
     assert len(result.records) == 5
     assert by_ac[0.4]["status"] == "error" and "fake solver crashed" in by_ac[0.4]["reason"]
@@ -174,9 +175,9 @@ def test_failed_cases_are_recorded_and_the_study_goes_on(tmp_path):
     assert by_ac[0.2]["warm_start_from"] == by_ac[0.5]["case_id"]
     assert by_ac[0.1]["warm_start_from"] == by_ac[0.2]["case_id"]
     # a restart skips the failures unless asked to retry them
-    again = run_study(study, tmp_path, solve_case=fake_solve, executor="serial", progress=False, plots=False)
+    again = run_study(study, tmp_path, solve_case=fake_solve, executor="serial", progress=False)
     assert again.solved_now == 0
-    retried = run_study(study, tmp_path, solve_case=fake_solve, executor="serial", progress=False, plots=False,
+    retried = run_study(study, tmp_path, solve_case=fake_solve, executor="serial", progress=False,
                         retry_failed=True)
     assert retried.solved_now == 2
 
@@ -184,10 +185,9 @@ def test_failed_cases_are_recorded_and_the_study_goes_on(tmp_path):
 
 def test_compare_cold_keeps_the_better_of_warm_and_cold(tmp_path):
     study = small_study(compare_cold=True)
-    both = run_study(study, tmp_path / "both", solve_case=sticky_solve, executor="serial", progress=False,
-                     plots=False)
+    both = run_study(study, tmp_path / "both", solve_case=sticky_solve, executor="serial", progress=False)
     cold = run_study(study.with_overrides(chain_length=1, compare_cold=False), tmp_path / "cold",
-                     solve_case=sticky_solve, executor="serial", progress=False, plots=False)
+                     solve_case=sticky_solve, executor="serial", progress=False)
     assert [r["t_f_days"] for r in both.records] == [r["t_f_days"] for r in cold.records]
     for r in both.records:
         assert r["start"] == "cold"
@@ -195,33 +195,31 @@ def test_compare_cold_keeps_the_better_of_warm_and_cold(tmp_path):
             assert r["t_f_other_days"] == pytest.approx(r["t_f_days"] + 100)
             assert r["iterations"] == 8 + 30  # both solves counted
     plain = run_study(study.with_overrides(compare_cold=False), tmp_path / "plain", solve_case=sticky_solve,
-                      executor="serial", progress=False, plots=False)
+                      executor="serial", progress=False)
     assert {r["start"] for r in plain.records} == {"cold", "warm"}
     assert sum(r["t_f_days"] for r in plain.records) > sum(r["t_f_days"] for r in both.records)
 
 
 def test_restart_skips_done_cases_and_reuses_them_on_a_new_grid(tmp_path):
     study = small_study()
-    first = run_study(study, tmp_path, solve_case=fake_solve, executor="serial", progress=False, plots=False)
+    first = run_study(study, tmp_path, solve_case=fake_solve, executor="serial", progress=False)
     assert first.solved_now == 12
-    assert run_study(study, tmp_path, solve_case=fake_solve, executor="serial", progress=False,
-                     plots=False).solved_now == 0
-    wider = study.with_overrides(characteristic_acceleration=ac_values(0.05, 0.08, 0.1, 0.15, 0.2, 0.25, 0.3))
-    assert run_study(wider, tmp_path, solve_case=fake_solve, executor="serial", progress=False,
-                     plots=False).solved_now == 2
+    assert run_study(study, tmp_path, solve_case=fake_solve, executor="serial", progress=False).solved_now == 0
+    wider = study.with_overrides(axes={"characteristic_acceleration": ac_values(0.05, 0.08, 0.1, 0.15, 0.2, 0.25, 0.3)})
+    assert run_study(wider, tmp_path, solve_case=fake_solve, executor="serial", progress=False).solved_now == 2
     assert len(read_summary(tmp_path)) == 14
-    fresh = run_study(study, tmp_path, solve_case=fake_solve, executor="serial", progress=False, plots=False,
+    fresh = run_study(study, tmp_path, solve_case=fake_solve, executor="serial", progress=False,
                       resume=False)
     assert fresh.solved_now == 12
 
 
 def test_torn_or_foreign_files_do_not_count_as_done(tmp_path):
     study = small_study()
-    run_study(study, tmp_path, solve_case=fake_solve, executor="serial", progress=False, plots=False)
+    run_study(study, tmp_path, solve_case=fake_solve, executor="serial", progress=False)
     victim = study.cases()[4].case_id
     (tmp_path / "cases" / f"{victim}.json").write_text('{"case_id": "' + victim + '", "t_f')  # torn by hand
     (tmp_path / "cases" / ".junk.json.tmp").write_text("partial")
-    again = run_study(study, tmp_path, solve_case=fake_solve, executor="serial", progress=False, plots=False)
+    again = run_study(study, tmp_path, solve_case=fake_solve, executor="serial", progress=False)
     assert again.solved_now == 1 and not list((tmp_path / "cases").glob(".*.tmp"))
     assert len(read_summary(tmp_path)) == 12
 
@@ -229,13 +227,12 @@ def test_torn_or_foreign_files_do_not_count_as_done(tmp_path):
 def test_warm_start_survives_a_restart(tmp_path):
     """Cases left after a restart warm-start from the stored neighbour, as they would have."""
     study = small_study()
-    reference = run_study(study, tmp_path / "ref", solve_case=fake_solve, executor="serial", progress=False,
-                          plots=False)
+    reference = run_study(study, tmp_path / "ref", solve_case=fake_solve, executor="serial", progress=False)
     store = ResultStore(tmp_path / "part", JSONWarmStart(FakeResult))
     for r in reference.records:
         if r["chain_position"] == 0:  # as if killed after the first case of every chain
             store.write_record(r, fake_solve(study.cases()[r["index"]].problem, None))
-    resumed = run_study(study, tmp_path / "part", solve_case=fake_solve, workers=2, progress=False, plots=False)
+    resumed = run_study(study, tmp_path / "part", solve_case=fake_solve, workers=2, progress=False)
     assert resumed.solved_now == 8
     assert summary_text(tmp_path / "ref") == summary_text(tmp_path / "part")
 
@@ -250,14 +247,14 @@ import sys
 sys.path[:0] = [{repo!r}]
 from tests._fakes import fake_solve, small_study
 from esail_ocp.studies.run import run_study
-run_study(small_study(), {out!r}, solve_case=fake_solve, workers=2, progress=True, plots=False)
+run_study(small_study(), {out!r}, solve_case=fake_solve, workers=2, progress=True)
 """
 
 
 def test_kill_minus_9_then_restart_gives_the_uninterrupted_table(tmp_path):
     study = small_study()
     reference = tmp_path / "reference"
-    run_study(study, reference, solve_case=fake_solve, executor="serial", progress=False, plots=False)
+    run_study(study, reference, solve_case=fake_solve, executor="serial", progress=False)
     out = tmp_path / "killed"
     script = _KILL_SCRIPT.format(tests=str(TESTS_DIR), repo=str(REPO), out=str(out))
     env = {**os.environ, "ESAIL_FAKE_DELAY": "0.25"}
@@ -276,7 +273,7 @@ def test_kill_minus_9_then_restart_gives_the_uninterrupted_table(tmp_path):
     done = _stored_records(out)
     assert 5 <= done < 12 and done - 1 <= len(partial) <= done
     assert len({r["case_id"] for r in partial}) == len(partial)  # no duplicated rows
-    resumed = run_study(study, out, solve_case=fake_solve, workers=2, progress=False, plots=False)
+    resumed = run_study(study, out, solve_case=fake_solve, workers=2, progress=False)
     assert resumed.solved_now == 12 - done
     assert summary_text(out) == summary_text(reference)
 
@@ -288,12 +285,13 @@ def test_a_dead_worker_stops_the_study_and_keeps_what_is_done(tmp_path, monkeypa
     from esail_ocp.studies.run import StudyExecutionError
 
     monkeypatch.setenv("ESAIL_FAKE_DIE", "1")
-    study = Study("die", "earth-mars", characteristic_acceleration=ac_values(0.25, 0.15, 0.12, 0.1), chain_length=4)
+    study = Study("die", "earth-mars",
+                  axes={"characteristic_acceleration": ac_values(0.25, 0.15, 0.12, 0.1)}, chain_length=4)
     with pytest.raises(StudyExecutionError, match="executor failed"):
-        run_study(study, tmp_path, solve_case=dying_solve, executor="process", progress=False, plots=False)
+        run_study(study, tmp_path, solve_case=dying_solve, executor="process", progress=False)
     assert [r["a_c_mm_s2"] for r in read_summary(tmp_path)] == [0.25, 0.15]
     monkeypatch.delenv("ESAIL_FAKE_DIE")
-    finished = run_study(study, tmp_path, solve_case=dying_solve, executor="serial", progress=False, plots=False)
+    finished = run_study(study, tmp_path, solve_case=dying_solve, executor="serial", progress=False)
     assert finished.solved_now == 2 and finished.count("ok") == 4
 
 
@@ -317,8 +315,8 @@ def test_two_runs_cannot_write_one_folder(tmp_path):
     finally:
         holder.kill()
         holder.wait()
-    assert run_study(small_study(), tmp_path, solve_case=fake_solve, executor="serial", progress=False,
-                     plots=False).solved_now == 12  # the lock died with its holder
+    again = run_study(small_study(), tmp_path, solve_case=fake_solve, executor="serial", progress=False)
+    assert again.solved_now == 12  # the lock died with its holder
 
 
 def test_progress_bar_shows_count_and_eta():
@@ -353,19 +351,21 @@ def test_plots_return_fig_and_ax_and_are_written(tmp_path):
     import matplotlib
 
     matplotlib.use("Agg")
-    from esail_ocp.studies import plot as study_plot
+    from esail_ocp.analysis import plot as study_plot
+    from esail_ocp.analysis import write_study_figures
 
     records = run_study(small_study(alpha_max=(math.radians(25), math.radians(30))), tmp_path,
-                        solve_case=fake_solve, executor="serial", progress=False, plots=True)
-    names = {p.name for p in records.figures}
+                        solve_case=fake_solve, executor="serial", progress=False)
+    figures = write_study_figures(records.records, tmp_path)
+    names = {p.name for p in figures}
     assert {"flight_time_vs_ac.png", "thrust_ratio_vs_ac.png", "coast_fraction_vs_ac.png",
             "flight_time_vs_alpha_max.png"} <= names
-    assert all(p.stat().st_size > 1000 for p in records.figures)
+    assert all(p.stat().st_size > 1000 for p in figures)
     fig, ax = study_plot.plot_flight_time_vs_ac(records.records)
     assert ax.get_xscale() == "log" and ax.figure is fig
-    phased = run_study(Study("p", "earth-mars-phased", target_phase=(0.0, 1.0, 2.0)), tmp_path / "p",
+    phased = run_study(Study("p", "earth-mars-phased", axes={"target_phase": (0.0, 1.0, 2.0)}), tmp_path / "p",
                        solve_case=fake_solve, executor="serial", progress=False)
-    assert [p.name for p in phased.figures] == ["flight_time_vs_phase.png"]
+    assert [p.name for p in write_study_figures(phased.records, tmp_path / "p")] == ["flight_time_vs_phase.png"]
 
 
 def _cli(argv):
@@ -402,10 +402,10 @@ def test_cli_rejects_bad_input_naming_the_field(capsys):
 def warm_and_cold(tmp_path_factory):
     """One chain of four Earth-Mars cases solved with continuation, and the same four cases cold."""
     tmp = tmp_path_factory.mktemp("continuation")
-    study = Study("cont", "earth-mars", characteristic_acceleration=ac_values(0.2, 0.17, 0.15, 0.12), chain_length=4)
-    warm = run_study(study, tmp / "warm", executor="serial", progress=False, plots=False)
-    cold = run_study(study.with_overrides(chain_length=1), tmp / "cold", executor="serial", progress=False,
-                     plots=False)
+    study = Study("cont", "earth-mars",
+                  axes={"characteristic_acceleration": ac_values(0.2, 0.17, 0.15, 0.12)}, chain_length=4)
+    warm = run_study(study, tmp / "warm", executor="serial", progress=False)
+    cold = run_study(study.with_overrides(chain_length=1), tmp / "cold", executor="serial", progress=False)
     return warm, cold
 
 
@@ -438,11 +438,11 @@ def test_continuation_converges_where_the_cold_start_does_not(tmp_path):
     Measured (commit 1830944): cold 169/336/234 iterations at 120/150/180 deg, an Ipopt failure at
     120 deg and t_f 3124/2904 d at 150/180 deg; warm 93/114/69 iterations, t_f 2055/2108/2159 d.
     """
-    study = Study("phase", "earth-mars-phased", target_phase=tuple(math.radians(d) for d in (90, 120, 150, 180)),
+    study = Study("phase", "earth-mars-phased",
+                  axes={"target_phase": tuple(math.radians(d) for d in (90, 120, 150, 180))},
                   descending=False, chain_length=4)
-    warm = run_study(study, tmp_path / "warm", executor="serial", progress=False, plots=False)
-    cold = run_study(study.with_overrides(chain_length=1), tmp_path / "cold", executor="serial", progress=False,
-                     plots=False)
+    warm = run_study(study, tmp_path / "warm", executor="serial", progress=False)
+    cold = run_study(study.with_overrides(chain_length=1), tmp_path / "cold", executor="serial", progress=False)
     assert warm.count("ok") == 4
     pairs = [(w["t_f_days"], c["t_f_days"]) for w, c in zip(warm.records, cold.records) if c["status"] == "ok"]
     assert all(w <= c * (1 + 1e-9) for w, c in pairs)  # never worse than the cold start

@@ -48,7 +48,7 @@ def test_a_solution_without_the_json_round_trip_only_loses_the_warm_start(tmp_pa
 
 def test_an_unreadable_cache_gives_a_cold_start_and_the_same_table(tmp_path):
     study = small_study()
-    run_study(study, tmp_path / "ref", solve_case=fake_solve, executor="serial", progress=False, plots=False)
+    run_study(study, tmp_path / "ref", solve_case=fake_solve, executor="serial", progress=False)
     part = ResultStore(tmp_path / "part", JSONWarmStart(FakeResult))
     reference = ResultStore(tmp_path / "ref", JSONWarmStart(FakeResult))
     records = reference.load_records()
@@ -58,8 +58,7 @@ def test_an_unreadable_cache_gives_a_cold_start_and_the_same_table(tmp_path):
     part.warm_start_path(firsts[0]["case_id"]).write_text('{"format": "tests.FakeResult/1", "succ')
     part.warm_start_path(firsts[1]["case_id"]).write_text('{"format": "esail_ocp.MinTimeResult/1"}')
     assert part.load_solution(firsts[0]["case_id"]) is None and part.load_solution(firsts[1]["case_id"]) is None
-    resumed = run_study(study, tmp_path / "part", solve_case=fake_solve, executor="serial", progress=False,
-                        plots=False)
+    resumed = run_study(study, tmp_path / "part", solve_case=fake_solve, executor="serial", progress=False)
     assert resumed.solved_now == 8 and resumed.count("ok") == 12
     cold_again = {r["case_id"] for r in resumed.records if r["chain_position"] == 1 and r["warm_start_from"] == ""}
     broken = {firsts[0]["case_id"], firsts[1]["case_id"]}

@@ -11,10 +11,10 @@ from esail_ocp.studies import Study, run_study
 
 def test_a_real_study_on_two_threads_gives_the_serial_table(tmp_path):
     # two threads solving at once corrupted the heap before esail_ocp.threads (an abort, not an exception)
-    study = Study("threads", EARTH_MARS, characteristic_acceleration=(0.3 * MM_PER_S2, 0.5 * MM_PER_S2),
+    study = Study("threads", EARTH_MARS, axes={"characteristic_acceleration": (0.3 * MM_PER_S2, 0.5 * MM_PER_S2)},
                   chain_length=1)
     with cf.ThreadPoolExecutor(2) as pool:
-        threaded = run_study(study, tmp_path / "threads", executor=pool, progress=False, plots=False)
-    serial = run_study(study, tmp_path / "serial", executor="serial", progress=False, plots=False)
+        threaded = run_study(study, tmp_path / "threads", executor=pool, progress=False)
+    serial = run_study(study, tmp_path / "serial", executor="serial", progress=False)
     assert threaded.count("ok") == serial.count("ok") == 2
     assert threaded.column("t_f_days") == serial.column("t_f_days")

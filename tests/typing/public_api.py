@@ -60,8 +60,8 @@ def custom_transfer() -> Transfer:
 
 def study(folder: Path) -> int:
     sweep = Study(name="demo", problem="earth-mars",
-                  characteristic_acceleration=list(np.array([0.3, 0.4]) * MM_PER_S2))
-    result: StudyResult = run_study(sweep, folder, executor="serial", progress=False, plots=False)
+                  axes={"characteristic_acceleration": list(np.array([0.3, 0.4]) * MM_PER_S2)})
+    result: StudyResult = run_study(sweep, folder, executor="serial", progress=False)
     shipped: Study = get_study("ac-sweep")
     rows = read_summary(result.summary_path)
     print(result.summary(), shipped.name, len(rows))

@@ -1,15 +1,11 @@
-"""Where Eq. (5) holds along a_c: the band table, and the monotonicity of t_f in a_c.
+"""Where Eq. (5) holds along a_c: the bands, their table, and the smoothness of t_f inside a structure.
 
-:func:`write_band_table` turns the records of a refined study
-(:class:`esail_ocp.studies.refine.Refinement`) into a table (Markdown and CSV)
-of every interval of the axis where the thrust time leaves Eq. (5), each edge
-bracketed by two verified cases.
-
-:func:`monotonicity_violations` finds the pairs of neighbours along a_c whose
-t_f grows with a_c.  A sail can always throttle down to fly a weaker sail's
-trajectory, so the minimum t_f cannot increase with a_c: such a pair means
-that the case with the larger a_c stopped in a worse local optimum (it is then
-re-solved from its better neighbour, :meth:`esail_ocp.studies.run.run_study`).
+:func:`eq5_bands` finds, in the records of a refined study
+(:class:`esail_ocp.studies.refine.Refinement`), every interval of the axis where
+the thrust time leaves Eq. (5), each edge bracketed by two verified cases;
+:func:`write_band_table` writes them as a table (Markdown and CSV).
+:func:`continuity_jumps` finds where t_f is not smooth in a_c although the
+structure of the optimum does not change.
 
 References
 ----------
@@ -23,19 +19,81 @@ import io
 import math
 import os
 from collections.abc import Iterable, Mapping
+from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from esail_ocp.studies.refine import Refinement, eq5_bands, lines
+from esail_ocp.studies.records import is_finite
+from esail_ocp.studies.refine import Refinement, lines
 from esail_ocp.studies.store import atomic_write_text
 
-__all__ = ["BAND_COLUMNS", "CONTINUITY_TOLERANCE", "MONOTONE_AXES", "MONOTONE_TOLERANCE", "band_rows",
-           "continuity_jumps", "edge_text", "monotonicity_violations", "write_band_table"]
+__all__ = ["BAND_COLUMNS", "CONTINUITY_TOLERANCE", "Band", "BandEdge", "band_rows", "continuity_jumps", "edge_text",
+           "eq5_bands", "write_band_table"]
 
-MONOTONE_TOLERANCE = 1e-6
-"""Relative growth of t_f with a_c that counts as a violation: three orders above the solver's accuracy
-(t_f changes by ~1e-8 relative between the default and a much finer mesh) and far below the
-difference between two local optima (days)."""
+
+@dataclass(frozen=True)
+class BandEdge:
+    """An edge of a band, bracketed by two solved cases (axis values in the record column's unit)."""
+
+    outside: float
+    inside: float
+
+    @property
+    def location(self) -> float:
+        """The midpoint of the bracket."""
+        return 0.5 * (self.outside + self.inside)
+
+    @property
+    def half_width(self) -> float:
+        """Half the bracket: the edge lies within ``location +- half_width``."""
+        return 0.5 * abs(self.inside - self.outside)
+
+
+@dataclass(frozen=True)
+class Band:
+    """A contiguous interval of the axis where Eq. (5) fails (the thrust ratio leaves 1).
+
+    ``lower`` / ``upper`` are None where the band reaches the end of the sampled range.
+    """
+
+    line: tuple
+    lower: BandEdge | None
+    upper: BandEdge | None
+    cases: int
+    largest_ratio: float
+    at: float
+    problem: str = ""
+    alpha_max_deg: float = math.nan
+    target_radius_au: float = math.nan
+
+
+def eq5_bands(records: Iterable[Mapping[str, Any]], refinement: Refinement) -> list[Band]:
+    """Every interval of the refined axis where ``|thrust_ratio_eq5 - 1| > ratio_tolerance``, per line.
+
+    Only verified (``ok``) cases count; an edge is bracketed by the last case
+    where Eq. (5) holds and the first where it fails (or the reverse).
+    """
+    bands = []
+    for key, line in lines(records, refinement).items():
+        ok = [r for r in line if r.get("status") == "ok" and is_finite(r.get("thrust_ratio_eq5"))]
+        column = refinement.column
+        k = 0
+        while k < len(ok):
+            if abs(ok[k]["thrust_ratio_eq5"] - 1.0) <= refinement.ratio_tolerance:
+                k += 1
+                continue
+            start = k
+            while k < len(ok) and abs(ok[k]["thrust_ratio_eq5"] - 1.0) > refinement.ratio_tolerance:
+                k += 1
+            inside = ok[start:k]
+            worst = max(inside, key=lambda r: r["thrust_ratio_eq5"])
+            lower = BandEdge(ok[start - 1][column], ok[start][column]) if start > 0 else None
+            upper = BandEdge(ok[k][column], ok[k - 1][column]) if k < len(ok) else None
+            bands.append(Band(key, lower, upper, len(inside), float(worst["thrust_ratio_eq5"]), float(worst[column]),
+                              str(worst.get("problem")), worst.get("alpha_max_deg", math.nan),
+                              worst.get("target_radius_au", math.nan)))
+    return bands
+
 
 BAND_COLUMNS: tuple[str, ...] = (
     "problem", "alpha_max_deg", "target_radius_au", "lower_edge_mm_s2", "lower_edge_pm_mm_s2",
@@ -50,7 +108,7 @@ def _edge(edge: Any) -> tuple[float | None, float | None]:
 
 
 def band_rows(records: Iterable[Mapping[str, Any]], refinement: Refinement) -> list[dict[str, Any]]:
-    """One row per band of :func:`esail_ocp.studies.refine.eq5_bands`, keys :data:`BAND_COLUMNS`."""
+    """One row per band of :func:`eq5_bands`, keys :data:`BAND_COLUMNS`."""
     records = list(records)
     rows = []
     for band in eq5_bands(records, refinement):
@@ -86,7 +144,7 @@ def write_band_table(records: Iterable[Mapping[str, Any]], refinement: Refinemen
     lines_md = [
         f"Bands of a_c where the thrust time leaves Eq. (5) by more than {refinement.ratio_tolerance:g} "
         f"(relative), from {ok} verified cases; each edge is the midpoint of a bracket of two verified cases, "
-        f"one on each side (+- half the bracket). Written by esail_ocp.studies.bands.write_band_table.",
+        f"one on each side (+- half the bracket). Written by esail_ocp.analysis.bands.write_band_table.",
         "",
         "| problem | alpha_max [deg] | lower edge [mm/s^2] | upper edge [mm/s^2] | cases inside | largest ratio "
         "| at a_c [mm/s^2] |",
@@ -121,33 +179,6 @@ def write_band_table(records: Iterable[Mapping[str, Any]], refinement: Refinemen
 def edge_text(value: float | None, pm: float | None, missing: str) -> str:
     """A band edge as ``location ± half bracket`` [mm/s^2], or ``missing`` where the band reaches the range's end."""
     return missing if value is None else f"{value:.4f} ± {pm:.4f}"
-
-
-MONOTONE_AXES: tuple[str, ...] = ("characteristic_acceleration", "alpha_max")
-"""Axes along which the minimum t_f cannot grow: a sail can throttle down to a weaker sail's thrust, and a
-wider pitch bound admits every pitch history of a narrower one."""
-
-
-def monotonicity_violations(records: Iterable[Mapping[str, Any]], tolerance: float = MONOTONE_TOLERANCE,
-                            axis: str = "characteristic_acceleration",
-                            ) -> list[tuple[Mapping[str, Any], Mapping[str, Any]]]:
-    """Pairs ``(better, worse)`` of verified neighbours along ``axis`` where t_f grows with it.
-
-    ``worse`` has the larger value of ``axis`` (one of :data:`MONOTONE_AXES`) and a t_f above
-    ``better``'s by more than ``tolerance`` (relative): it can be re-solved from ``better``'s
-    solution.  Only ``ok`` cases count, neighbours in a line of fixed other axes.
-    """
-    if axis not in MONOTONE_AXES:
-        raise ValueError(f"axis must be one of {MONOTONE_AXES}, got {axis!r}")
-    refinement = Refinement(axis=axis)
-    out = []
-    for line in lines(records, refinement).values():
-        ok = [r for r in line if r.get("status") == "ok" and isinstance(r.get("t_f_days"), float)
-              and math.isfinite(r["t_f_days"])]
-        for better, worse in zip(ok[:-1], ok[1:]):
-            if worse["t_f_days"] > better["t_f_days"] * (1.0 + tolerance):
-                out.append((better, worse))
-    return out
 
 
 CONTINUITY_TOLERANCE = 0.5

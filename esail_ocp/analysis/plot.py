@@ -4,8 +4,9 @@ Every ``plot_*`` function takes a sequence of records (dicts with the keys of
 :data:`esail_ocp.studies.records.RECORD_COLUMNS`, as returned by
 :func:`esail_ocp.studies.run.run_study` or :func:`esail_ocp.studies.records.read_summary`),
 draws only the cases whose status is ``ok``, and returns ``(fig, ax)``; none
-calls ``plt.show()``.  :func:`write_study_figures` picks the figures that the
-swept axes call for and writes them as PNG beside the table.
+calls ``plt.show()``.  :func:`write_line_figures` writes those that the varying axes call for as PNG
+beside the table (:func:`esail_ocp.analysis.report.write_study_figures` picks
+between them and the maps).
 
 References
 ----------
@@ -15,16 +16,18 @@ Quarta & Mengali, Eq. (5): the thrust time of a bang-coast optimum with
 
 from __future__ import annotations
 
-import math
 import os
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
+from esail_ocp.studies.records import is_finite
+from esail_ocp.studies.store import atomic_write
+
 __all__ = [
     "plot_coast_fraction_vs_ac", "plot_constant_pitch_error_vs_ac", "plot_flight_time_vs_ac",
     "plot_flight_time_vs_alpha_max", "plot_flight_time_vs_phase", "plot_thrust_ratio_vs_ac",
-    "save_png", "write_study_figures",
+    "save_png", "write_line_figures",
 ]
 
 Record = dict[str, Any]
@@ -39,15 +42,11 @@ def _axes(ax=None):
     return fig, ax
 
 
-def _finite(value: Any) -> bool:
-    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
-
-
 def _series(records: Iterable[Record], x: str, y: str, split: Sequence[str]) -> dict[str, tuple[list, list]]:
     """Ok records grouped by the ``split`` columns, sorted by ``x``."""
     groups: dict[str, list[tuple[float, float]]] = {}
     for r in records:
-        if r.get("status") != "ok" or not _finite(r.get(x)) or not _finite(r.get(y)):
+        if r.get("status") != "ok" or not is_finite(r.get(x)) or not is_finite(r.get(y)):
             continue
         label = _label(r, split)
         groups.setdefault(label, []).append((r[x], r[y]))
@@ -145,7 +144,7 @@ def plot_constant_pitch_error_vs_ac(records: Sequence[Record], ax=None):
     groups: dict[str, list[tuple[float, float]]] = {}
     split = _others(records, "a_c_mm_s2")
     for r in records:  # a property of the transfer, not of the optimum: drawn for every case
-        if _finite(r.get("constant_pitch_relative_error")) and _finite(r.get("a_c_mm_s2")):
+        if is_finite(r.get("constant_pitch_relative_error")) and is_finite(r.get("a_c_mm_s2")):
             groups.setdefault(_label(r, split), []).append((r["a_c_mm_s2"], 100 * r["constant_pitch_relative_error"]))
     for label, pts in groups.items():
         x, y = zip(*sorted(pts))
@@ -196,26 +195,8 @@ def plot_flight_time_vs_phase(records: Sequence[Record], ax=None):
     return fig, ax
 
 
-def write_study_figures(records: Sequence[Record], directory: str | os.PathLike, dpi: int = 120) -> list[Path]:
-    """Write the figures that the study's swept axes call for, as PNG in ``directory``.
-
-    A study over a_c and a second axis (target radius or alpha_max) of at least
-    :data:`~esail_ocp.studies.maps.MAP_MIN_ROWS` values gets the maps of
-    :func:`esail_ocp.studies.maps.write_map_figures` (and their CSV) instead of lines.
-
-    Returns
-    -------
-    list of pathlib.Path
-        The files written (none if no case is ok).
-    """
-    records = list(records)
-    if not any(r.get("status") == "ok" for r in records):
-        return []
-    from esail_ocp.studies.maps import MAP_MIN_ROWS, map_axis, write_map_figures
-
-    y_column = map_axis(records)
-    if y_column is not None and len({r.get(y_column) for r in records}) >= MAP_MIN_ROWS:
-        return write_map_figures(records, directory, dpi)  # a_c against a second axis: maps, not many lines
+def write_line_figures(records: Sequence[Record], directory: str | os.PathLike, dpi: int = 120) -> list[Path]:
+    """Write, as PNG in ``directory``, the line figures of each axis that varies in ``records``; returns the paths."""
     chosen = []
     if _varying(records, "a_c_mm_s2"):
         chosen += [("flight_time_vs_ac", plot_flight_time_vs_ac), ("thrust_ratio_vs_ac", plot_thrust_ratio_vs_ac),
@@ -229,12 +210,9 @@ def write_study_figures(records: Sequence[Record], directory: str | os.PathLike,
 
 
 def save_png(fig: Any, directory: str | os.PathLike, name: str, dpi: int = 120) -> Path:
-    """Write ``fig`` as ``directory/name.png`` atomically (through a temporary file), close it, return the path."""
+    """Write ``fig`` as ``directory/name.png`` atomically (:func:`~esail_ocp.studies.store.atomic_write`), close it."""
     import matplotlib.pyplot as plt
 
-    directory = Path(directory)
-    path, tmp = directory / f"{name}.png", directory / f".{name}.tmp.png"
-    fig.savefig(tmp, dpi=dpi)
-    os.replace(tmp, path)
+    path = atomic_write(Path(directory) / f"{name}.png", lambda tmp: fig.savefig(tmp, format="png", dpi=dpi))
     plt.close(fig)
     return path

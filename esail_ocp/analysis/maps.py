@@ -18,7 +18,6 @@ from __future__ import annotations
 
 import csv
 import io
-import math
 import os
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
@@ -27,6 +26,9 @@ from typing import Any
 
 import numpy as np
 
+from esail_ocp.analysis.plot import save_png
+from esail_ocp.constants import DAY, YEAR
+from esail_ocp.studies.records import csv_cell, is_finite
 from esail_ocp.studies.refine import Refinement
 from esail_ocp.studies.store import atomic_write_text
 
@@ -50,7 +52,7 @@ MAP_CSV_COLUMNS: tuple[str, ...] = (
 )
 """Columns of ``map.csv``: one row per cell; the values are empty where the case is not ``ok``."""
 
-_DAYS_PER_YEAR = 365.25
+_DAYS_PER_YEAR = YEAR / DAY
 _STATUSES = ("ok", "unverified", "failed", "missing")
 
 
@@ -86,9 +88,8 @@ class MapGrid:
         out = np.full(self.status.shape, np.nan)
         for (i, j), record in np.ndenumerate(self.records):
             if self.status[i, j] == "ok":
-                v = record.get(column)
-                if isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v):
-                    out[i, j] = v
+                if is_finite(record.get(column)):
+                    out[i, j] = record[column]
         return out
 
     def counts(self) -> dict[str, int]:
@@ -397,23 +398,13 @@ def write_eq5_rows(grids: Sequence[MapGrid], path: str | os.PathLike, tolerance:
     writer = csv.DictWriter(out, fieldnames=EQ5_ROW_COLUMNS, lineterminator="\n")
     writer.writeheader()
     for row in eq5_rows(grids, tolerance):
-        writer.writerow({k: _cell(v) for k, v in row.items()})
+        writer.writerow({k: csv_cell(v) for k, v in row.items()})
     path = Path(path)
     atomic_write_text(path, out.getvalue())
     return path
 
 
 # --------------------------------------------------------------------------- files
-
-
-def _cell(value: Any) -> str:
-    if value is None or (isinstance(value, float) and not math.isfinite(value)):
-        return ""
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, float):
-        return repr(value)
-    return str(value)
 
 
 def write_map_csv(grids: Sequence[MapGrid], path: str | os.PathLike, tolerance: float = EQ5_TOLERANCE) -> Path:
@@ -429,7 +420,7 @@ def write_map_csv(grids: Sequence[MapGrid], path: str | os.PathLike, tolerance: 
                 get = shown.get
                 ratio, t_f = get("thrust_ratio_eq5"), get("t_f_days")
                 holds = None if ratio is None else abs(ratio - 1.0) <= tolerance
-                writer.writerow([_cell(v) for v in (
+                writer.writerow([csv_cell(v) for v in (
                     grid.label, float(a_c), grid.y_column, float(y), grid.status[i, j], t_f,
                     None if t_f is None else t_f / _DAYS_PER_YEAR, ratio, holds, get("coast_fraction"),
                     get("coast_arcs"), get("revolutions"), r.get("case_id"))])
@@ -451,8 +442,6 @@ def write_map_figures(records: Sequence[Mapping[str, Any]], directory: str | os.
     if y_column is None:
         return []
     grids = map_grids(records, y_column)
-    from esail_ocp.studies.plot import save_png
-
     directory = Path(directory)
     paths = [write_map_csv(grids, directory / "map.csv"), write_eq5_rows(grids, directory / "eq5_rows.csv")]
     for name, plot in (("map_flight_time", plot_flight_time_map), ("map_thrust_ratio", plot_thrust_ratio_map),
