@@ -25,7 +25,7 @@ __all__ = ["Case", "Study", "case_key"]
 def _axis_values(name: str, values: Any, bases: Sequence[Any]) -> tuple[float, ...]:
     """The values of one axis as distinct finite floats, each accepted by every base transfer."""
     if not all(is_dataclass(base) and name in {f.name for f in fields(base)} for base in bases):
-        raise ValueError(f"axes: {name!r} is not a field of the base transfer {bases[0]!r}")
+        raise ValueError(f"axes: {name!r} is not a field of {type(bases[0]).__name__}")
     if isinstance(values, (int, float)):
         values = (values,)
     try:
@@ -154,7 +154,7 @@ class Study:
 
     name: str
     problem: Any
-    axes: Mapping[str, Sequence[float]] = field(default_factory=dict)
+    axes: Mapping[str, Sequence[float]] = field(default_factory=dict, hash=False)
     product: str = "grid"
     continuation_axis: str | None = None
     descending: bool = True

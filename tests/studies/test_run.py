@@ -112,6 +112,13 @@ def test_bad_definitions_fail_before_any_solve_naming_the_field(kw, field):
     assert field in str(info.value)
 
 
+def test_any_transfer_field_is_an_axis():
+    study = Study("r0", "earth-mars", axes={"initial_radius": (0.9 * AU, 1.1 * AU)})  # no Study field of its own
+    assert [c.problem.initial_radius for c in study.cases()] == [0.9 * AU, 1.1 * AU]
+    with pytest.raises(ValueError, match="'departure' is not a field of Transfer"):
+        Study("d", "earth-mars", axes={"departure": (0.0,)})
+
+
 def test_unknown_problem_message_lists_known_names():
     with pytest.raises(ValueError, match="problem: unknown problem 'earth-jupiter'.*earth-mars"):
         Study("x", "earth-jupiter", axes={"characteristic_acceleration": ac_values(0.1)})
