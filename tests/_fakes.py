@@ -105,6 +105,9 @@ def ac_values(*mm_s2):
     return tuple(v * MM_PER_S2 for v in mm_s2)
 
 
+_AXES = ("characteristic_acceleration", "target_radius", "alpha_max", "target_phase")
+
+
 def small_study(**kw) -> Study:
     """Two targets over six a_c; an axis given as a keyword (``alpha_max=...``) replaces or adds that axis."""
     axes = {"characteristic_acceleration": ac_values(0.05, 0.08, 0.1, 0.15, 0.2, 0.25)}
@@ -114,8 +117,6 @@ def small_study(**kw) -> Study:
     defaults.update(kw)
     return Study(**defaults)
 
-
-_AXES = ("characteristic_acceleration", "target_radius", "alpha_max", "target_phase")
 
 
 def summary_text(directory: Path) -> str:

@@ -6,6 +6,7 @@ the offending field.  :mod:`esail_ocp.studies.run` runs it.
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import itertools
 import json
@@ -316,17 +317,21 @@ def _asdict(obj: Any) -> Any:
     return repr(obj)
 
 
+@functools.cache
+def _default_options() -> dict[str, Any]:
+    from esail_ocp.mintime.problem import Collocation
+
+    return asdict(Collocation())
+
+
 def case_key(problem: Any, options: Any) -> str:
     """Hash of the physics and the effective numerics of a case: the key of its record.
 
     ``options=None`` is hashed as the solver's default ``Collocation()``, so that
     records solved under old defaults are not taken for new ones.
     """
-    if options is None:
-        from esail_ocp.mintime.problem import Collocation
-
-        options = Collocation()
-    payload = json.dumps({"problem": _asdict(problem), "options": _asdict(options)}, sort_keys=True, default=repr)
+    numerics = _default_options() if options is None else _asdict(options)
+    payload = json.dumps({"problem": _asdict(problem), "options": numerics}, sort_keys=True, default=repr)
     return "c" + hashlib.sha1(payload.encode()).hexdigest()[:12]
 
 
