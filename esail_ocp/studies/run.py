@@ -39,7 +39,6 @@ from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
-from esail_ocp.mintime.record import constant_pitch_comparison
 from esail_ocp.studies.balance import case_cost
 from esail_ocp.studies.definition import Case, Study
 from esail_ocp.studies.executors import ProgressBar, SerialExecutor, resolve_executor, usable_cores
@@ -58,7 +57,7 @@ from esail_ocp.studies.tasks import MinTimeSolver, Provenance, SolveCase, run_ca
 
 __all__ = [
     "Case", "MinTimeSolver", "ProgressBar", "SerialExecutor", "Study", "StudyExecutionError", "StudyResult",
-    "StudyRun", "constant_pitch_comparison", "run_study",
+    "StudyRun", "run_study",
 ]
 
 _SUMMARY_EVERY_CASE = 500

@@ -23,9 +23,10 @@ from pathlib import Path
 import pytest
 
 from esail_ocp.constants import AU, MM_PER_S2
+from esail_ocp.mintime.record import constant_pitch_comparison
 from esail_ocp.problems.transfers import EARTH_MARS, EARTH_VENUS
 from esail_ocp.studies.records import RECORD_COLUMNS, read_summary
-from esail_ocp.studies.run import ProgressBar, Study, constant_pitch_comparison, run_study
+from esail_ocp.studies.run import ProgressBar, Study, run_study
 from esail_ocp.studies.store import JSONWarmStart, ResultStore
 from tests._fakes import (
     FakeResult,
