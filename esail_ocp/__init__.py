@@ -11,13 +11,15 @@ The wings, lowest first (a wing imports only those before it):
 - :mod:`esail_ocp.dynamics`: the model, Eqs. (5)-(13), the propagator;
 - :mod:`esail_ocp.collocation`: generic LGR collocation (no E-sail code);
 - :mod:`esail_ocp.mintime`: the minimum-time problem, solver and result;
-- :mod:`esail_ocp.studies`: parameter studies (definition, run, store);
+- :mod:`esail_ocp.problems`: the named transfers (the top-level ``problems/`` folder, installed under
+  that name), found by :func:`get_problem`; a study may name its transfer;
+- :mod:`esail_ocp.studies`: parameter studies (definition, run, store); the named studies,
+  :mod:`esail_ocp.problems.studies`, found by :func:`get_study`, come after it;
 - :mod:`esail_ocp.analysis`: what a study's records say (Eq. (5) bands, maps, figures);
-- :mod:`esail_ocp.paper`: the paper's reproduction;
+- :mod:`esail_ocp.paper`: the paper's reproduction (its two rendezvous are named transfers);
 - :mod:`esail_ocp.cli`: the ``esail-ocp`` command.
 
-The named problems and studies, :mod:`esail_ocp.problems` (the top-level ``problems/`` folder,
-installed under that name), are found by :func:`get_problem` and :func:`get_study`.
+``tests/test_import_graph.py`` checks the order.
 """
 
 from __future__ import annotations

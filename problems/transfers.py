@@ -11,14 +11,18 @@ from __future__ import annotations
 
 import math
 
+from esail_ocp.constants import AU, MARS_RADIUS, MM_PER_S2, VENUS_RADIUS
 from esail_ocp.mintime.problem import Transfer
-from esail_ocp.paper.cases import EARTH_MARS, EARTH_VENUS
 from esail_ocp.validation import lookup
 
 __all__ = ["EARTH_MARS", "EARTH_VENUS", "EARTH_MARS_PHASED", "PROBLEMS", "get_problem"]
 
-# The paper's two rendezvous are defined once, beside the rest of the paper's cases (esail_ocp.paper.cases).
-
+EARTH_MARS = Transfer(name="earth-mars", initial_radius=AU, target_radius=MARS_RADIUS,
+                      characteristic_acceleration=0.1 * MM_PER_S2)
+"""The paper's minimum-time Earth-Mars rendezvous: 1782 days, 1617 days thrusting."""
+EARTH_VENUS = Transfer(name="earth-venus", initial_radius=AU, target_radius=VENUS_RADIUS,
+                       characteristic_acceleration=0.1 * MM_PER_S2)
+"""Earth-Venus rendezvous with the paper's a_c (orbit lowering, alpha = -alpha_max; no value in the paper)."""
 EARTH_MARS_PHASED = EARTH_MARS.with_overrides(name="earth-mars-phased", target_phase=math.radians(60.0))
 """Earth-Mars meeting Mars itself, Mars 60 deg ahead of the spacecraft at departure (illustrative)."""
 

@@ -17,7 +17,6 @@ import numpy as np
 from esail_ocp.constants import AU, DAY, MARS_RADIUS, MM_PER_S2, MU_SUN, VENUS_RADIUS, YEAR
 from esail_ocp.dynamics import analytic
 from esail_ocp.dynamics.propagate import Trajectory, flyby_time, propagate_constant_pitch
-from esail_ocp.mintime.problem import Transfer
 
 PAPER_CHARACTERISTIC_ACCELERATION = 0.1 * MM_PER_S2
 """a_c of Figs. 1-3 and of the flyby and transfer examples [m/s^2]."""
@@ -25,20 +24,6 @@ PAPER_PITCH_ANGLE = np.radians(30.0)
 """alpha = alpha_max of Figs. 1-3 [rad]."""
 PAPER_SPAN = 10.0 * YEAR
 """The ten-year interval of Figs. 1-4 [s]."""
-EARTH_MARS = Transfer(
-    name="earth-mars",
-    initial_radius=AU,
-    target_radius=MARS_RADIUS,
-    characteristic_acceleration=PAPER_CHARACTERISTIC_ACCELERATION,
-)
-"""The paper's minimum-time Earth-Mars rendezvous: 1782 days, 1617 days thrusting."""
-EARTH_VENUS = Transfer(
-    name="earth-venus",
-    initial_radius=AU,
-    target_radius=VENUS_RADIUS,
-    characteristic_acceleration=PAPER_CHARACTERISTIC_ACCELERATION,
-)
-"""Earth-Venus rendezvous with the paper's a_c (orbit lowering, alpha = -alpha_max; no value in the paper)."""
 FIG4_PITCH_DEG = (30.0, 20.0, 10.0, 1.0)
 """|alpha| values of Fig. 4 [deg]."""
 

@@ -18,14 +18,8 @@ from pathlib import Path
 import numpy as np
 
 from esail_ocp.constants import DAY, MM_PER_S2
-from esail_ocp.paper.cases import (
-    EARTH_MARS,
-    EARTH_VENUS,
-    PaperNumber,
-    paper_numbers,
-    radial_error_grid,
-    spiral_comparison,
-)
+from esail_ocp.paper.cases import PaperNumber, paper_numbers, radial_error_grid, spiral_comparison
+from esail_ocp.problems import EARTH_MARS, EARTH_VENUS
 
 DEFAULT_OUT = Path("results") / "reproduction"
 
