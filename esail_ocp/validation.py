@@ -1,6 +1,11 @@
-"""Input checks shared by the public functions: each names the parameter and its range.
+"""Input checks shared by the public functions and the dataclasses: each names the parameter and its range.
 
-Every check converts its input once, rejects a wrong type with ``TypeError`` and a
+The range of each quantity is defined once, as a field specification (:class:`Real`, :class:`Int`,
+:class:`Bool`, :class:`Choice`, :class:`Text`, :class:`Instance`): the dataclasses of the package declare a
+``FIELDS`` table of them, checked by :func:`check_fields` in ``__post_init__``, and the array functions of
+:mod:`esail_ocp.dynamics` use the same constants (:data:`CHARACTERISTIC_ACCELERATION`, :data:`PITCH_LIMIT`, ...).
+
+Every array check converts its input once, rejects a wrong type with ``TypeError`` and a
 wrong value (NaN, inf, out of range, wrong shape) with ``ValueError``, and the
 message always names the argument, its unit and its allowed range, and shows the
 offending element (with its index for an array), never a neighbouring valid one.
@@ -8,19 +13,24 @@ offending element (with its index for an array), never a neighbouring valid one.
 
 from __future__ import annotations
 
+import dataclasses
+import importlib
 import math
-from typing import TypeVar
+from dataclasses import dataclass
+from typing import Any, ClassVar, TypeVar
 
 import numpy as np
 
 from esail_ocp.constants import ALPHA_MAX_DEFAULT, MM_PER_S2, MU_SUN
 
 __all__ = [
-    "IPOPT_LINEAR_SOLVERS", "MAX_CHARACTERISTIC_ACCELERATION", "MAX_OUTPUT_TIMES", "MAX_PROPAGATION_REVOLUTIONS",
-    "SPEED_OF_LIGHT",
-    "as_real_array", "check_characteristic_acceleration", "check_finite", "check_pitch_angle", "check_positive",
-    "check_propagation_span", "check_real_scalar", "check_state", "check_times", "check_tolerance", "lookup",
-    "orbital_period",
+    "ANGLE", "ANGULAR_MOMENTUM", "CHARACTERISTIC_ACCELERATION", "IPOPT_LINEAR_SOLVERS",
+    "FRACTION", "MAX_CHARACTERISTIC_ACCELERATION", "MAX_OUTPUT_TIMES", "MAX_PROPAGATION_REVOLUTIONS", "PITCH_LIMIT",
+    "POSITIVE", "RADIUS", "SPEED_OF_LIGHT", "THROTTLE",
+    "Bool", "Choice", "Instance", "Int", "Real", "Spec", "Text", "Validated",
+    "as_real_array", "check_field", "check_fields", "check_finite", "check_pitch_angle",
+    "check_propagation_span", "check_state", "check_times", "lookup", "orbital_period",
+    "pitch_range",
 ]
 
 T = TypeVar("T")
@@ -39,10 +49,6 @@ MAX_PROPAGATION_REVOLUTIONS = 2_000.0
 """Largest propagation span, in periods of the initial orbit: at tolerance 1e-12 CVODES takes a few
 hundred steps per revolution, so this bounds one call to well under a minute (the paper's longest
 transfer is a few revolutions; a 100-year flyby horizon at 1 AU is 100)."""
-
-
-def _shown(value) -> str:
-    return f"{value:.6g}" if isinstance(value, float) else repr(value)
 
 
 def as_real_array(name: str, value, unit: str = "") -> np.ndarray:
@@ -80,48 +86,8 @@ def _bad_element(arr: np.ndarray, bad: np.ndarray) -> str:
 
 
 def check_finite(name: str, value, unit: str = "") -> np.ndarray:
-    """``value`` as a float array with every element finite; else ValueError naming the bad element."""
-    arr = as_real_array(name, value, unit)
-    bad = ~np.isfinite(arr)
-    if np.any(bad):
-        unit_text = f" [{unit}]" if unit else ""
-        raise ValueError(f"{name} must be finite{unit_text}, allowed range (-inf, inf) without NaN; "
-                         f"got {_bad_element(arr, bad)}")
-    return arr
-
-
-def check_positive(name: str, value, unit: str):
-    """Return ``value`` if every element is finite and > 0, else raise ValueError naming it."""
-    arr = as_real_array(name, value, unit)
-    if arr.size == 0:
-        raise ValueError(f"{name} must be finite and > 0 {unit}, allowed range (0, inf); got an empty array")
-    bad = ~(np.isfinite(arr) & (arr > 0.0))
-    if np.any(bad):
-        raise ValueError(f"{name} must be finite and > 0 {unit}, allowed range (0, inf); got {_bad_element(arr, bad)}")
-    return value
-
-
-def check_real_scalar(name: str, value, unit: str = "", low: float = -math.inf, high: float = math.inf,
-                      *, low_open: bool = False, high_open: bool = False) -> float:
-    """A finite real scalar in [low, high] (ends open on request) as a float; names ``name`` otherwise."""
-    arr = as_real_array(name, value, unit)
-    left, right = "(" if low_open or low == -math.inf else "[", ")" if high_open or high == math.inf else "]"
-    allowed = f"{left}{low:g}, {high:g}{right}" + (f" {unit}" if unit else "")
-    if arr.ndim != 0 and arr.size != 1:
-        raise ValueError(f"{name} must be a single real number in {allowed}; got an array of shape {arr.shape}")
-    x = float(arr.reshape(()))
-    inside = math.isfinite(x) and (low < x if low_open else low <= x) and (x < high if high_open else x <= high)
-    if not inside:
-        if high == math.inf and low > -math.inf:
-            bound = f" and {'>' if low_open else '>='} {low:g}" + (f" {unit}" if unit else "")
-            raise ValueError(f"{name} must be finite{bound}, allowed range {allowed}; got {x:.6g}")
-        raise ValueError(f"{name} must be a finite number in {allowed}; got {x:.6g}")
-    return x
-
-
-def check_tolerance(name: str, value) -> float:
-    """An integrator tolerance: a finite number in (0, 1)."""
-    return check_real_scalar(name, value, "", 0.0, 1.0, low_open=True, high_open=True)
+    """``value`` as a float array (possibly empty) with every element finite; else ValueError naming the bad one."""
+    return Real(unit=unit).array(name, value, empty=True)
 
 
 MAX_CHARACTERISTIC_ACCELERATION = 1.0
@@ -129,21 +95,221 @@ MAX_CHARACTERISTIC_ACCELERATION = 1.0
 error (mm/s^2 given as m/s^2), and near 1e297 m/s^2 a_c r_earth overflows."""
 
 
-def check_characteristic_acceleration(value) -> float:
-    """Validate a characteristic acceleration a_c [m/s^2]: in (0, 1) m/s^2 (the bad element is shown)."""
-    arr = as_real_array("characteristic_acceleration", value, "m/s^2")
-    bad = ~(np.isfinite(arr) & (arr > 0.0) & (arr < MAX_CHARACTERISTIC_ACCELERATION))
-    if arr.size == 0 or np.any(bad):
-        if arr.size:
+class Spec:
+    """A field specification: what a dataclass declares for each field in its ``FIELDS`` table."""
+
+    def check(self, name: str, value: Any) -> Any:
+        """``value`` converted (an int, a float, a tuple); ValueError naming ``name`` and the allowed values."""
+        raise NotImplementedError
+
+
+@dataclass(frozen=True)
+class Real(Spec):
+    """A real number in ``[lo, hi]`` (either end open on request); None allowed if ``optional``.
+
+    ``shown = (unit, size)`` repeats the range and the value in a second unit (deg, mm/s^2); ``note`` is
+    appended to the range in the message.  :meth:`check` is the dataclass field check (ValueError for any bad
+    value); :meth:`scalar` and :meth:`array` are the checks of the array functions (TypeError for a wrong type).
+    """
+
+    lo: float = -math.inf
+    hi: float = math.inf
+    unit: str = ""
+    lo_open: bool = False
+    hi_open: bool = False
+    optional: bool = False
+    shown: tuple[str, float] | None = None
+    note: str = ""
+
+    def _range(self, size: float = 1.0, unit: str | None = None) -> str:
+        unit = self.unit if unit is None else unit
+        left = "(" if self.lo_open or self.lo == -math.inf else "["
+        right = ")" if self.hi_open or self.hi == math.inf else "]"
+        return f"{left}{self.lo / size:g}, {self.hi / size:g}{right}" + (f" {unit}" if unit else "")
+
+    def _fail(self, name: str, got: str) -> ValueError:
+        bounds = [f"{'>' if self.lo_open else '>='} {self.lo:g}"] if self.lo > -math.inf else []
+        bounds += [f"{'<' if self.hi_open else '<='} {self.hi:g}"] if self.hi < math.inf else []
+        allowed = self._range() + (f" = {self._range(self.shown[1], self.shown[0])}" if self.shown else "")
+        note = f" ({self.note})" if self.note else ""
+        must = ", ".join(["finite", *bounds][:-1]) + " and " + bounds[-1] if bounds else "finite"
+        return ValueError(f"{name} must be {must}"
+                          f"{' ' + self.unit if bounds and self.unit else ''}, allowed range {allowed}{note}; "
+                          f"got {got}")
+
+    def inside(self, x):
+        """Elementwise (a float or a float array): finite and within the range."""
+        low = x > self.lo if self.lo_open else x >= self.lo
+        return (math.isfinite(x) if isinstance(x, float) else np.isfinite(x)) & low & (
+            x < self.hi if self.hi_open else x <= self.hi)
+
+    def array(self, name: str, value, empty: bool = False) -> np.ndarray:
+        """``value`` as a float array (non-empty unless ``empty``) with every element in range; the first bad
+        element is shown."""
+        arr = as_real_array(name, value, self.unit)
+        if arr.ndim == 0 and self.inside(float(arr)):  # a scalar in range, without numpy's reductions
+            return arr
+        bad = ~self.inside(arr)
+        if arr.size == 0 and not empty:
+            raise self._fail(name, "an empty array")
+        if np.any(bad):
             first = float(arr.ravel()[np.flatnonzero(bad)[0]])
-            shown = f"{_bad_element(arr, bad)} m/s^2 = {first / MM_PER_S2:g} mm/s^2"
-        else:
-            shown = "an empty array"
-        raise ValueError(
-            "characteristic_acceleration must be > 0 m/s^2 (allowed range (0, 1) m/s^2, "
-            f"MAX_CHARACTERISTIC_ACCELERATION; 0.1 mm/s^2 = 1e-4 m/s^2 in the paper); got {shown}"
-        )
-    return value
+            shown = f" = {first / self.shown[1]:.6g} {self.shown[0]}" if self.shown else ""
+            raise self._fail(name, _bad_element(arr, bad) + (f" {self.unit}" if self.unit else "") + shown)
+        return arr
+
+    def scalar(self, name: str, value) -> float:
+        """``value`` as a float, a single real number in range."""
+        arr = as_real_array(name, value, self.unit)
+        if arr.size != 1:
+            raise ValueError(f"{name} must be a single real number in {self._range()}; got an array of shape "
+                             f"{arr.shape}")
+        return float(self.array(name, arr.reshape(())))
+
+    def check(self, name: str, value) -> float | None:
+        """The field check: the value as a float (or None if optional); ValueError naming ``name`` otherwise."""
+        if value is None and self.optional:
+            return None
+        if isinstance(value, float) and self.inside(value):  # the common case, without numpy's allocations
+            return float(value)
+        try:
+            return self.scalar(name, value)
+        except TypeError as exc:  # a dataclass field rejects every bad value alike: they come from files and CLIs
+            raise ValueError(str(exc)) from None
+
+
+@dataclass(frozen=True)
+class Int(Spec):
+    """An integer in ``[lo, hi]`` (a float with an integer value is accepted, ``True`` is not)."""
+
+    lo: int
+    hi: int
+
+    def check(self, name: str, value) -> int:
+        whole = isinstance(value, int) or isinstance(value, float) and value.is_integer()
+        if isinstance(value, bool) or not whole or not self.lo <= value <= self.hi:
+            raise ValueError(f"{name} must be an integer in [{self.lo}, {self.hi}], got {value!r}")
+        return int(value)
+
+
+@dataclass(frozen=True)
+class Bool(Spec):
+    """True or False (not 1, not "yes")."""
+
+    def check(self, name: str, value) -> bool:
+        if not isinstance(value, bool):
+            raise ValueError(f"{name} must be True or False, got {value!r}")
+        return value
+
+
+@dataclass(frozen=True)
+class Choice(Spec):
+    """One of ``values`` (a container, or a callable returning one, read at check time); with ``many``, a tuple of
+    them (a single string is one)."""
+
+    values: Any
+    many: bool = False
+
+    def check(self, name: str, value):
+        known = self.values() if callable(self.values) else self.values
+        items = tuple(value) if self.many and isinstance(value, (list, tuple)) else (value,)
+        if not all(isinstance(v, str) and v in known for v in items):
+            raise ValueError(f"{name} must be {'a subset' if self.many else 'one'} of {tuple(known)}, got {value!r}")
+        return items if self.many else value
+
+
+@dataclass(frozen=True)
+class Text(Spec):
+    """A non-empty string without any of the characters of ``forbidden``."""
+
+    forbidden: str = ""
+
+    def check(self, name: str, value) -> str:
+        if not isinstance(value, str) or not value.strip() or any(c in value for c in self.forbidden):
+            without = f" without {', '.join(repr(c) for c in self.forbidden)}" if self.forbidden else ""
+            raise ValueError(f"{name} must be a non-empty string{without}, got {value!r}")
+        return value
+
+
+@dataclass(frozen=True)
+class Instance(Spec):
+    """An instance of the class ``kind``, or of the class a dotted path names (imported at check time)."""
+
+    kind: type | str
+    optional: bool = False
+
+    def check(self, name: str, value):
+        module, _, attr = self.kind.rpartition(".") if isinstance(self.kind, str) else ("", "", "")
+        kind = getattr(importlib.import_module(module), attr) if module else self.kind
+        if not (isinstance(value, kind) or value is None and self.optional):
+            raise ValueError(f"{name} must be an {kind.__module__}.{kind.__qualname__}"
+                             f"{' or None' if self.optional else ''}, got {value!r}")
+        return value
+
+
+def check_fields(obj: Any, prefix: str = "") -> None:
+    """Check (and convert in place) every field of the frozen dataclass ``obj`` against ``type(obj).FIELDS``."""
+    for name, spec in type(obj).FIELDS.items():
+        object.__setattr__(obj, name, spec.check(prefix + name, getattr(obj, name)))
+
+
+_V = TypeVar("_V", bound="Validated")
+
+
+class Validated:
+    """Base of the frozen dataclasses that declare a ``FIELDS`` table: checked when built, copied with changes."""
+
+    FIELDS: ClassVar[dict[str, Spec]] = {}
+    PREFIX: ClassVar[str] = ""  # of the field names in the messages ("refine." for a Refinement)
+
+    def __post_init__(self) -> None:
+        check_fields(self, self.PREFIX)
+
+    def with_overrides(self: _V, **changes: Any) -> _V:
+        """A copy with some fields replaced (validated again)."""
+        return dataclasses.replace(self, **changes)  # type: ignore[type-var]
+
+    def to_dict(self) -> dict[str, Any]:
+        """Plain dictionary of the fields (JSON-serialisable)."""
+        return dataclasses.asdict(self)  # type: ignore[call-overload]
+
+
+def check_field(cls: type, name: str, value: Any, label: str | None = None) -> Any:
+    """One value of the field ``name`` of ``cls`` (a study axis, a CLI option), checked as ``cls`` checks it."""
+    return cls.FIELDS[name].check(label or name, value)
+
+
+CHARACTERISTIC_ACCELERATION = Real(0.0, MAX_CHARACTERISTIC_ACCELERATION, "m/s^2", lo_open=True, hi_open=True,
+                                   shown=("mm/s^2", MM_PER_S2),
+                                   note="MAX_CHARACTERISTIC_ACCELERATION; the paper's 0.1 mm/s^2 is 1e-4 m/s^2")
+"""a_c [m/s^2] of Eq. (1), wherever it is given: a Transfer, a study axis, the dynamics."""
+
+RADIUS = Real(0.0, unit="m", lo_open=True)
+"""An orbit radius [m]; :mod:`esail_ocp.mintime.budget` adds the physical limits (the Sun, the heliopause)."""
+
+PITCH_LIMIT = Real(0.0, math.pi / 2, "rad", lo_open=True, hi_open=True, shown=("deg", math.pi / 180))
+"""alpha_max [rad] of Eq. (1), in (0, 90) deg."""
+
+ANGLE = Real(unit="rad", optional=True)
+"""An angle [rad], any finite value (the target phase, where None is no phasing; a pitch angle)."""
+
+FRACTION = Real(0.0, 1.0, lo_open=True, hi_open=True)
+"""A fraction or a relative tolerance, in (0, 1)."""
+
+POSITIVE = Real(0.0, lo_open=True)
+"""Any finite number > 0 (a width, a limit)."""
+
+THROTTLE = Real(0.0, 1.0)
+"""The throttle eta of Eq. (1), in [0, 1]."""
+
+ANGULAR_MOMENTUM = Real(0.0, unit="m^2/s", lo_open=True)
+"""A specific angular momentum h [m^2/s], > 0."""
+
+
+def pitch_range(alpha_max: float, open_ends: bool = True) -> Real:
+    """Pitch angles [rad] within ``alpha_max`` (|alpha| < 90 deg by default): (-alpha_max, alpha_max), ends closed
+    if not ``open_ends``."""
+    return Real(-alpha_max, alpha_max, "rad", open_ends, open_ends, shown=("deg", math.pi / 180))
 
 
 def check_pitch_angle(value, alpha_max: float = ALPHA_MAX_DEFAULT, allow_zero: bool = True):
@@ -151,15 +317,9 @@ def check_pitch_angle(value, alpha_max: float = ALPHA_MAX_DEFAULT, allow_zero: b
 
     ``allow_zero=False`` also rejects alpha = 0, where Eq. (10) divides by tan(alpha).
     """
-    alpha_max = check_real_scalar("alpha_max", alpha_max, "rad", 0.0, math.pi / 2, low_open=True, high_open=True)
-    arr = as_real_array("pitch_angle", value, "rad")
+    alpha_max = PITCH_LIMIT.scalar("alpha_max", alpha_max)
+    arr = pitch_range(alpha_max * (1 + 1e-12), open_ends=False).array("pitch_angle", value)
     limit = np.degrees(alpha_max)
-    bad = ~(np.isfinite(arr) & (np.abs(arr) <= alpha_max * (1 + 1e-12)))
-    if arr.size == 0 or np.any(bad):
-        shown = "an empty array" if arr.size == 0 else _bad_element(np.degrees(arr), bad)
-        raise ValueError(
-            f"pitch_angle must lie in [-{limit:g}, {limit:g}] deg (alpha_max); got {shown} deg"
-        )
     if not allow_zero and np.any(arr == 0.0):
         raise ValueError(
             f"pitch_angle must be nonzero, in [-{limit:g}, 0) or (0, {limit:g}] deg: Eq. (10) divides by "
@@ -181,8 +341,8 @@ def check_times(name: str, value, *, nonnegative: bool = False, increasing: bool
     if not min_size <= arr.size <= max_size:
         raise ValueError(f"{name} must hold between {min_size} and {max_size} times [s]; got {arr.size}")
     check_finite(name, arr, "s")
-    if nonnegative and np.any(arr < 0.0):
-        raise ValueError(f"{name} must be >= 0 s, allowed range [0, inf); got {_bad_element(arr, arr < 0.0)} s")
+    if nonnegative:
+        Real(0.0, unit="s").array(name, arr)
     if increasing and arr.size > 1:
         steps = np.diff(arr) <= 0.0
         if np.any(steps):
@@ -204,9 +364,7 @@ def check_state(name: str, value) -> np.ndarray:
         raise ValueError(f"{name} must have shape (4,): (r [m], theta [rad], r_dot [m/s], h [m^2/s]); "
                          f"got shape {arr.shape}")
     check_finite(name, arr)
-    if not arr[0] > 0.0:
-        raise ValueError(f"{name}: the radius r = {name}[0] must be > 0 m, allowed range (0, inf); "
-                         f"got {arr[0]:.6g} m")
+    RADIUS.scalar(f"{name}: the radius r = {name}[0]", arr[0])
     for label, speed in (("the radial velocity r_dot = " + name + "[2]", abs(arr[2])),
                          ("the circumferential velocity h / r = " + name + "[3] / " + name + "[0]",
                           abs(arr[3]) / arr[0])):

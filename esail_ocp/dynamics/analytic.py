@@ -6,11 +6,11 @@ spacecraft that starts on a circular orbit and keeps a constant pitch angle
 alpha; the trajectory is then parametric in the angular momentum h (or in the
 auxiliary variable chi of Eq. 7).
 
-Every function checks its input and raises ValueError naming the parameter and
-its allowed range rather than returning NaN: a_c <= 0, |alpha| > alpha_max,
-alpha = 0 where Eq. (10) divides by tan(alpha), an angular momentum past the
-critical one (t > t*, Eq. 13, where Eq. 6 has no real root), non-positive radii,
-and target radii that the constant-pitch spiral never reaches.
+Every public function checks its input once (the kernels it calls, ``_chi``, ``_radius``, ..., do not again)
+and raises ValueError naming the parameter and its range rather than returning NaN: a_c outside (0, 1) m/s^2,
+|alpha| > alpha_max, alpha = 0 where Eq. (10) divides by tan(alpha), non-positive radii; an angular momentum
+past the critical one (t > t*, Eq. 13, where Eq. 6 has no real root) or a target radius the spiral never
+reaches raises :class:`BeyondCriticalTime`, a ValueError.
 
 The module is longer than the house's 400 lines on purpose: it is the paper's
 Eqs. (5)-(13) in order, one function per equation with its check and its
@@ -30,11 +30,13 @@ import numpy as np
 
 from esail_ocp.constants import ALPHA_MAX_DEFAULT, AU, MU_SUN, YEAR
 from esail_ocp.validation import (
-    check_characteristic_acceleration,
+    ANGLE,
+    ANGULAR_MOMENTUM,
+    CHARACTERISTIC_ACCELERATION,
+    RADIUS,
+    Real,
     check_finite,
     check_pitch_angle,
-    check_positive,
-    check_real_scalar,
 )
 
 R_EARTH = AU
@@ -45,13 +47,17 @@ CHI_ROUNDOFF = 1e-12
 :func:`radial_velocity` raises there rather than return a number dominated by round-off (2e11 m/s)."""
 
 
+class BeyondCriticalTime(ValueError):
+    """The spiral asked for at or past t* of Eq. (13), where Eq. (6) has no real root (h >= h*, r beyond its reach)."""
+
+
 def _radial_coefficient(characteristic_acceleration, pitch_angle):
     """k = a_c r_earth cos(alpha) [m^2/s^2], the radial thrust term of Eq. (3) times r."""
     return characteristic_acceleration * R_EARTH * np.cos(pitch_angle)
 
 
 def _check(characteristic_acceleration, pitch_angle, alpha_max, allow_zero=True):
-    check_characteristic_acceleration(characteristic_acceleration)
+    CHARACTERISTIC_ACCELERATION.array("characteristic_acceleration", characteristic_acceleration)
     check_pitch_angle(pitch_angle, alpha_max, allow_zero=allow_zero)
 
 
@@ -81,8 +87,11 @@ def angular_momentum(t, characteristic_acceleration, pitch_angle, h0, *, alpha_m
     Quarta & Mengali, Eq. (5).
     """
     _check(characteristic_acceleration, pitch_angle, alpha_max)
-    check_positive("h0", h0, "m^2/s")
-    t = check_finite("t", t, "s")
+    ANGULAR_MOMENTUM.array("h0", h0)
+    return _angular_momentum(check_finite("t", t, "s"), characteristic_acceleration, pitch_angle, h0)
+
+
+def _angular_momentum(t, characteristic_acceleration, pitch_angle, h0):
     if np.any(t < 0.0):
         raise ValueError(f"t must be >= 0 s (time since the sail was switched on); got {t.min():g} s")
     h = h0 + characteristic_acceleration * R_EARTH * np.sin(pitch_angle) * t
@@ -101,12 +110,16 @@ def chi(h, characteristic_acceleration, pitch_angle, *, alpha_max=ALPHA_MAX_DEFA
     Quarta & Mengali, Eq. (7).
     """
     _check(characteristic_acceleration, pitch_angle, alpha_max)
+    ANGULAR_MOMENTUM.array("h", h)
+    return _chi(h, characteristic_acceleration, pitch_angle)
+
+
+def _chi(h, characteristic_acceleration, pitch_angle):
     h = np.asarray(h, dtype=float)
-    check_positive("h", h, "m^2/s")
     value = 1.0 - 4.0 * _radial_coefficient(characteristic_acceleration, pitch_angle) * h**2 / MU_SUN**2
     if np.any(value < 0.0):
-        h_crit = critical_angular_momentum(characteristic_acceleration, pitch_angle, alpha_max=alpha_max)
-        raise ValueError(
+        h_crit = _critical_angular_momentum(characteristic_acceleration, pitch_angle)
+        raise BeyondCriticalTime(
             f"h must lie in (0, {np.min(h_crit):.9g}] m^2/s, the critical angular momentum "
             "mu / (2 sqrt(a_c r_earth cos alpha)) where Eq. (6) stops having a real root "
             f"(t > t*, Eq. 13); got h = {np.max(h):.9g} m^2/s"
@@ -117,6 +130,10 @@ def chi(h, characteristic_acceleration, pitch_angle, *, alpha_max=ALPHA_MAX_DEFA
 def critical_angular_momentum(characteristic_acceleration, pitch_angle, *, alpha_max=ALPHA_MAX_DEFAULT):
     """Angular momentum at which chi = 0 [m^2/s]: mu / (2 sqrt(a_c r_earth cos alpha)), Eqs. (7), (13)."""
     _check(characteristic_acceleration, pitch_angle, alpha_max)
+    return _critical_angular_momentum(characteristic_acceleration, pitch_angle)
+
+
+def _critical_angular_momentum(characteristic_acceleration, pitch_angle):
     return MU_SUN / (2.0 * np.sqrt(_radial_coefficient(characteristic_acceleration, pitch_angle)))
 
 
@@ -145,7 +162,10 @@ def radius_from_angular_momentum(h, characteristic_acceleration, pitch_angle, *,
     ----------
     Quarta & Mengali, Eqs. (6) and (8).
     """
-    x = chi(h, characteristic_acceleration, pitch_angle, alpha_max=alpha_max)
+    return _radius(h, chi(h, characteristic_acceleration, pitch_angle, alpha_max=alpha_max))
+
+
+def _radius(h, x):
     h = np.asarray(h, dtype=float)
     return 2.0 * h**2 / (MU_SUN * (1.0 + np.sqrt(x)))
 
@@ -157,9 +177,7 @@ def auxiliary_function(chi_value):
     ----------
     Quarta & Mengali, Eq. (11).
     """
-    x = check_finite("chi_value", chi_value)
-    if np.any((x < 0.0) | (x >= 1.0)):
-        raise ValueError(f"chi_value must lie in [0, 1) for Eq. (11); got {x[(x < 0.0) | (x >= 1.0)].ravel()[0]:.6g}")
+    x = Real(0.0, 1.0, hi_open=True).array("chi_value", chi_value, empty=True)
     s = np.sqrt(x)
     # ln[(1 - chi)(1 - sqrt chi)/(1 + sqrt chi)] = ln[(1 - sqrt chi)^2], since 1 - chi = (1 - s)(1 + s);
     # 1 - sqrt(chi) = (1 - chi) / (1 + sqrt(chi)) keeps it accurate as chi -> 1.
@@ -198,9 +216,13 @@ def polar_angle(h, characteristic_acceleration, pitch_angle, h0, *, alpha_max=AL
     Quarta & Mengali, Eqs. (9)-(11).
     """
     _check(characteristic_acceleration, pitch_angle, alpha_max, allow_zero=False)
-    check_positive("h0", h0, "m^2/s")
-    x = chi(h, characteristic_acceleration, pitch_angle, alpha_max=alpha_max)
-    x0 = chi(h0, characteristic_acceleration, pitch_angle, alpha_max=alpha_max)
+    ANGULAR_MOMENTUM.array("h0", h0)
+    ANGULAR_MOMENTUM.array("h", h)
+    return _polar_angle(h, _chi(h, characteristic_acceleration, pitch_angle), h0,
+                        _chi(h0, characteristic_acceleration, pitch_angle), characteristic_acceleration, pitch_angle)
+
+
+def _polar_angle(h, x, h0, x0, characteristic_acceleration, pitch_angle):
     s, s0 = np.sqrt(x), np.sqrt(x0)
     k = _radial_coefficient(characteristic_acceleration, pitch_angle)
     h = np.asarray(h, dtype=float)
@@ -226,11 +248,15 @@ def radial_velocity(h, characteristic_acceleration, pitch_angle, *, alpha_max=AL
     ----------
     Quarta & Mengali, Eqs. (4), (6), (12) and Fig. 2.
     """
-    x = chi(h, characteristic_acceleration, pitch_angle, alpha_max=alpha_max)
+    return _radial_velocity(h, chi(h, characteristic_acceleration, pitch_angle, alpha_max=alpha_max),
+                            characteristic_acceleration, pitch_angle)
+
+
+def _radial_velocity(h, x, characteristic_acceleration, pitch_angle):
     h = np.asarray(h, dtype=float)
     if np.any(x <= CHI_ROUNDOFF):
-        h_crit = critical_angular_momentum(characteristic_acceleration, pitch_angle, alpha_max=alpha_max)
-        raise ValueError(
+        h_crit = _critical_angular_momentum(characteristic_acceleration, pitch_angle)
+        raise BeyondCriticalTime(
             f"h must lie in (0, h*) with h* = {np.min(h_crit):.9g} m^2/s, strictly below the critical angular "
             f"momentum: r_dot is unbounded at chi = 0 (t = t*, Eq. 13); got h = {np.max(h):.9g} m^2/s, "
             f"chi = {np.min(x):.3g} <= CHI_ROUNDOFF = {CHI_ROUNDOFF:g}"
@@ -252,8 +278,11 @@ def osculating_energy(h, characteristic_acceleration, pitch_angle, *, alpha_max=
     Quarta & Mengali, Eq. (12).
     """
     x = chi(h, characteristic_acceleration, pitch_angle, alpha_max=alpha_max)
+    return _energy(h, x, _radius(h, x), characteristic_acceleration, pitch_angle)
+
+
+def _energy(h, x, r, characteristic_acceleration, pitch_angle):
     h = np.asarray(h, dtype=float)
-    r = radius_from_angular_momentum(h, characteristic_acceleration, pitch_angle, alpha_max=alpha_max)
     a_c = characteristic_acceleration
     # mu^2 - 4 a_c r_earth h^2 cos(alpha) = mu^2 chi.
     kinetic_radial = 2.0 * h**2 * a_c**2 * R_EARTH**2 * np.sin(pitch_angle) ** 2 / (MU_SUN**2 * x)
@@ -305,11 +334,15 @@ def critical_time(characteristic_acceleration, pitch_angle, h0=None, *, alpha_ma
             f"pitch_angle must lie in (0, {limit:g}] deg for Eq. (13): an orbit lowering (alpha < 0) "
             "has no critical time"
         )
-    h0 = np.sqrt(MU_SUN * AU) if h0 is None else check_positive("h0", h0, "m^2/s")
-    h_crit = critical_angular_momentum(characteristic_acceleration, pitch_angle, alpha_max=alpha_max)
+    h0 = np.sqrt(MU_SUN * AU) if h0 is None else ANGULAR_MOMENTUM.array("h0", h0)
+    return _critical_time(characteristic_acceleration, pitch_angle, h0)
+
+
+def _critical_time(characteristic_acceleration, pitch_angle, h0):
+    h_crit = _critical_angular_momentum(characteristic_acceleration, pitch_angle)
     beyond = np.asarray(h0) >= h_crit
     if np.any(beyond):
-        raise ValueError(
+        raise BeyondCriticalTime(
             f"h0 must lie in (0, h*) with h* = {np.min(h_crit):.9g} m^2/s, the critical angular momentum of "
             f"Eq. (13): the spiral is already past t*; got h0 = {np.max(h0):.9g} m^2/s"
         )
@@ -325,11 +358,11 @@ def angular_momentum_at_radius(radius, characteristic_acceleration, pitch_angle,
     are never reached.
     """
     _check(characteristic_acceleration, pitch_angle, alpha_max)
-    r = np.asarray(check_positive("radius", radius, "m"), dtype=float)
+    r = RADIUS.array("radius", radius)
     k = _radial_coefficient(characteristic_acceleration, pitch_angle)
     r_crit = MU_SUN / (2.0 * k)
     if np.any(r > r_crit):
-        raise ValueError(
+        raise BeyondCriticalTime(
             f"radius must be <= {np.min(r_crit) / AU:.6g} AU, the largest radius of the constant-pitch spiral "
             f"(reached at t*, Eq. 13); got {np.max(r) / AU:.6g} AU"
         )
@@ -368,10 +401,10 @@ def flight_time_to_radius(
     Quarta & Mengali, Eqs. (5)-(6); Mars flyby 1521 days, Venus flyby 1063 days.
     """
     _check(characteristic_acceleration, pitch_angle, alpha_max, allow_zero=False)
-    r0 = check_positive("initial_radius", initial_radius, "m")
-    rf = np.asarray(check_positive("target_radius", target_radius, "m"), dtype=float)
+    r0 = RADIUS.array("initial_radius", initial_radius)
+    rf = RADIUS.array("target_radius", target_radius)
     h0 = np.sqrt(MU_SUN * r0)
-    r_start = radius_from_angular_momentum(h0, characteristic_acceleration, pitch_angle, alpha_max=alpha_max)
+    r_start = _radius(h0, _chi(h0, characteristic_acceleration, pitch_angle))
     raising = np.asarray(pitch_angle) > 0
     wrong_side = np.where(raising, rf < r_start, rf > r_start)
     if np.any(wrong_side):
@@ -405,10 +438,10 @@ def thrust_time_circle_to_circle(
     ----------
     Quarta & Mengali, Eq. (5) and the last paragraph of "Numerical Simulations".
     """
-    check_characteristic_acceleration(characteristic_acceleration)
+    CHARACTERISTIC_ACCELERATION.array("characteristic_acceleration", characteristic_acceleration)
     check_pitch_angle(pitch_angle, alpha_max, allow_zero=False)
-    r0 = np.asarray(check_positive("initial_radius", initial_radius, "m"), dtype=float)
-    rf = np.asarray(check_positive("target_radius", target_radius, "m"), dtype=float)
+    r0 = RADIUS.array("initial_radius", initial_radius)
+    rf = RADIUS.array("target_radius", target_radius)
     if np.any(r0 == rf):
         raise ValueError("target_radius must differ from initial_radius: there is no transfer to make")
     dh = np.abs(np.sqrt(MU_SUN * rf) - np.sqrt(MU_SUN * r0))
@@ -441,33 +474,34 @@ def analytic_trajectory(
 ) -> AnalyticTrajectory:
     """Evaluate Eqs. (5)-(12) along the times ``t`` [s] from a circular orbit of radius ``initial_radius``.
 
-    Raises ValueError naming ``t`` if any time exceeds the critical time t* of Eq. (13).
+    Raises :class:`BeyondCriticalTime` naming ``t`` if any time exceeds the critical time t* of Eq. (13).
     """
-    _check(characteristic_acceleration, pitch_angle, alpha_max, allow_zero=False)
-    characteristic_acceleration = check_real_scalar("characteristic_acceleration", characteristic_acceleration,
-                                                    "m/s^2", 0.0, low_open=True)
-    pitch_angle = check_real_scalar("pitch_angle", pitch_angle, "rad")
-    initial_radius = check_real_scalar("initial_radius", initial_radius, "m", 0.0, low_open=True)
+    characteristic_acceleration = CHARACTERISTIC_ACCELERATION.scalar("characteristic_acceleration",
+                                                                     characteristic_acceleration)
+    pitch_angle = ANGLE.scalar("pitch_angle", pitch_angle)
+    check_pitch_angle(pitch_angle, alpha_max, allow_zero=False)
+    initial_radius = RADIUS.scalar("initial_radius", initial_radius)
     h0 = np.sqrt(MU_SUN * initial_radius)
     t = check_finite("t", t, "s")
     if pitch_angle > 0:
-        t_star = critical_time(characteristic_acceleration, pitch_angle, h0, alpha_max=alpha_max)
+        t_star = _critical_time(characteristic_acceleration, pitch_angle, h0)
         if np.any(t >= t_star):
-            raise ValueError(
+            raise BeyondCriticalTime(
                 f"t must be < t* = {t_star:.6g} s = {t_star / YEAR:.4g} years (Eq. 13), where Eq. (6) has "
                 f"no real root; got t = {np.max(t):.6g} s"
             )
-    h = angular_momentum(t, characteristic_acceleration, pitch_angle, h0, alpha_max=alpha_max)
     args = (characteristic_acceleration, pitch_angle)
-    r = radius_from_angular_momentum(h, *args, alpha_max=alpha_max)
-    energy = osculating_energy(h, *args, alpha_max=alpha_max)
+    h = ANGULAR_MOMENTUM.array("h", _angular_momentum(t, *args, h0))  # a lowering spiral may run out of h
+    x = _chi(h, *args)
+    r = _radius(h, x)
+    energy = _energy(h, x, r, *args)
     return AnalyticTrajectory(
         t=t,
         h=h,
-        chi=chi(h, *args, alpha_max=alpha_max),
+        chi=x,
         r=r,
-        theta=polar_angle(h, *args, h0, alpha_max=alpha_max),
-        r_dot=radial_velocity(h, *args, alpha_max=alpha_max),
+        theta=_polar_angle(h, x, h0, _chi(h0, *args), *args),
+        r_dot=_radial_velocity(h, x, *args),
         v_theta=h / r,
         energy=energy,
         semimajor_axis=-MU_SUN / (2.0 * energy),

@@ -32,7 +32,7 @@ from functools import cache
 import casadi as ca
 import numpy as np
 
-from esail_ocp.validation import as_real_array, check_finite
+from esail_ocp.validation import THROTTLE, as_real_array, check_finite
 
 STATE_NAMES: tuple[str, ...] = ("r", "theta", "r_dot", "h")
 CONTROL_NAMES: tuple[str, ...] = ("u_r", "u_theta")
@@ -82,9 +82,7 @@ def pitch_controls(pitch_angle, throttle=1.0) -> np.ndarray:
         ``(..., 2)`` array ``throttle * (cos alpha, sin alpha)``.
     """
     alpha = check_finite("pitch_angle", pitch_angle, "rad")
-    eta = check_finite("throttle", throttle)
-    if np.any((eta < 0.0) | (eta > 1.0)):
-        raise ValueError(f"throttle must lie in [0, 1]; got {eta[(eta < 0.0) | (eta > 1.0)].ravel()[0]:.6g}")
+    eta = THROTTLE.array("throttle", throttle, empty=True)
     try:
         np.broadcast_shapes(alpha.shape, eta.shape)
     except ValueError:

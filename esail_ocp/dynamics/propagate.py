@@ -27,14 +27,15 @@ from esail_ocp.dynamics.model import N_CONTROLS, N_STATES, esail_ode, pitch_cont
 from esail_ocp.interrupts import interrupts_reraised
 from esail_ocp.threads import serialised
 from esail_ocp.validation import (
+    CHARACTERISTIC_ACCELERATION,
+    FRACTION,
+    RADIUS,
     as_real_array,
-    check_characteristic_acceleration,
     check_finite,
     check_propagation_span,
-    check_real_scalar,
     check_state,
     check_times,
-    check_tolerance,
+    pitch_range,
 )
 
 DEFAULT_TOLERANCE = 1e-12
@@ -114,7 +115,7 @@ def circular_state(radius: float) -> np.ndarray:
     numpy.ndarray
         ``(r, theta, r_dot, h) = (radius, 0, 0, sqrt(mu_sun radius))``.
     """
-    radius = check_real_scalar("radius", radius, "m", 0.0, low_open=True)
+    radius = RADIUS.scalar("radius", radius)
     return np.array([radius, 0.0, 0.0, np.sqrt(SUN_AU.mu * radius)])
 
 
@@ -208,9 +209,7 @@ def propagate_piecewise(
     The integrator is restarted at every switch time, so that a discontinuous
     control never sits inside a step.
     """
-    check_characteristic_acceleration(characteristic_acceleration)
-    a_c = check_real_scalar("characteristic_acceleration", characteristic_acceleration, "m/s^2", 0.0,
-                            low_open=True) / SUN_AU.acceleration
+    a_c = CHARACTERISTIC_ACCELERATION.scalar("characteristic_acceleration", characteristic_acceleration)
     tk = check_times("switch_times", switch_times, min_size=2)
     x0 = check_state("initial_state", initial_state)
     u = check_finite("controls", controls)
@@ -223,7 +222,7 @@ def propagate_piecewise(
         k = int(np.argmax(throttle > 1.0 + 1e-9))
         raise ValueError(f"controls: |u| is the throttle and must lie in [0, 1]; "
                          f"got |controls[{k}]| = {throttle[k]:.6g}")
-    rtol, atol = check_tolerance("rtol", rtol), check_tolerance("atol", atol)
+    rtol, atol = FRACTION.scalar("rtol", rtol), FRACTION.scalar("atol", atol)
     check_propagation_span(tk[-1] - tk[0], x0[0], "switch_times")
     if t_eval is None:
         t_out = tk.copy()
@@ -231,6 +230,12 @@ def propagate_piecewise(
         t_out = check_times("t_eval", np.ravel(check_finite("t_eval", t_eval, "s")), increasing=False, min_size=0)
     if t_out.size and (t_out.min() < tk[0] or t_out.max() > tk[-1] * (1 + 1e-15) + 1e-9):
         raise ValueError(f"t_eval must lie within [{tk[0]}, {tk[-1]}] s, the span of switch_times")
+    return _propagate(a_c, tk, u, x0, t_out, rtol, atol)
+
+
+def _propagate(characteristic_acceleration, tk, u, x0, t_out, rtol, atol) -> Trajectory:
+    """:func:`propagate_piecewise` on checked inputs (SI; ``u`` of shape (m, 2)): the calls of this module."""
+    a_c = characteristic_acceleration / SUN_AU.acceleration
     order = np.argsort(t_out, kind="stable")
     t_sorted = t_out[order]
     t_unit = SUN_AU.time
@@ -266,13 +271,6 @@ def _law(thrust_model):
         raise TypeError(f"thrust_model must be a thrust law object (a ThrustModel, e.g. "
                         f"esail_ocp.mintime.controls.thrust_law(name)), got {thrust_model!r}")
     return thrust_model
-
-
-def _pitch_angle(value) -> float:
-    alpha = check_real_scalar("pitch_angle", value, "rad")
-    if not abs(alpha) < np.pi / 2:
-        raise ValueError(f"pitch_angle must lie in (-90, 90) deg, got {np.degrees(alpha):.6g} deg")
-    return alpha
 
 
 @serialised
@@ -324,22 +322,22 @@ def propagate_constant_pitch(
     ----------
     Quarta & Mengali, Eqs. (2)-(4); flyby times in "Numerical Simulations".
     """
-    check_characteristic_acceleration(characteristic_acceleration)
-    pitch_angle = _pitch_angle(pitch_angle)
+    a_c = CHARACTERISTIC_ACCELERATION.scalar("characteristic_acceleration", characteristic_acceleration)
+    pitch_angle = pitch_range(np.pi / 2).scalar("pitch_angle", pitch_angle)
     x0 = circular_state(SUN_AU.length) if initial_state is None else check_state("initial_state", initial_state)
     t = check_times("t_eval", np.ravel(check_finite("t_eval", t_eval, "s")), nonnegative=True)
     if stop_radius is not None:
-        stop_radius = check_real_scalar("stop_radius", stop_radius, "m", 0.0, low_open=True)
+        stop_radius = RADIUS.scalar("stop_radius", stop_radius)
     check_propagation_span(t[-1], x0[0], "t_eval")
+    rtol, atol = FRACTION.scalar("rtol", rtol), FRACTION.scalar("atol", atol)
     u = pitch_controls(pitch_angle) if thrust_model is None else _law(thrust_model).acceleration(pitch_angle)
     times = np.concatenate(([0.0], t)) if t[0] > 0.0 else t
     if times.size == 1:
         return Trajectory(t=t, states=np.atleast_2d(x0).copy())
     if stop_radius is None:
-        traj = propagate_piecewise(characteristic_acceleration, [0.0, times[-1]], [u], x0, times, rtol=rtol,
-                                   atol=atol)
+        traj = _propagate(a_c, np.array([0.0, times[-1]]), np.atleast_2d(u), x0, times, rtol, atol)
     else:
-        traj = _march_to_radius(characteristic_acceleration, u, x0, times, stop_radius, rtol, atol)
+        traj = _march_to_radius(a_c, u, x0, times, stop_radius, rtol, atol)
     if t[0] > 0.0:
         traj = Trajectory(t=traj.t[1:], states=traj.states[1:])
     if stop_radius is None:
@@ -369,16 +367,16 @@ def _march_to_radius(characteristic_acceleration, u, x0, times, stop_radius, rto
     for i0 in range(0, len(times) - 1, per_window):
         i1 = min(i0 + per_window, len(times) - 1)
         try:
-            piece = propagate_piecewise(characteristic_acceleration, [times[i0], times[i1]], [u], xs[-1],
-                                        times[i0:i1 + 1], rtol=rtol, atol=atol)
+            piece = _propagate(characteristic_acceleration, times[[i0, i1]], np.atleast_2d(u), xs[-1],
+                               times[i0:i1 + 1], rtol, atol)
             pieces = [piece]
         except RuntimeError:
             pieces = []
             for k in range(i0, i1):  # sample by sample, up to the one where the integration fails
                 start = pieces[-1].states[-1] if pieces else xs[-1]
                 try:
-                    pieces.append(propagate_piecewise(characteristic_acceleration, [times[k], times[k + 1]], [u],
-                                                      start, times[k:k + 2], rtol=rtol, atol=atol))
+                    pieces.append(_propagate(characteristic_acceleration, times[k:k + 2], np.atleast_2d(u), start,
+                                             times[k:k + 2], rtol, atol))
                 except RuntimeError:
                     if not pieces or sign * (pieces[-1].states[-1][0] - stop_radius) < 0.0:
                         raise
@@ -457,11 +455,10 @@ def flyby_time(
     """
     from esail_ocp.dynamics.analytic import flight_time_to_radius
 
-    target_radius = check_real_scalar("target_radius", target_radius, "m", 0.0, low_open=True)
-    initial_radius = check_real_scalar("initial_radius", initial_radius, "m", 0.0, low_open=True)
-    check_characteristic_acceleration(characteristic_acceleration)
-    check_real_scalar("characteristic_acceleration", characteristic_acceleration, "m/s^2", 0.0, low_open=True)
-    _pitch_angle(pitch_angle)
+    target_radius = RADIUS.scalar("target_radius", target_radius)
+    initial_radius = RADIUS.scalar("initial_radius", initial_radius)
+    CHARACTERISTIC_ACCELERATION.scalar("characteristic_acceleration", characteristic_acceleration)
+    pitch_range(np.pi / 2).scalar("pitch_angle", pitch_angle)
     a_eff, alpha_eff = characteristic_acceleration, pitch_angle
     if thrust_model is not None:  # the horizon of the equivalent Eq. (1) sail
         a_eff, alpha_eff = (float(v) for v in _law(thrust_model).equivalent_constant_pitch(

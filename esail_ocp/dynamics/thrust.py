@@ -15,12 +15,11 @@ Electric Sail with Constant Thrust Angle", Eqs. (1) and (5)-(13).
 
 from __future__ import annotations
 
-import math
 from typing import ClassVar
 
 import numpy as np
 
-from esail_ocp.validation import check_finite
+from esail_ocp.validation import CHARACTERISTIC_ACCELERATION, THROTTLE, check_finite, pitch_range
 
 __all__ = ["ThrustModel"]
 
@@ -111,27 +110,16 @@ class ThrustModel:
                                             alpha_max=float(np.max(alpha)))
 
     def _checked_pitch(self, sail_pitch) -> np.ndarray:
-        a = check_finite("sail_pitch", sail_pitch, "rad")
-        limit = self.pitch_limit
-        bad = np.abs(a) > limit * (1 + 1e-6)  # an NLP optimum sits on its bound to Ipopt's tolerance
-        if np.any(bad):
-            raise ValueError(f"sail_pitch must lie in [-{math.degrees(limit):g}, {math.degrees(limit):g}] deg; got "
-                             f"{math.degrees(float(a[bad].ravel()[0])):.6g} deg")
-        return a
+        # an NLP optimum sits on its bound to Ipopt's tolerance
+        return pitch_range(self.pitch_limit * (1 + 1e-6), open_ends=False).array("sail_pitch", sail_pitch, empty=True)
 
     @staticmethod
     def _checked_acceleration(characteristic_acceleration) -> np.ndarray:
-        a_c = check_finite("characteristic_acceleration", characteristic_acceleration, "m/s^2")
-        if np.any(a_c <= 0.0):
-            raise ValueError(f"characteristic_acceleration must be > 0 m/s^2, got {a_c[a_c <= 0.0].ravel()[0]!r}")
-        return a_c
+        return CHARACTERISTIC_ACCELERATION.array("characteristic_acceleration", characteristic_acceleration)
 
     @staticmethod
     def _checked_throttle(throttle) -> np.ndarray:
-        eta = check_finite("throttle", throttle)
-        if np.any((eta < 0.0) | (eta > 1.0)):
-            raise ValueError(f"throttle must lie in [0, 1]; got {eta[(eta < 0.0) | (eta > 1.0)].ravel()[0]:.6g}")
-        return eta
+        return THROTTLE.array("throttle", throttle, empty=True)
 
     @staticmethod
     def _checked_controls(u) -> np.ndarray:

@@ -9,9 +9,11 @@ alpha_max = 0.01 deg), that is hundreds of thousands to millions of NLP variable
 the dense assembly of earlier versions tens of GiB or a process killed by
 ``std::bad_alloc``, with the parametric build still minutes per NLP.
 :func:`check_budget` estimates the size in closed form, in microseconds and without
-allocating, and rejects such a problem with a ValueError naming the field and the limit;
-it also rejects radii that are physically meaningless (below the Sun's surface, plainly in
-the wrong unit, far beyond the heliopause) and transfers longer than a stated horizon.
+allocating, and rejects such a problem with a ValueError naming the field and the limit.
+It reads an already validated :class:`~esail_ocp.mintime.problem.Transfer` and
+:class:`~esail_ocp.mintime.problem.Collocation` and adds only its limits: radii that are
+physically meaningless (below the Sun's surface, plainly in the wrong unit, far beyond the
+heliopause) and transfers longer than a stated horizon.
 
 The revolutions are those of a spiral through circular orbits with h changing at the
 Eq. (5) rate ``c = a_c r_earth sin(alpha_max)``: ``theta_dot = h / r^2 = mu^2 / h^3`` and
@@ -27,9 +29,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
 
 from esail_ocp.constants import AU, MM_PER_S2, MU_SUN, YEAR
+from esail_ocp.mintime.problem import Collocation, Transfer
 
 __all__ = [
     "BudgetEstimate", "BudgetLimits", "MAX_FLIGHT_TIME", "MAX_NLP_VARIABLES", "MAX_RADIUS", "MAX_REVOLUTIONS",
@@ -90,17 +92,7 @@ class BudgetEstimate:
     variables: int
 
 
-def _real(name: str, value: Any) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) and not hasattr(value, "__float__"):
-        raise TypeError(f"{name} must be a real number, got {type(value).__name__} {value!r}")
-    x = float(value)
-    if not math.isfinite(x):
-        raise ValueError(f"{name} must be finite, got {x!r}")
-    return x
-
-
-def _radius(name: str, value: Any, limits: BudgetLimits) -> float:
-    r = _real(name, value)
+def _radius(name: str, r: float, limits: BudgetLimits) -> float:
     if r < limits.sun_radius:
         hint = f"; radii are in metres: {r:g} AU would be {r * AU:.6g} m" if 0 < r < _UNIT_HINT_BELOW else ""
         raise ValueError(f"{name} = {r:.6g} m is inside the Sun: allowed range [{limits.sun_radius:.6g}, "
@@ -112,59 +104,45 @@ def _radius(name: str, value: Any, limits: BudgetLimits) -> float:
     return r
 
 
-def _option(options: Any, name: str, default: Any) -> Any:
-    return default if options is None else getattr(options, name, default)
+def estimate_budget(problem: Transfer, options: Collocation | None = None,
+                    limits: BudgetLimits | None = None) -> BudgetEstimate:
+    """Size of the NLPs of ``problem`` under ``options`` (None: the default :class:`Collocation`).
 
-
-def estimate_budget(problem: Any, options: Any = None, limits: BudgetLimits | None = None) -> BudgetEstimate:
-    """Size of the NLPs of ``problem`` under ``options`` (a Collocation, or None for the defaults).
-
-    Validates the physics first (radii, a_c, alpha_max) and raises ValueError or TypeError
-    naming the field; does not check the limits on time, revolutions and variables.
+    Both are already validated by their own field checks; this checks only the radii against the
+    limits (inside the Sun, beyond MAX_RADIUS), not those on time, revolutions and variables.
     """
     limits = BudgetLimits() if limits is None else limits
+    options = Collocation() if options is None else options
     r0 = _radius("initial_radius", problem.initial_radius, limits)
     rf = _radius("target_radius", problem.target_radius, limits)
-    a_c = _real("characteristic_acceleration", problem.characteristic_acceleration)
-    if not a_c > 0.0:
-        raise ValueError(f"characteristic_acceleration must be > 0 m/s^2, got {a_c!r}")
-    alpha_max = _real("alpha_max", problem.alpha_max)
-    if not 0.0 < alpha_max < 0.5 * math.pi:
-        raise ValueError(f"alpha_max must be in (0, 90) deg, got {math.degrees(alpha_max):.6g} deg")
-    law = getattr(problem, "thrust", None)  # a duck-typed problem without a law flies Eq. (1)
-    rate = a_c * AU * (math.sin(alpha_max) if law is None else law.circumferential_rate)  # Eq. (5)'s dh/dt [m^2/s^2]
+    a_c = problem.characteristic_acceleration
+    rate = a_c * AU * problem.thrust.circumferential_rate  # Eq. (5)'s dh/dt [m^2/s^2] at the law's best pitch
     h0, hf = math.sqrt(MU_SUN * r0), math.sqrt(MU_SUN * rf)
     flight_time = abs(hf - h0) / rate
     revolutions = MU_SUN**2 / (2.0 * rate) * abs(1.0 / h0**2 - 1.0 / hf**2) / (2.0 * math.pi)
-    if getattr(problem, "target_phase", None) is not None:
+    if problem.target_phase is not None:
         revolutions += 1.0  # a phased rendezvous may wait up to one synodic lap
-    heuristics = _option(options, "heuristics", None)
-    per_rev = getattr(heuristics, "intervals_per_revolution", 6)
-    per_rev_phase = getattr(heuristics, "phase_intervals_per_revolution", 12)
-    degree = int(_option(options, "degree", 4))
+    heuristics = options.heuristics
     # min() keeps the arithmetic finite for absurd revolutions; the limits are checked on revolutions first
     revs = min(revolutions, 1e12)
-    first = max(int(_option(options, "intervals", 40)), math.ceil(per_rev * revs))
-    phase = max(int(_option(options, "phase_intervals", 60)), math.ceil(per_rev_phase * revs))
-    if not _option(options, "refine_structure", True):
-        phase = 0
+    first = max(options.intervals, math.ceil(heuristics.intervals_per_revolution * revs))
+    phase = (max(options.phase_intervals, math.ceil(heuristics.phase_intervals_per_revolution * revs))
+             if options.refine_structure else 0)
     intervals = max(first, phase)
-    nodes = intervals * degree + 1
+    nodes = intervals * options.degree + 1
     variables = 4 * nodes + 2 * (nodes - 1) + 1
-    return BudgetEstimate(flight_time, revolutions, first, phase, degree, nodes, variables)
+    return BudgetEstimate(flight_time, revolutions, first, phase, options.degree, nodes, variables)
 
 
-def check_budget(problem: Any, options: Any = None, limits: BudgetLimits | None = None) -> None:
+def check_budget(problem: Transfer, options: Collocation | None = None, limits: BudgetLimits | None = None) -> None:
     """Reject, before any allocation, a problem that is meaningless or too big to solve.
 
     Parameters
     ----------
     problem : Transfer
-        Anything with ``initial_radius``, ``target_radius`` [m], ``characteristic_acceleration``
-        [m/s^2], ``alpha_max`` [rad] and optionally ``target_phase``.
+        A transfer (its fields already checked by :class:`Transfer` itself).
     options : Collocation, optional
-        ``intervals``, ``phase_intervals``, ``degree``, ``refine_structure`` and
-        ``heuristics`` are read; the defaults otherwise.
+        The default :class:`Collocation` if None.
     limits : BudgetLimits, optional
         The module constants by default.
 
@@ -174,13 +152,11 @@ def check_budget(problem: Any, options: Any = None, limits: BudgetLimits | None 
         Naming the field (or the option) and the limit: a radius inside the Sun or beyond
         MAX_RADIUS, an Eq. (5) thrust time beyond MAX_FLIGHT_TIME, more than
         MAX_REVOLUTIONS revolutions, or more than MAX_NLP_VARIABLES NLP variables.
-    TypeError
-        For a field that is not a real number (``True`` is not an acceleration).
     """
     limits = BudgetLimits() if limits is None else limits
     est = estimate_budget(problem, options, limits)
-    a_c_mm = float(problem.characteristic_acceleration) / MM_PER_S2
-    alpha_deg = math.degrees(float(problem.alpha_max))
+    a_c_mm = problem.characteristic_acceleration / MM_PER_S2
+    alpha_deg = math.degrees(problem.alpha_max)
     if est.flight_time > limits.max_flight_time:
         raise ValueError(
             f"characteristic_acceleration = {a_c_mm:g} mm/s^2 with alpha_max = {alpha_deg:g} deg needs an Eq. (5) "

@@ -67,7 +67,8 @@ def analytic_guess(problem: Transfer, flight_time: float | None = None, samples:
     The spiral at ``alpha = +alpha_max`` (raising) or ``-alpha_max`` (lowering)
     reaches the target angular momentum after the Eq. (5) thrust time T5;
     for a longer ``flight_time`` the spiral is slowed down uniformly with a
-    throttle ``T5 / flight_time`` (so Eq. 4 still holds on average).
+    throttle ``T5 / flight_time`` (so Eq. 4 still holds on average).  A target beyond t* of Eq. (13),
+    where the spiral has no real radius, raises :class:`~esail_ocp.dynamics.analytic.BeyondCriticalTime`.
 
     Parameters
     ----------
@@ -87,15 +88,10 @@ def analytic_guess(problem: Transfer, flight_time: float | None = None, samples:
     t_f = t5 if flight_time is None else float(flight_time)
     if not t_f > 0:
         raise ValueError(f"flight_time must be > 0 s, got {flight_time!r}")
-    kw = {"alpha_max": abs(alpha)}
-    h0 = math.sqrt(SUN_AU.mu * problem.initial_radius)
     s = np.linspace(0.0, 1.0, samples)
-    h = analytic.angular_momentum(s * t5, a_c, alpha, h0, **kw)
-    r = analytic.radius_from_angular_momentum(h, a_c, alpha, **kw)
-    theta = analytic.polar_angle(h, a_c, alpha, h0, **kw)
-    r_dot = analytic.radial_velocity(h, a_c, alpha, **kw) * (t5 / t_f)
+    spiral = analytic.analytic_trajectory(s * t5, a_c, alpha, problem.initial_radius, alpha_max=abs(alpha))
     throttle = min(1.0, t5 / t_f)
-    states = np.column_stack([r, theta, r_dot, h])
+    states = np.column_stack([spiral.r, spiral.theta, spiral.r_dot * (t5 / t_f), spiral.h])
     controls = np.tile(problem.thrust.acceleration(_best_pitch(problem), throttle), (samples, 1))
     return InitialGuess(s * t_f, states, controls)
 
@@ -134,10 +130,7 @@ def time_scaled(guess: GuessLike, problem: Transfer) -> GuessLike:
     old = getattr(guess, "problem", None)
     if not isinstance(old, Transfer) or old == problem:
         return guess
-    try:
-        ratio = eq5_thrust_time(problem) / eq5_thrust_time(old)
-    except ValueError:
-        return guess
+    ratio = eq5_thrust_time(problem) / eq5_thrust_time(old)  # both validated transfers: no error to catch
     if not (math.isfinite(ratio) and ratio > 0.0):
         return guess
     states = np.array(guess.states, dtype=float)

@@ -52,6 +52,7 @@ import numpy as np
 from esail_ocp.collocation.nlp import linear_solver_available
 from esail_ocp.collocation.transcription import Mesh
 from esail_ocp.constants import DAY, SUN_AU
+from esail_ocp.dynamics.analytic import BeyondCriticalTime
 from esail_ocp.dynamics.model import N_STATES, esail_ode
 from esail_ocp.mintime.attempt import Attempt, as_guess
 from esail_ocp.mintime.budget import check_budget
@@ -153,7 +154,7 @@ def solve_min_time(
         return _run(problem, options, initial_guess, progress)
     try:
         guess = analytic_guess(problem)
-    except ValueError as exc:  # the target lies beyond t* of Eq. (13): Eq. (6) has no real root there
+    except BeyondCriticalTime as exc:  # the target lies beyond t* of Eq. (13): Eq. (6) has no real root there
         note = f"analytic spiral unusable ({exc}); linear initial guess used"
         return _run(problem, options, linear_guess(problem, eq5_thrust_time(problem)), progress, note,
                     near_optimum=False)

@@ -13,9 +13,10 @@ import json
 import math
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field, fields, is_dataclass, replace
-from typing import Any
+from typing import Any, ClassVar
 
 from esail_ocp.problems import get_problem
+from esail_ocp.validation import Bool, Choice, Instance, Int, Spec, Text, Validated
 
 __all__ = ["Case", "Study", "case_key"]
 
@@ -37,15 +38,9 @@ def _axis_values(name: str, values: Any, bases: Sequence[Any]) -> tuple[float, .
         raise ValueError(f"{name}: the axis is empty; give at least one value, or leave it out to keep the base value")
     out = []
     for k, v in enumerate(values):
-        try:
-            v = float(v)
-        except (TypeError, ValueError):
-            raise ValueError(f"{name}[{k}] must be a real number, got {v!r}") from None
-        if not math.isfinite(v):
-            raise ValueError(f"{name}[{k}] must be finite, got {v!r}")
-        for base in bases:  # the transfer's own check, value by value, so that the message names the value
+        for base in bases:  # the transfer's own checks (its FIELDS table), value by value, naming the value
             try:
-                base.with_overrides(**{name: v})
+                v = getattr(base.with_overrides(**{name: v}), name)
             except ValueError as exc:
                 raise ValueError(f"{name}[{k}] = {v!r}: {exc}") from None
         out.append(v)
@@ -93,7 +88,7 @@ class Case:
 
 
 @dataclass(frozen=True)
-class Study:
+class Study(Validated):
     """A parameter sweep of the minimum-time transfer.
 
     Parameters
@@ -166,10 +161,16 @@ class Study:
     refine: Any = None
     _cases: tuple = field(default=(), init=False, repr=False, compare=False)
 
+    FIELDS: ClassVar[dict[str, Spec]] = {  # the fields other than the problem and the axes
+        "name": Text(forbidden="/"), "product": Choice(("grid", "zip")), "descending": Bool(),
+        "chain_length": Int(1, 1_000_000), "compare_cold": Bool(),
+        "options": Instance("esail_ocp.mintime.problem.Collocation", optional=True),
+        "refine": Instance("esail_ocp.studies.refine.Refinement", optional=True),
+    }
+
     def __post_init__(self) -> None:
         set_ = lambda k, v: object.__setattr__(self, k, v)  # noqa: E731
-        if not isinstance(self.name, str) or not self.name.strip() or "/" in self.name:
-            raise ValueError(f"name must be a non-empty string without '/', got {self.name!r}")
+        super().__post_init__()
         problems = self.problem if isinstance(self.problem, (list, tuple)) else (self.problem,)
         if not problems:
             raise ValueError("problem: the list of base problems is empty")
@@ -178,14 +179,6 @@ class Study:
         if not isinstance(self.axes, Mapping):
             raise ValueError(f"axes must be a mapping of Transfer field names to values, got {self.axes!r}")
         set_("axes", {str(axis): _axis_values(str(axis), values, resolved) for axis, values in self.axes.items()})
-        if self.product not in ("grid", "zip"):
-            raise ValueError(f"product must be 'grid' or 'zip', got {self.product!r}")
-        if self.options is not None:
-            from esail_ocp.mintime.problem import Collocation
-
-            if not isinstance(self.options, Collocation):
-                raise ValueError(f"options must be an esail_ocp.mintime.problem.Collocation or None, got "
-                                 f"{self.options!r}")
         given = self.axes
         if self.product == "zip":
             lengths = {axis: len(values) for axis, values in given.items()}
@@ -195,17 +188,8 @@ class Study:
             raise ValueError(
                 f"continuation_axis must be one of the given axes {tuple(given)}, got {self.continuation_axis!r}"
             )
-        if isinstance(self.chain_length, bool) or not isinstance(self.chain_length, int) or self.chain_length < 1:
-            raise ValueError(f"chain_length must be an integer >= 1, got {self.chain_length!r}")
-        if not isinstance(self.compare_cold, bool):
-            raise ValueError(f"compare_cold must be True or False, got {self.compare_cold!r}")
-        if self.refine is not None:
-            from esail_ocp.studies.refine import Refinement
-
-            if not isinstance(self.refine, Refinement):
-                raise ValueError(f"refine must be an esail_ocp.studies.refine.Refinement or None, got {self.refine!r}")
-            if self.refine.axis not in given:
-                raise ValueError(f"refine.axis must be one of the given axes {tuple(given)}, got {self.refine.axis!r}")
+        if self.refine is not None and self.refine.axis not in given:
+            raise ValueError(f"refine.axis must be one of the given axes {tuple(given)}, got {self.refine.axis!r}")
         set_("_cases", self._build_cases())
 
     # -- axes and cases
@@ -285,10 +269,6 @@ class Study:
         for c in self._cases:
             chains.setdefault(c.chain, []).append(c)
         return tuple(tuple(sorted(v, key=lambda c: c.chain_position)) for _, v in sorted(chains.items()))
-
-    def with_overrides(self, **changes: Any) -> Study:
-        """A copy with some fields replaced (validated again)."""
-        return replace(self, **changes)
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-friendly definition (SI units)."""

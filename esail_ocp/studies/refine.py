@@ -27,10 +27,11 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, ClassVar
 
 from esail_ocp.constants import AU, MM_PER_S2
 from esail_ocp.studies.records import is_finite
+from esail_ocp.validation import POSITIVE, Bool, Choice, Int, Spec, Validated
 
 if TYPE_CHECKING:
     from esail_ocp.studies.definition import Case, Study
@@ -59,7 +60,7 @@ INDICATORS: tuple[str, ...] = ("eq5", "coast_arcs", "revolutions", "slope")
 
 
 @dataclass(frozen=True)
-class Refinement:
+class Refinement(Validated):
     """What to resolve along an axis of a study, and how finely.
 
     Parameters
@@ -114,27 +115,12 @@ class Refinement:
     cross_solve: bool = True
     passes: int = 3
 
-    def __post_init__(self) -> None:
-        if self.axis not in AXIS_COLUMNS:
-            raise ValueError(f"refine.axis must be one of {tuple(AXIS_COLUMNS)}, got {self.axis!r}")
-        if isinstance(self.indicators, str):
-            object.__setattr__(self, "indicators", (self.indicators,))
-        object.__setattr__(self, "indicators", tuple(self.indicators))
-        unknown = [i for i in self.indicators if i not in INDICATORS]
-        if unknown:
-            raise ValueError(f"refine.indicators must be a subset of {INDICATORS}, got {self.indicators!r}")
-        for name in ("width", "ratio_tolerance", "slope_tolerance"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not (math.isfinite(value)
-                                                                                     and value > 0.0):
-                raise ValueError(f"refine.{name} must be a finite number > 0, got {value!r}")
-        for name in ("repair_monotone", "repair_failed", "cross_solve"):
-            if not isinstance(getattr(self, name), bool):
-                raise ValueError(f"refine.{name} must be True or False, got {getattr(self, name)!r}")
-        if isinstance(self.passes, bool) or not isinstance(self.passes, int) or not 1 <= self.passes <= 10:
-            raise ValueError(f"refine.passes must be an integer in [1, 10], got {self.passes!r}")
-        if isinstance(self.max_rounds, bool) or not isinstance(self.max_rounds, int) or not 1 <= self.max_rounds <= 60:
-            raise ValueError(f"refine.max_rounds must be an integer in [1, 60], got {self.max_rounds!r}")
+    FIELDS: ClassVar[dict[str, Spec]] = {
+        "axis": Choice(AXIS_COLUMNS), "width": POSITIVE, "indicators": Choice(INDICATORS, many=True),
+        "ratio_tolerance": POSITIVE, "slope_tolerance": POSITIVE, "max_rounds": Int(1, 60),
+        "repair_monotone": Bool(), "repair_failed": Bool(), "cross_solve": Bool(), "passes": Int(1, 10),
+    }
+    PREFIX = "refine."
 
     @property
     def column(self) -> str:

@@ -3,20 +3,21 @@
 import math
 import time
 import tracemalloc
-from types import SimpleNamespace
 
 import pytest
 
 from esail_ocp.constants import AU, MM_PER_S2
 from esail_ocp.mintime import budget
 from esail_ocp.mintime.budget import check_budget, estimate_budget
+from esail_ocp.mintime.problem import Collocation, Transfer
 
 
 def transfer(**changes):
-    """A duck-typed Transfer (the budget reads attributes only): Earth-Mars of the paper by default."""
+    """A Transfer, Earth-Mars of the paper by default: bad field values are rejected by its own checks, the
+    budget's limits by check_budget."""
     base = dict(initial_radius=AU, target_radius=1.524 * AU, characteristic_acceleration=0.1 * MM_PER_S2,
                 alpha_max=math.radians(30.0), target_phase=None)
-    return SimpleNamespace(**{**base, **changes})
+    return Transfer(**{**base, **changes})
 
 
 def test_earth_mars_estimate_is_the_papers_spiral():
@@ -56,16 +57,16 @@ def test_hostile_problems_are_rejected_at_once_without_allocating(changes, words
     assert peak < 1_000_000
 
 
-def test_a_boolean_acceleration_is_a_type_error():
-    with pytest.raises(TypeError, match="characteristic_acceleration"):
+def test_a_boolean_acceleration_is_rejected_by_the_transfer_before_the_budget():
+    with pytest.raises(ValueError, match="characteristic_acceleration"):
         check_budget(transfer(characteristic_acceleration=True))
 
 
 def test_an_oversized_mesh_names_the_option_and_the_limit():
-    options = SimpleNamespace(intervals=20_000, phase_intervals=60, degree=4, refine_structure=True)
+    options = Collocation(intervals=2000, degree=12)  # the largest mesh Collocation accepts: 144 007 variables
     with pytest.raises(ValueError) as info:
         check_budget(transfer(), options)
-    assert "MAX_NLP_VARIABLES" in str(info.value) and "intervals = 20000" in str(info.value)
+    assert "MAX_NLP_VARIABLES" in str(info.value) and "intervals = 2000" in str(info.value)
 
 
 def test_limits_are_data():
