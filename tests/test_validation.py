@@ -18,6 +18,7 @@ from esail_ocp.dynamics.analytic import BeyondCriticalTime
 from esail_ocp.dynamics.propagate import propagate_constant_pitch
 from esail_ocp.mintime import guess as guess_module
 from esail_ocp.mintime import solver as solver_module
+from esail_ocp.mintime.controls import THRUST_LAWS
 from esail_ocp.mintime.problem import Collocation, Heuristics, Transfer
 from esail_ocp.problems import EARTH_MARS
 from esail_ocp.studies.definition import Study
@@ -52,8 +53,27 @@ def test_one_range_of_a_c_everywhere(a_c):
         accepted(lambda: Study("s", EARTH_MARS, axes={"characteristic_acceleration": (2e-4, a_c)})),
         accepted(lambda: analytic.angular_momentum(0.0, a_c, 0.5, 1e15)),
         accepted(lambda: propagate_constant_pitch(a_c, 0.5, [0.0])),
+        accepted(lambda: THRUST_LAWS["huo2018"]().equivalent_constant_pitch(0.5, a_c)),
     }
     assert verdicts == {0.0 < a_c < 1.0}
+
+
+@pytest.mark.parametrize("alpha_max", [0.0, -0.1, math.pi / 2, 2.0, math.nan, 0.3])
+def test_one_range_of_alpha_max_everywhere(alpha_max):
+    def accepted(call) -> bool:
+        try:
+            call()
+        except ValueError as exc:
+            assert "alpha_max" in str(exc) and "(0, 90) deg" in str(exc)
+            return False
+        return True
+
+    verdicts = {
+        accepted(lambda: Transfer(target_radius=1.524 * AU, alpha_max=alpha_max)),
+        accepted(lambda: THRUST_LAWS["ideal"](alpha_max=alpha_max)),
+        accepted(lambda: analytic.critical_angular_momentum(1e-4, 0.0, alpha_max=alpha_max)),
+    }
+    assert verdicts == {0.0 < alpha_max < math.pi / 2}
 
 
 def test_the_dataclasses_share_the_quantities_of_the_dynamics():

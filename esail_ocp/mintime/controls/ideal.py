@@ -23,6 +23,7 @@ from esail_ocp.collocation.transcription import Mesh
 from esail_ocp.constants import ALPHA_MAX_DEFAULT
 from esail_ocp.dynamics.model import N_CONTROLS, N_STATES, controls_to_pitch
 from esail_ocp.mintime.controls.base import P_TAN_ALPHA, Coast, ControlSet, Role, ThrustLaw
+from esail_ocp.validation import PITCH_LIMIT
 
 if TYPE_CHECKING:
     from esail_ocp.mintime.problem import Transfer
@@ -129,11 +130,8 @@ class Ideal(ThrustLaw):
     sets = {Role.FREE: Sector, Role.PITCH: PitchThrottle, Role.THRUST: FullThrust, Role.COAST: Coast}
 
     def __init__(self, alpha_max: float = ALPHA_MAX_DEFAULT) -> None:
-        alpha_max = float(alpha_max)
-        if not 0.0 < alpha_max < 0.5 * math.pi:
-            raise ValueError(f"alpha_max must be in (0, 90) deg, got {math.degrees(alpha_max):.6g} deg")
-        self.alpha_max = alpha_max
-        self.pitch_limit = self.max_cone_angle = self.best_pitch = alpha_max
+        self.alpha_max = PITCH_LIMIT.check("alpha_max", alpha_max)  # the one range of alpha_max
+        self.pitch_limit = self.max_cone_angle = self.best_pitch = self.alpha_max
 
     def acceleration(self, sail_pitch, throttle=1.0) -> np.ndarray:
         a = self._checked_pitch(sail_pitch)
