@@ -174,8 +174,9 @@ class Real(Spec):
             return float(value)
         try:
             return self.scalar(name, value)
-        except TypeError as exc:  # a dataclass field rejects every bad value alike: they come from files and CLIs
-            raise ValueError(str(exc)) from None
+        except TypeError:  # a dataclass field rejects every bad value alike: they come from files and CLIs
+            raise ValueError(f"{name} must be a real number, allowed range {self._range()}; "
+                             f"got {type(value).__name__} {value!r}") from None
 
 
 @dataclass(frozen=True)
