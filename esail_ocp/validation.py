@@ -2,7 +2,7 @@
 
 The range of each quantity is defined once, as a field specification (:class:`Real`, :class:`Int`,
 :class:`Bool`, :class:`Choice`, :class:`Text`, :class:`Instance`): the dataclasses of the package declare a
-``FIELDS`` table of them, checked by :func:`check_fields` in ``__post_init__``, and the array functions of
+``FIELDS`` table of them, checked by :class:`Validated` in ``__post_init__``, and the array functions of
 :mod:`esail_ocp.dynamics` use the same constants (:data:`CHARACTERISTIC_ACCELERATION`, :data:`PITCH_LIMIT`, ...).
 
 Every array check converts its input once, rejects a wrong type with ``TypeError`` and a
@@ -28,7 +28,7 @@ __all__ = [
     "FRACTION", "MAX_CHARACTERISTIC_ACCELERATION", "MAX_OUTPUT_TIMES", "MAX_PROPAGATION_REVOLUTIONS", "PITCH_LIMIT",
     "POSITIVE", "RADIUS", "SPEED_OF_LIGHT", "THROTTLE",
     "Bool", "Choice", "Instance", "Int", "Real", "Spec", "Text", "Validated",
-    "as_real_array", "check_field", "check_fields", "check_finite", "check_pitch_angle",
+    "as_real_array", "check_finite", "check_pitch_angle",
     "check_propagation_span", "check_state", "check_times", "lookup", "orbital_period",
     "pitch_range",
 ]
@@ -248,12 +248,6 @@ class Instance(Spec):
         return value
 
 
-def check_fields(obj: Any, prefix: str = "") -> None:
-    """Check (and convert in place) every field of the frozen dataclass ``obj`` against ``type(obj).FIELDS``."""
-    for name, spec in type(obj).FIELDS.items():
-        object.__setattr__(obj, name, spec.check(prefix + name, getattr(obj, name)))
-
-
 _V = TypeVar("_V", bound="Validated")
 
 
@@ -264,7 +258,8 @@ class Validated:
     PREFIX: ClassVar[str] = ""  # of the field names in the messages ("refine." for a Refinement)
 
     def __post_init__(self) -> None:
-        check_fields(self, self.PREFIX)
+        for name, spec in self.FIELDS.items():  # check, and convert in place, every field of the table
+            object.__setattr__(self, name, spec.check(self.PREFIX + name, getattr(self, name)))
 
     def with_overrides(self: _V, **changes: Any) -> _V:
         """A copy with some fields replaced (validated again)."""
@@ -273,11 +268,6 @@ class Validated:
     def to_dict(self) -> dict[str, Any]:
         """Plain dictionary of the fields (JSON-serialisable)."""
         return dataclasses.asdict(self)  # type: ignore[call-overload]
-
-
-def check_field(cls: type, name: str, value: Any, label: str | None = None) -> Any:
-    """One value of the field ``name`` of ``cls`` (a study axis, a CLI option), checked as ``cls`` checks it."""
-    return cls.FIELDS[name].check(label or name, value)
 
 
 CHARACTERISTIC_ACCELERATION = Real(0.0, MAX_CHARACTERISTIC_ACCELERATION, "m/s^2", lo_open=True, hi_open=True,
@@ -308,8 +298,7 @@ ANGULAR_MOMENTUM = Real(0.0, unit="m^2/s", lo_open=True)
 
 
 def pitch_range(alpha_max: float, open_ends: bool = True) -> Real:
-    """Pitch angles [rad] within ``alpha_max`` (|alpha| < 90 deg by default): (-alpha_max, alpha_max), ends closed
-    if not ``open_ends``."""
+    """Pitch angles [rad] in (-alpha_max, alpha_max), or [-alpha_max, alpha_max] if not ``open_ends``."""
     return Real(-alpha_max, alpha_max, "rad", open_ends, open_ends, shown=("deg", math.pi / 180))
 
 
@@ -318,14 +307,11 @@ def check_pitch_angle(value, alpha_max: float = ALPHA_MAX_DEFAULT, allow_zero: b
 
     ``allow_zero=False`` also rejects alpha = 0, where Eq. (10) divides by tan(alpha).
     """
-    alpha_max = PITCH_LIMIT.scalar("alpha_max", alpha_max)
+    limit = np.degrees(alpha_max := PITCH_LIMIT.scalar("alpha_max", alpha_max))
     arr = pitch_range(alpha_max * (1 + 1e-12), open_ends=False).array("pitch_angle", value)
-    limit = np.degrees(alpha_max)
     if not allow_zero and np.any(arr == 0.0):
-        raise ValueError(
-            f"pitch_angle must be nonzero, in [-{limit:g}, 0) or (0, {limit:g}] deg: Eq. (10) divides by "
-            "tan(alpha), and with alpha = 0 the angular momentum stays constant (no spiral)"
-        )
+        raise ValueError(f"pitch_angle must be nonzero, in [-{limit:g}, 0) or (0, {limit:g}] deg: Eq. (10) divides by "
+                         "tan(alpha), and with alpha = 0 the angular momentum stays constant (no spiral)")
     return value
 
 

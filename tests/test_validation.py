@@ -23,7 +23,6 @@ from esail_ocp.mintime.problem import Collocation, Heuristics, Transfer
 from esail_ocp.problems import EARTH_MARS
 from esail_ocp.studies.definition import Study
 from esail_ocp.studies.refine import Refinement
-from esail_ocp.validation import check_field
 
 PACKAGE = Path(validation.__file__).parent
 
@@ -38,7 +37,7 @@ def test_an_acceleration_in_the_wrong_unit_is_rejected_at_construction():
 
 @pytest.mark.parametrize("a_c", [2.0, 1.0, 0.0, -1e-4, math.nan, math.inf, 0.5, 1e-4])
 def test_one_range_of_a_c_everywhere(a_c):
-    """Transfer, a study axis, check_field, the analytic model and the propagator accept the same a_c."""
+    """Transfer, a study axis, its field table, the analytic model and the propagator accept the same a_c."""
     def accepted(call) -> bool:
         try:
             call()
@@ -49,7 +48,7 @@ def test_one_range_of_a_c_everywhere(a_c):
 
     verdicts = {
         accepted(lambda: Transfer(target_radius=1.524 * AU, characteristic_acceleration=a_c)),
-        accepted(lambda: check_field(Transfer, "characteristic_acceleration", a_c)),
+        accepted(lambda: Transfer.FIELDS["characteristic_acceleration"].check("characteristic_acceleration", a_c)),
         accepted(lambda: Study("s", EARTH_MARS, axes={"characteristic_acceleration": (2e-4, a_c)})),
         accepted(lambda: analytic.angular_momentum(0.0, a_c, 0.5, 1e15)),
         accepted(lambda: propagate_constant_pitch(a_c, 0.5, [0.0])),
@@ -121,8 +120,8 @@ def test_messages_name_the_field_its_unit_and_its_range():
         with pytest.raises(ValueError) as info:
             call()
         assert words in str(info.value)
-    assert check_field(Transfer, "target_phase", None) is None
-    assert check_field(Transfer, "characteristic_acceleration", 1e-4) == 1e-4
+    assert Transfer.FIELDS["target_phase"].check("target_phase", None) is None
+    assert Transfer.FIELDS["characteristic_acceleration"].check("a_c", 1e-4) == 1e-4
 
 
 def test_the_field_checks_convert_like_the_old_ones():
