@@ -20,7 +20,11 @@ def test_model_matches_equations_2_to_4(r, theta, r_dot, h, alpha, throttle, a_c
     x = np.array([r, theta, r_dot, h])
     u = pitch_controls(alpha, throttle)
     got = np.asarray(esail_ode()(x, u, a_c)).ravel()
-    np.testing.assert_allclose(got, reference_rhs(x, u, a_c), rtol=1e-14, atol=1e-15)
+    # to rounding: r_ddot is a difference of terms up to 1/r^2 = 25 that cancel near a circular orbit (gravity
+    # against h^2/r^3), so its error bound is a few ulps of the terms, not of the difference
+    # (hypothesis found r = 0.2, h = 0.4453125: 7.1e-15 = 2 ulp(25) from the hand-written order)
+    terms = np.array([abs(r_dot), abs(h) / r**2, 1 / r**2 + h**2 / r**3 + a_c / r, a_c])
+    assert np.all(np.abs(got - reference_rhs(x, u, a_c)) <= 4 * np.finfo(float).eps * terms + 1e-15)
 
 
 def test_pitch_controls_round_trip():
