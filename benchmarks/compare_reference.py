@@ -107,7 +107,7 @@ def compare_study(name: str, workers: int, tolerance_days: float, reference: str
             mismatched.append(f"{_key(row)}: {old['status']} {old['t_f_days']} d, {old['coast_arcs']} coasts -> "
                               f"{row['status']} {row['t_f_days']} d, {row['coast_arcs']} coasts")
     committed_wall = sum(r["wall_time_s"] or 0.0 for r in committed.values())
-    print(f"| {name} | {len(rows)} | {run.count('ok')} | {worst:.1e} | {len(mismatched)} | {wall:.1f} s "
+    print(f"| {name} | {len(rows)} | {run.count('ok')} | {worst:.2e} | {len(mismatched)} | {wall:.1f} s "
           f"| {committed_wall:.1f} s |")
     for line in mismatched:
         print(f"|   {line} |||||||")

@@ -5,6 +5,7 @@ checks use the same constants, and the solver catches only the Eq. (13) failure 
 """
 
 import dataclasses
+import functools
 import math
 from pathlib import Path
 
@@ -35,17 +36,20 @@ def test_an_acceleration_in_the_wrong_unit_is_rejected_at_construction():
     assert "allowed range (0, 1) m/s^2" in message and "got 2 m/s^2" in message
 
 
+def _accepted(field: str, allowed: str, call) -> bool:
+    """Whether ``call()`` accepts its value; a refusal must name ``field`` and its range ``allowed``."""
+    try:
+        call()
+    except ValueError as exc:
+        assert field in str(exc) and allowed in str(exc)
+        return False
+    return True
+
+
 @pytest.mark.parametrize("a_c", [2.0, 1.0, 0.0, -1e-4, math.nan, math.inf, 0.5, 1e-4])
 def test_one_range_of_a_c_everywhere(a_c):
     """Transfer, a study axis, its field table, the analytic model and the propagator accept the same a_c."""
-    def accepted(call) -> bool:
-        try:
-            call()
-        except ValueError as exc:
-            assert "characteristic_acceleration" in str(exc) and "(0, 1) m/s^2" in str(exc)
-            return False
-        return True
-
+    accepted = functools.partial(_accepted, "characteristic_acceleration", "(0, 1) m/s^2")
     verdicts = {
         accepted(lambda: Transfer(target_radius=1.524 * AU, characteristic_acceleration=a_c)),
         accepted(lambda: Transfer.FIELDS["characteristic_acceleration"].check("characteristic_acceleration", a_c)),
@@ -59,14 +63,7 @@ def test_one_range_of_a_c_everywhere(a_c):
 
 @pytest.mark.parametrize("alpha_max", [0.0, -0.1, math.pi / 2, 2.0, math.nan, 0.3])
 def test_one_range_of_alpha_max_everywhere(alpha_max):
-    def accepted(call) -> bool:
-        try:
-            call()
-        except ValueError as exc:
-            assert "alpha_max" in str(exc) and "(0, 90) deg" in str(exc)
-            return False
-        return True
-
+    accepted = functools.partial(_accepted, "alpha_max", "(0, 90) deg")
     verdicts = {
         accepted(lambda: Transfer(target_radius=1.524 * AU, alpha_max=alpha_max)),
         accepted(lambda: THRUST_LAWS["ideal"](alpha_max=alpha_max)),
