@@ -1,5 +1,12 @@
-"""SIGINT and SIGTERM: how a solve, a study and the command line stop when asked to.
+"""How the package runs CasADi in a process: one thread at a time, and stopping when asked to.
 
+- CasADi's Ipopt and CVODES objects, which the package builds once and reuses
+  (:data:`esail_ocp.collocation.cache.SOLVER_CACHE`, the propagators' integrators), are not safe
+  to call from two threads at once: two threads solving together corrupt the heap and abort the
+  process (seen with a Dask ``LocalCluster`` of in-process workers, ``processes=False``).  Every
+  public entry point that runs them holds :data:`CASADI_LOCK` (:func:`serialised`), a re-entrant
+  lock, so that a threaded executor works, one solve at a time; for parallel solves use processes
+  (``run_study``'s default pool, or Dask workers with processes).
 - SIGINT raises :class:`KeyboardInterrupt` as usual; inside Ipopt and CVODES, where
   CasADi would turn it into a failed solve or a failed propagation,
   :func:`interrupts_reraised` re-raises it (used by :mod:`esail_ocp.collocation.nlp` and
@@ -17,17 +24,36 @@
 from __future__ import annotations
 
 import ctypes
+import functools
 import os
 import signal
 import sys
 import threading
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from typing import Any, TypeVar
 
 __all__ = [
-    "EXIT_INTERRUPTED", "EXIT_TERMINATED", "Terminated", "exit_code", "init_pool_worker", "interrupts_reraised",
-    "raise_if_interrupted", "signals_recorded", "sigterm_raises",
+    "CASADI_LOCK", "EXIT_INTERRUPTED", "EXIT_TERMINATED", "Terminated", "exit_code", "init_pool_worker",
+    "interrupts_reraised", "raise_if_interrupted", "serialised", "signals_recorded", "sigterm_raises",
 ]
+
+CASADI_LOCK = threading.RLock()
+"""Held while the package runs Ipopt or CVODES; re-entrant, so a solve may propagate inside it."""
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+
+def serialised(func: F) -> F:
+    """Run ``func`` holding :data:`CASADI_LOCK` (one thread of a process at a time)."""
+
+    @functools.wraps(func)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        with CASADI_LOCK:
+            return func(*args, **kwargs)
+
+    return wrapper  # type: ignore[return-value]
+
 
 EXIT_INTERRUPTED = 130
 """Exit status after SIGINT (128 + 2, the shell's convention)."""

@@ -24,8 +24,7 @@ import numpy as np
 
 from esail_ocp.constants import SUN_AU
 from esail_ocp.dynamics.model import N_CONTROLS, N_STATES, esail_ode, pitch_controls
-from esail_ocp.interrupts import interrupts_reraised
-from esail_ocp.threads import serialised
+from esail_ocp.interrupts import interrupts_reraised, serialised
 from esail_ocp.validation import (
     CHARACTERISTIC_ACCELERATION,
     FRACTION,

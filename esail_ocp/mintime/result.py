@@ -20,12 +20,12 @@ from typing import Any, Literal
 import numpy as np
 
 from esail_ocp.constants import AU, DAY, MM_PER_S2
+from esail_ocp.interrupts import serialised
 from esail_ocp.mintime.interpolant import ControlInterpolant
 from esail_ocp.mintime.pmp import sign_violations
 from esail_ocp.mintime.problem import Collocation, Transfer
 from esail_ocp.mintime.structure import Arc
 from esail_ocp.mintime.verify import Verification, piecewise_controls, reintegrate
-from esail_ocp.threads import serialised
 
 __all__ = ["Stage", "StageKind", "MinTimeResult", "Continuation"]
 

@@ -54,6 +54,7 @@ from esail_ocp.collocation.transcription import Mesh
 from esail_ocp.constants import DAY, SUN_AU
 from esail_ocp.dynamics.analytic import BeyondCriticalTime
 from esail_ocp.dynamics.model import N_STATES, esail_ode
+from esail_ocp.interrupts import serialised
 from esail_ocp.mintime.attempt import Attempt, as_guess
 from esail_ocp.mintime.budget import check_budget
 from esail_ocp.mintime.guess import GuessLike, InitialGuess, analytic_guess, eq5_thrust_time, linear_guess, time_scaled
@@ -64,7 +65,6 @@ from esail_ocp.mintime.result import Continuation, MinTimeResult, Stage, StageKi
 from esail_ocp.mintime.stages import AttemptPolicy, MeshOutcome, SolveContext, SolveLog, StructureState
 from esail_ocp.mintime.structure import Arc, arc_meshes, arc_to_drop, arcs_of, drop_arc, missing_arcs, neighbour_meshes
 from esail_ocp.mintime.verify import Verification, verify_controls
-from esail_ocp.threads import serialised
 
 __all__ = ["InitialGuess", "analytic_guess", "linear_guess", "solve_min_time", "SolveLog", "AttemptPolicy",
            "first_mesh", "refine_structure", "resolve_structure", "insert_arcs", "warm_structure", "assemble"]

@@ -10,7 +10,7 @@ from esail_ocp.studies import Study, run_study
 
 
 def test_a_real_study_on_two_threads_gives_the_serial_table(tmp_path):
-    # two threads solving at once corrupted the heap before esail_ocp.threads (an abort, not an exception)
+    # two threads solving at once corrupted the heap before interrupts.CASADI_LOCK (an abort, not an exception)
     study = Study("threads", EARTH_MARS, axes={"characteristic_acceleration": (0.3 * MM_PER_S2, 0.5 * MM_PER_S2)},
                   chain_length=1)
     with cf.ThreadPoolExecutor(2) as pool:
