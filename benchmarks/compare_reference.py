@@ -58,16 +58,17 @@ def compare_solves(tolerance_days: float, reference: str) -> bool:
     for path, (name, a_c) in REFERENCE_SOLVES.items():
         committed = json.loads(committed_text(path, reference))
         committed_ok = committed.get("verification_ok", committed.get("verified"))
+        committed_tf = committed.get("flight_time_days", committed.get("t_f_days"))  # the record of round 1 / of round 2 on
         problem = get_problem(name)
         if a_c is not None:
             problem = problem.with_overrides(characteristic_acceleration=a_c * MM_PER_S2)
         result = solve_min_time(problem)
         t_now = result.flight_time / DAY
-        diff = t_now - committed["flight_time_days"]
+        diff = t_now - committed_tf
         agrees = (abs(diff) <= tolerance_days and result.coast_arcs == committed["coast_arcs"]
                   and result.verification.ok == committed_ok and result.success)
         good &= agrees
-        print(f"| {Path(path).stem} | {committed['flight_time_days']:.6f} | {t_now:.6f} | {diff:+.1e} | "
+        print(f"| {Path(path).stem} | {committed_tf:.6f} | {t_now:.6f} | {diff:+.1e} | "
               f"{committed['coast_arcs']} / {result.coast_arcs} | {committed_ok} / "
               f"{result.verification.ok} | {committed.get('iterations')} / {result.iterations} | "
               f"{'yes' if agrees else '**no**'} |")
