@@ -229,11 +229,14 @@ def propagate_piecewise(
         t_out = check_times("t_eval", np.ravel(check_finite("t_eval", t_eval, "s")), increasing=False, min_size=0)
     if t_out.size and (t_out.min() < tk[0] or t_out.max() > tk[-1] * (1 + 1e-15) + 1e-9):
         raise ValueError(f"t_eval must lie within [{tk[0]}, {tk[-1]}] s, the span of switch_times")
-    return _propagate(a_c, tk, u, x0, t_out, rtol, atol)
+    return propagate_checked(a_c, tk, u, x0, t_out, rtol, atol)
 
 
-def _propagate(characteristic_acceleration, tk, u, x0, t_out, rtol, atol) -> Trajectory:
-    """:func:`propagate_piecewise` on checked inputs (SI; ``u`` of shape (m, 2)): the calls of this module."""
+def propagate_checked(characteristic_acceleration: float, tk: np.ndarray, u: np.ndarray, x0: np.ndarray,
+                      t_out: np.ndarray, rtol: float, atol: float) -> Trajectory:
+    """:func:`propagate_piecewise` on inputs already checked, for the package's own callers: this module's
+    functions, and the verification of a solve, whose a_c a validated ``Transfer`` holds and whose switch times,
+    controls (shape (m, 2)) and output times ``t_out`` [s] it builds itself.  Nothing is checked here."""
     a_c = characteristic_acceleration / SUN_AU.acceleration
     order = np.argsort(t_out, kind="stable")
     t_sorted = t_out[order]
@@ -334,7 +337,7 @@ def propagate_constant_pitch(
     if times.size == 1:
         return Trajectory(t=t, states=np.atleast_2d(x0).copy())
     if stop_radius is None:
-        traj = _propagate(a_c, np.array([0.0, times[-1]]), np.atleast_2d(u), x0, times, rtol, atol)
+        traj = propagate_checked(a_c, np.array([0.0, times[-1]]), np.atleast_2d(u), x0, times, rtol, atol)
     else:
         traj = _march_to_radius(a_c, u, x0, times, stop_radius, rtol, atol)
     if t[0] > 0.0:
@@ -366,7 +369,7 @@ def _march_to_radius(characteristic_acceleration, u, x0, times, stop_radius, rto
     for i0 in range(0, len(times) - 1, per_window):
         i1 = min(i0 + per_window, len(times) - 1)
         try:
-            piece = _propagate(characteristic_acceleration, times[[i0, i1]], np.atleast_2d(u), xs[-1],
+            piece = propagate_checked(characteristic_acceleration, times[[i0, i1]], np.atleast_2d(u), xs[-1],
                                times[i0:i1 + 1], rtol, atol)
             pieces = [piece]
         except RuntimeError:
@@ -374,8 +377,8 @@ def _march_to_radius(characteristic_acceleration, u, x0, times, stop_radius, rto
             for k in range(i0, i1):  # sample by sample, up to the one where the integration fails
                 start = pieces[-1].states[-1] if pieces else xs[-1]
                 try:
-                    pieces.append(_propagate(characteristic_acceleration, times[k:k + 2], np.atleast_2d(u), start,
-                                             times[k:k + 2], rtol, atol))
+                    pieces.append(propagate_checked(characteristic_acceleration, times[k:k + 2], np.atleast_2d(u),
+                                                    start, times[k:k + 2], rtol, atol))
                 except RuntimeError:
                     if not pieces or sign * (pieces[-1].states[-1][0] - stop_radius) < 0.0:
                         raise

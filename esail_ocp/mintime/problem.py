@@ -18,6 +18,7 @@ minimum-time rendezvous discussion after Fig. 3.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 from dataclasses import dataclass
 from typing import ClassVar
@@ -124,9 +125,9 @@ class Transfer(Validated):
                                      f"{self.thrust_model!r} does not take it: leave {field} at its default, "
                                      f"got {getattr(self, field)!r}")
 
-    @property
+    @functools.cached_property
     def thrust(self) -> ThrustLaw:
-        """The thrust law object of ``thrust_model`` with this transfer's parameters."""
+        """The thrust law object of ``thrust_model`` with this transfer's parameters (built once per transfer)."""
         cls = THRUST_LAWS[self.thrust_model]
         return cls(**{k: getattr(self, k) for k in cls.parameters})
 

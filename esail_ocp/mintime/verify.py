@@ -24,7 +24,7 @@ import numpy as np
 
 from esail_ocp.constants import SUN_AU
 from esail_ocp.dynamics.model import N_STATES, esail_ode
-from esail_ocp.dynamics.propagate import circular_state, propagate_piecewise, to_canonical_state, to_si_state
+from esail_ocp.dynamics.propagate import circular_state, propagate_checked, to_canonical_state, to_si_state
 from esail_ocp.interrupts import interrupts_reraised
 
 if TYPE_CHECKING:
@@ -156,7 +156,7 @@ def verify_controls(
     Notes
     -----
     Coast arcs and constant-pitch full-throttle thrust arcs are integrated as
-    one constant-control piece each by :func:`esail_ocp.dynamics.propagate.propagate_piecewise`
+    one constant-control piece each by :func:`esail_ocp.dynamics.propagate.propagate_checked`
     (CVODES Adams, 1e-12).  An arc whose control varies is integrated, with
     ``control_at`` and ``control_breaks``, interval by interval under the
     degree-11 Chebyshev interpolant of ``control_at`` (CVODES Adams, 1e-12), so
@@ -194,20 +194,20 @@ def reintegrate(
     if control_at is None or control_breaks is None:
         switch, u = piecewise_controls(t, controls, arcs, thrust=problem.thrust)
         switch[-1] = flight_time
-        final = propagate_piecewise(a_c, switch, u, x, rtol=1e-12, atol=1e-12).final_state
+        final = propagate_checked(a_c, switch, u, x, switch, 1e-12, 1e-12).final_state
         later = times > switch[0]
         if np.any(later):
-            states[later] = propagate_piecewise(a_c, switch, u, x, times[later], rtol=1e-12, atol=1e-12).states
+            states[later] = propagate_checked(a_c, switch, u, x, times[later], 1e-12, 1e-12).states
         return final, states, len(u)
     breaks = np.asarray(control_breaks, dtype=float)
     pieces = 0
     for lo, hi, u in _pieces(t, controls, arcs, breaks, problem.thrust):
         inside = (times > lo) & (times < hi)
         if u is not None:
+            span = np.array([lo, hi])
             if np.any(inside):
-                states[inside] = propagate_piecewise(a_c, [lo, hi], u, x, times[inside], rtol=1e-12,
-                                                     atol=1e-12).states
-            x = propagate_piecewise(a_c, [lo, hi], u, x, rtol=1e-12, atol=1e-12).final_state
+                states[inside] = propagate_checked(a_c, span, u, x, times[inside], 1e-12, 1e-12).states
+            x = propagate_checked(a_c, span, u, x, span, 1e-12, 1e-12).final_state
         else:
             if np.any(inside):
                 states[inside] = _integrate_polynomial_control(a_c, x, lo, hi, control_at, times[inside])
