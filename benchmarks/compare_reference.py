@@ -58,7 +58,7 @@ def compare_solves(tolerance_days: float, reference: str) -> bool:
     for path, (name, a_c) in REFERENCE_SOLVES.items():
         committed = json.loads(committed_text(path, reference))
         committed_ok = committed.get("verification_ok", committed.get("verified"))
-        committed_tf = committed.get("flight_time_days", committed.get("t_f_days"))  # the record of round 1 / of round 2 on
+        committed_tf = committed.get("flight_time_days", committed.get("t_f_days"))  # round 1 / later records
         problem = get_problem(name)
         if a_c is not None:
             problem = problem.with_overrides(characteristic_acceleration=a_c * MM_PER_S2)
