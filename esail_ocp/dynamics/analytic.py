@@ -34,7 +34,7 @@ from esail_ocp.validation import (
     ANGULAR_MOMENTUM,
     CHARACTERISTIC_ACCELERATION,
     RADIUS,
-    Real,
+    SMALL_FRACTION,
     check_finite,
     check_pitch_angle,
 )
@@ -177,7 +177,7 @@ def auxiliary_function(chi_value):
     ----------
     Quarta & Mengali, Eq. (11).
     """
-    x = Real(0.0, 1.0, hi_open=True).array("chi_value", chi_value, empty=True)
+    x = SMALL_FRACTION.array("chi_value", chi_value, empty=True)
     s = np.sqrt(x)
     # ln[(1 - chi)(1 - sqrt chi)/(1 + sqrt chi)] = ln[(1 - sqrt chi)^2], since 1 - chi = (1 - s)(1 + s);
     # 1 - sqrt(chi) = (1 - chi) / (1 + sqrt(chi)) keeps it accurate as chi -> 1.

@@ -75,10 +75,11 @@ class ControlInterpolant:
         offsets = np.concatenate([[0], np.cumsum(self.degrees)]).astype(int)
         lo_all, hi_all = self.bounds[:, 0], self.bounds[:, 1]
         out = np.zeros((len(times), N_CONTROLS))
+        sets = {name: control_set(name) for name in set(self.control_sets)}
         for j, tq in enumerate(times):
             hit = np.nonzero((lo_all <= tq) & (tq <= hi_all) & (hi_all > lo_all))[0]
             i = int(hit[0]) if hit.size else len(self.degrees) - 1  # the first interval holding tq
-            lo, hi, deg, cs = lo_all[i], hi_all[i], self.degrees[i], control_set(self.control_sets[i])
+            lo, hi, deg, cs = lo_all[i], hi_all[i], self.degrees[i], sets[self.control_sets[i]]
             v = np.ascontiguousarray(self.values[offsets[i]:offsets[i + 1], :cs.n_controls])
             s = np.clip(2.0 * (tq - lo) / (hi - lo) - 1.0, -1.0, 1.0)
             vq = lagrange_matrix(lgr_points(deg), [s]) @ v if deg > 1 else v[:1]

@@ -33,6 +33,7 @@ from esail_ocp.validation import (
     PITCH_LIMIT,
     POSITIVE,
     RADIUS,
+    SMALL_FRACTION,
     Bool,
     Choice,
     Instance,
@@ -46,7 +47,6 @@ from esail_ocp.validation import (
 __all__ = ["Transfer", "Collocation", "Heuristics"]
 
 
-_SMALL_FRACTION = Real(0.0, 1.0, hi_open=True)  # [0, 1)
 _NONNEGATIVE = Real(0.0)
 
 
@@ -230,7 +230,7 @@ class Heuristics(Validated):
     vanished_arc_fraction: float = 1e-9
 
     FIELDS: ClassVar[dict[str, Spec]] = {
-        "short_arc_fraction": FRACTION, "min_gain": _SMALL_FRACTION, "duration_bound_factor": Real(1.0, lo_open=True),
+        "short_arc_fraction": FRACTION, "min_gain": SMALL_FRACTION, "duration_bound_factor": Real(1.0, lo_open=True),
         "arc_freedom_relative": _NONNEGATIVE, "arc_freedom_total": _NONNEGATIVE, "bound_tolerance": FRACTION,
         "warm_max_iter": Int(1, 100000), "continuation_max_iter": Int(1, 100000), "continuation_warm_barrier": Bool(),
         "continuation_dual_limit": POSITIVE, "continuation_after_fallback": Bool(),
@@ -238,7 +238,7 @@ class Heuristics(Validated):
         "max_collapses": Int(0, 100), "long_spiral_revolutions": POSITIVE,
         "long_spiral_mu_init": Real(0.0, 1.0, lo_open=True), "intervals_per_revolution": Int(0, 1000),
         "phase_intervals_per_revolution": Int(0, 1000), "max_arcs": Int(1, 100000), "throttle_on": FRACTION,
-        "switching_clear": _SMALL_FRACTION, "insertion_threshold": FRACTION, "vanished_arc_fraction": _SMALL_FRACTION,
+        "switching_clear": SMALL_FRACTION, "insertion_threshold": FRACTION, "vanished_arc_fraction": SMALL_FRACTION,
     }
 
 

@@ -126,13 +126,10 @@ def constant_pitch_comparison(problem: Any) -> dict[str, Any]:
     Quarta & Mengali, Eqs. (5)-(6); flyby times of "Numerical Simulations"
     (Mars: 1521 days analytic, 1603 days numerical).
     """
-    pitch = _direction(problem) * problem.alpha_max
-    a_c, cone, limit = problem.characteristic_acceleration, pitch, problem.alpha_max
-    law = getattr(problem, "thrust", None)
-    if law is not None:  # the Eq. (1) sail equivalent to the law's best constant pitch (Eq. 1's: itself)
-        pitch = _direction(problem) * law.best_pitch
-        a_c, cone = (float(v) for v in law.equivalent_constant_pitch(pitch, a_c))
-        limit = abs(cone)
+    law = problem.thrust  # the Eq. (1) sail equivalent to the law's best constant pitch (Eq. 1's: itself)
+    pitch = _direction(problem) * law.best_pitch
+    a_c, cone = (float(v) for v in law.equivalent_constant_pitch(pitch, problem.characteristic_acceleration))
+    limit = abs(cone)
     analytic, numerical, note = _constant_pitch(a_c, cone, problem.initial_radius, problem.target_radius, limit)
     return {
         "pitch_angle_deg": math.degrees(pitch),

@@ -10,6 +10,7 @@ Quarta & Mengali, Eq. (5) (the thrust time the structure is checked against).
 
 from __future__ import annotations
 
+import functools
 import json
 import math
 from dataclasses import MISSING, asdict, dataclass, fields
@@ -132,7 +133,7 @@ class MinTimeResult:
         return cls(success=False, status=status, message=message, problem=problem, options=options, t=empty,
                    states=rows, controls=np.zeros((0, 2)), costates_canonical=rows, switching_function_canonical=empty,
                    hamiltonian=empty, arcs=(), thrust_time_eq5=thrust_time_eq5,
-                   verification=Verification(nan, nan, nan, None, False, "no solution to verify"),
+                   verification=Verification.unverified("no solution to verify"),
                    wall_time=wall_time, max_mesh_error=nan, stages=tuple(stages), continuation=continuation)
 
     @property
@@ -140,15 +141,19 @@ class MinTimeResult:
         """t_f [s]; NaN without a solution."""
         return float(self.t[-1]) if self.t.size else float("nan")
 
+    @functools.cached_property
+    def _pitch_throttle(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.problem.thrust.pitch_throttle(self.controls)
+
     @property
     def pitch_angle(self) -> np.ndarray:
         """alpha [rad] at the nodes (NaN on coast), of the controls under the problem's thrust law."""
-        return self.problem.thrust.pitch_throttle(self.controls)[0]
+        return self._pitch_throttle[0]
 
     @property
     def throttle(self) -> np.ndarray:
         """Throttle in [0, 1] at the nodes."""
-        return self.problem.thrust.pitch_throttle(self.controls)[1]
+        return self._pitch_throttle[1]
 
     @property
     def thrust_time(self) -> float:

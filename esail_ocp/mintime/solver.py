@@ -340,15 +340,14 @@ def assemble(ctx: SolveContext, att: Attempt, stages: Sequence[Stage], tic: floa
     ham = hamiltonian(n.states, n.costates, n.controls, problem.characteristic_acceleration / SUN_AU.acceleration,
                       esail_ode())
     control_at = ControlInterpolant.from_attempt(att)
-    nan = float("nan")
     if not success:  # an unconverged iterate is no optimum to verify
-        ver = Verification(nan, nan, nan, None, False, "not verified: Ipopt did not converge")
+        ver = Verification.unverified("not verified: Ipopt did not converge")
     else:
         try:
             ver = verify_controls(problem, t, n.controls, arcs, float(t[-1]), options.verify_tolerance, control_at,
                                   control_at.breaks)
         except Exception as exc:  # a propagator failure must not hide the NLP outcome
-            ver = Verification(nan, nan, nan, None, False, f"re-integration failed: {exc}")
+            ver = Verification.unverified(f"re-integration failed: {exc}")
     if success and not ver.ok:
         message = f"{message}; verification FAILED" if message else "verification FAILED"
     return MinTimeResult(

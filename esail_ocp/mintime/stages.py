@@ -130,9 +130,8 @@ class SolveContext:
         """One Ipopt solve of this problem (:func:`esail_ocp.mintime.attempt.solve_phases`), the control sets of
         ``kinds`` (roles or set names) taken under the problem's thrust law
         (:meth:`esail_ocp.mintime.controls.base.ThrustLaw.control_set`)."""
-        law = self.problem.thrust
-        kinds = tuple(law.control_set(k).name for k in kinds)
-        return solve_phases(self.problem, self.options, kinds, meshes, guess, starts, durations, self.turns,
+        return solve_phases(self.problem, self.options, self.problem.thrust.phase_kinds(kinds), meshes, guess,
+                            starts, durations, self.turns,
                             self.thrust_time_eq5, warm, max_iter, mu_init, dual_limit)
 
 

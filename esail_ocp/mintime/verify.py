@@ -65,6 +65,12 @@ class Verification:
     message: str
     pieces: int = 0
 
+    @classmethod
+    def unverified(cls, message: str) -> Verification:
+        """No re-integration was possible (no solution, or it failed): NaN misses, not ok, ``message`` why."""
+        nan = float("nan")
+        return cls(nan, nan, nan, None, False, message)
+
 
 def piecewise_controls(t: np.ndarray, controls: np.ndarray, arcs: Sequence[Arc],
                        control_at: Callable[[np.ndarray], np.ndarray] | None = None,

@@ -37,7 +37,7 @@ def test_transfer_names_a_bad_thrust_model_or_parameter():
 
 def test_phase_kinds_follow_the_law():
     def kinds(problem, roles):
-        return tuple(problem.thrust.control_set(k).name for k in roles)
+        return problem.thrust.phase_kinds(roles)
 
     assert kinds(MARS, ("sector", "thrust", "coast")) == ("sector", "thrust", "coast")
     assert kinds(HUO_MARS, ("sector", "pitch", "thrust", "coast")) == ("huo-pitch", "huo-pitch", "huo-thrust", "coast")

@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+import functools
+
 from esail_ocp.mintime.controls.base import ControlSet, Role, ThrustLaw
 from esail_ocp.mintime.controls.huo2018 import Huo2018
 from esail_ocp.mintime.controls.ideal import Ideal
@@ -61,4 +63,10 @@ def free_forms() -> tuple[str, ...]:
 
 
 def _sets() -> dict[str, type[ControlSet]]:
-    return {cls.name: cls for law in THRUST_LAWS.values() for cls in law.control_sets()}
+    # keyed on the laws' sets as they are now (a test may add a law or a set), built once for each
+    return _by_name(tuple(cls for law in THRUST_LAWS.values() for cls in law.control_sets()))
+
+
+@functools.lru_cache(maxsize=4)
+def _by_name(sets: tuple[type[ControlSet], ...]) -> dict[str, type[ControlSet]]:
+    return {cls.name: cls for cls in sets}

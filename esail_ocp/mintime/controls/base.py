@@ -18,7 +18,7 @@ from __future__ import annotations
 
 import enum
 import math
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from typing import TYPE_CHECKING, ClassVar
 
 import casadi as ca
@@ -181,6 +181,10 @@ class ThrustLaw(ThrustModel):
         """Every set of the law, each once: by role, then the further forms."""
         return tuple(dict.fromkeys((*cls.sets.values(), *cls.forms)))
 
+    def phase_kinds(self, kinds: Sequence[str]) -> tuple[str, ...]:
+        """The names of the sets that fly ``kinds`` (roles or set names) under this law (:meth:`control_set`)."""
+        return tuple(self.control_set(k).name for k in kinds)
+
     def control_set(self, kind: str) -> ControlSet:
         """The set that flies ``kind`` under this law: a :class:`Role` value or the name of one of its sets.
 
@@ -189,10 +193,12 @@ class ThrustLaw(ThrustModel):
         ValueError
             For a role or a set the law does not have, naming both.
         """
-        roles = {role.value: role for role in Role}
-        own = {cls.name: cls for cls in self.control_sets()}
-        cls = self.sets.get(roles[kind]) if kind in roles else own.get(kind)
+        try:
+            cls = self.sets.get(Role(kind))
+        except ValueError:  # not a role: the name of one of its sets
+            cls = next((c for c in self.control_sets() if c.name == kind), None)
         if cls is None:
-            raise ValueError(f"control set {kind!r} is not one of thrust_model {self.name!r}'s {tuple(own)}")
+            own = tuple(c.name for c in self.control_sets())
+            raise ValueError(f"control set {kind!r} is not one of thrust_model {self.name!r}'s {own}")
         return cls()
 

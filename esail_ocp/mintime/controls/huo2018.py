@@ -202,7 +202,6 @@ class Huo2018(ThrustLaw):
     sets = {Role.FREE: HuoPitch, Role.PITCH: HuoPitch, Role.THRUST: HuoThrust, Role.COAST: Coast}
     forms = (HuoHull, HuoCone)
     plot_pitch_limit = HUO_PEAK_CONE_PITCH
-    circumferential_rate = 0.25  # the largest u_theta, sin(a) cos(a) / 2 at 45 deg
 
     def __init__(self) -> None:
         self.pitch_limit = 0.5 * math.pi
