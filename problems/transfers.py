@@ -17,11 +17,14 @@ from esail_ocp.validation import lookup
 
 __all__ = ["EARTH_MARS", "EARTH_VENUS", "EARTH_MARS_PHASED", "PROBLEMS", "get_problem"]
 
+PAPER_CHARACTERISTIC_ACCELERATION = 0.1 * MM_PER_S2
+"""The paper's a_c [m/s^2]: its rendezvous, Figs. 1-3 and the flyby examples."""
+
 EARTH_MARS = Transfer(name="earth-mars", initial_radius=AU, target_radius=MARS_RADIUS,
-                      characteristic_acceleration=0.1 * MM_PER_S2)
+                      characteristic_acceleration=PAPER_CHARACTERISTIC_ACCELERATION)
 """The paper's minimum-time Earth-Mars rendezvous: 1782 days, 1617 days thrusting."""
 EARTH_VENUS = Transfer(name="earth-venus", initial_radius=AU, target_radius=VENUS_RADIUS,
-                       characteristic_acceleration=0.1 * MM_PER_S2)
+                       characteristic_acceleration=PAPER_CHARACTERISTIC_ACCELERATION)
 """Earth-Venus rendezvous with the paper's a_c (orbit lowering, alpha = -alpha_max; no value in the paper)."""
 EARTH_MARS_PHASED = EARTH_MARS.with_overrides(name="earth-mars-phased", target_phase=math.radians(60.0))
 """Earth-Mars meeting Mars itself, Mars 60 deg ahead of the spacecraft at departure (illustrative)."""

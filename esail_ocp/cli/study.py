@@ -35,7 +35,6 @@ from esail_ocp.cli.checks import (
     check_study_size,
     connect_scheduler,
 )
-from esail_ocp.constants import AU, MM_PER_S2
 from esail_ocp.mintime.controls import DEFAULT_THRUST_LAW, THRUST_LAWS
 
 __all__ = ["add_arguments", "main", "parse_values"]
@@ -156,14 +155,15 @@ def _load_solver(spec: str):
 
 def _study_from_args(args: argparse.Namespace):
     from esail_ocp.problems.studies import get_study
+    from esail_ocp.studies.refine import AXIS_COLUMNS
 
     study = get_study(args.name)
     changes: dict[str, Any] = {}
-    given = {axis: (tokens, flag, unit) for axis, tokens, flag, unit in (
-        ("characteristic_acceleration", args.ac, "--ac", MM_PER_S2),
-        ("target_radius", args.target_radius, "--target-radius", AU),
-        ("alpha_max", args.alpha_max, "--alpha-max", math.radians(1.0)),
-        ("target_phase", args.phase, "--phase", math.radians(1.0)))}
+    given = {axis: (tokens, flag, AXIS_COLUMNS[axis][1]) for axis, tokens, flag in (
+        ("characteristic_acceleration", args.ac, "--ac"),
+        ("target_radius", args.target_radius, "--target-radius"),
+        ("alpha_max", args.alpha_max, "--alpha-max"),
+        ("target_phase", args.phase, "--phase"))}
     overrides = {axis: tuple(v * unit for v in parse_values(tokens, flag))
                  for axis, (tokens, flag, unit) in given.items() if tokens}
     if overrides:  # the axes of these four flags in this order, then the study's other axes

@@ -17,9 +17,8 @@ import numpy as np
 from esail_ocp.constants import AU, DAY, MARS_RADIUS, MM_PER_S2, MU_SUN, VENUS_RADIUS, YEAR
 from esail_ocp.dynamics import analytic
 from esail_ocp.dynamics.propagate import Trajectory, flyby_time, propagate_constant_pitch
+from esail_ocp.problems.transfers import PAPER_CHARACTERISTIC_ACCELERATION  # a_c of Figs. 1-3 and the flybys
 
-PAPER_CHARACTERISTIC_ACCELERATION = 0.1 * MM_PER_S2
-"""a_c of Figs. 1-3 and of the flyby and transfer examples [m/s^2]."""
 PAPER_PITCH_ANGLE = np.radians(30.0)
 """alpha = alpha_max of Figs. 1-3 [rad]."""
 PAPER_SPAN = 10.0 * YEAR

@@ -1,4 +1,5 @@
-"""Parameter studies: definitions, the resumable parallel runner, executors, the store, figures."""
+"""Parameter studies: definitions, the resumable parallel runner, executors, the store (figures and findings:
+:mod:`esail_ocp.analysis`)."""
 
 from esail_ocp.studies.definition import Case, Study
 from esail_ocp.studies.records import RECORD_COLUMNS, read_summary

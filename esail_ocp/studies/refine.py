@@ -328,8 +328,7 @@ def monotonicity_violations(records: Iterable[Mapping[str, Any]], tolerance: flo
         raise ValueError(f"axis must be one of {MONOTONE_AXES}, got {axis!r}")
     out = []
     for line in lines(records, Refinement(axis=axis)).values():
-        ok = [r for r in line if r.get("status") == "ok" and isinstance(r.get("t_f_days"), float)
-              and math.isfinite(r["t_f_days"])]
+        ok = [r for r in line if r.get("status") == "ok" and is_finite(r.get("t_f_days"))]
         for better, worse in zip(ok[:-1], ok[1:]):
             if worse["t_f_days"] > better["t_f_days"] * (1.0 + tolerance):
                 out.append((better, worse))
