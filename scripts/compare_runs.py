@@ -26,6 +26,7 @@ REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO))
 
 from esail_ocp.analysis.maps import EQ5_TOLERANCE  # noqa: E402
+from esail_ocp.mintime.record import eq5_holds  # noqa: E402
 from esail_ocp.studies.records import PHYSICS_COLUMNS as PHYSICS  # noqa: E402
 
 
@@ -34,7 +35,7 @@ def _rows(text: str) -> dict[tuple, dict]:
 
 
 def _holds(r: dict) -> bool:
-    return abs(float(r["thrust_ratio_eq5"]) - 1.0) <= EQ5_TOLERANCE
+    return bool(eq5_holds(r, EQ5_TOLERANCE))
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -16,6 +16,7 @@ from pathlib import Path
 
 from esail_ocp.analysis.bands import band_rows, edge_text
 from esail_ocp.analysis.maps import EQ5_TOLERANCE
+from esail_ocp.mintime.record import eq5_holds
 from esail_ocp.problems.studies import get_study
 from esail_ocp.studies import read_summary
 from esail_ocp.studies.refine import monotonicity_violations
@@ -207,7 +208,7 @@ def _critical_text(records: list[dict]) -> str:
     if not beyond:
         return ""
     ok = [r for r in beyond if r["status"] == "ok"]
-    holds = sum(abs(r["thrust_ratio_eq5"] - 1.0) <= EQ5_TOLERANCE for r in ok)
+    holds = sum(bool(eq5_holds(r, EQ5_TOLERANCE)) for r in ok)
     arcs = max((r["coast_arcs"] for r in ok), default=0)
     verified = (f"{len(ok)} of them verify (Eq. (5) holds in {holds}, with up to {arcs} coast arcs)" if ok
                 else "none of them verifies")

@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from esail_ocp.mintime.record import eq5_holds
 from esail_ocp.studies.records import is_finite
 from esail_ocp.studies.refine import Refinement, lines
 from esail_ocp.studies.store import atomic_write_text
@@ -79,11 +80,11 @@ def eq5_bands(records: Iterable[Mapping[str, Any]], refinement: Refinement) -> l
         column = refinement.column
         k = 0
         while k < len(ok):
-            if abs(ok[k]["thrust_ratio_eq5"] - 1.0) <= refinement.ratio_tolerance:
+            if eq5_holds(ok[k], refinement.ratio_tolerance):
                 k += 1
                 continue
             start = k
-            while k < len(ok) and abs(ok[k]["thrust_ratio_eq5"] - 1.0) > refinement.ratio_tolerance:
+            while k < len(ok) and not eq5_holds(ok[k], refinement.ratio_tolerance):
                 k += 1
             inside = ok[start:k]
             worst = max(inside, key=lambda r: r["thrust_ratio_eq5"])
@@ -203,7 +204,7 @@ def continuity_jumps(records: Iterable[Mapping[str, Any]], tolerance: float = CO
               and isinstance(r.get("thrust_ratio_eq5"), float)]
 
         def holds(x: Mapping[str, Any]) -> bool:
-            return abs(x["thrust_ratio_eq5"] - 1.0) <= refinement.ratio_tolerance
+            return bool(eq5_holds(x, refinement.ratio_tolerance))
 
         def same(x: Mapping[str, Any], y: Mapping[str, Any]) -> bool:
             return (x.get("coast_arcs") == y.get("coast_arcs")

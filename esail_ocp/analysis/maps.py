@@ -28,6 +28,7 @@ import numpy as np
 
 from esail_ocp.analysis.plot import save_png
 from esail_ocp.constants import DAY, YEAR
+from esail_ocp.mintime.record import eq5_holds
 from esail_ocp.studies.records import csv_cell, is_finite
 from esail_ocp.studies.refine import Refinement
 from esail_ocp.studies.store import atomic_write_text
@@ -369,7 +370,8 @@ def eq5_rows(grids: Sequence[MapGrid], tolerance: float = EQ5_TOLERANCE) -> list
     for grid in grids:
         ratio = grid.values("thrust_ratio_eq5")
         for i, y in enumerate(grid.y):
-            fails = [j for j in range(len(grid.a_c)) if np.isfinite(ratio[i, j]) and abs(ratio[i, j] - 1) > tolerance]
+            fails = [j for j in range(len(grid.a_c)) if np.isfinite(ratio[i, j])
+                     and not eq5_holds(grid.records[i, j], tolerance)]
             runs: list[list[int]] = []
             for j in fails:
                 if runs and runs[-1][-1] == j - 1:
@@ -419,7 +421,7 @@ def write_map_csv(grids: Sequence[MapGrid], path: str | os.PathLike, tolerance: 
                 shown = r if grid.status[i, j] == "ok" else {}
                 get = shown.get
                 ratio, t_f = get("thrust_ratio_eq5"), get("t_f_days")
-                holds = None if ratio is None else abs(ratio - 1.0) <= tolerance
+                holds = None if ratio is None else eq5_holds(shown, tolerance)
                 writer.writerow([csv_cell(v) for v in (
                     grid.label, float(a_c), grid.y_column, float(y), grid.status[i, j], t_f,
                     None if t_f is None else t_f / _DAYS_PER_YEAR, ratio, holds, get("coast_fraction"),

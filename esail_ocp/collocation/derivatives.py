@@ -167,11 +167,25 @@ def nlp_derivatives(phases: Sequence[PhaseSymbols], nx: int, w: ca.MX, params: c
         hess.add(z_index[hr, :], z_index[hc, :], h_zz)
         cr = layout["hess_zT"]
         hess.add(z_index[cr, :], np.full((cr.size, n - 1), ph.t_index), h_zt)
+        _smoothing_block(hess, phase, ph.v_index, lam_f)
     _final_blocks(jac, hess, nx, final, objective, x_end, t_f, q, lam_f, lam_g, final_row, x_end_index, t_indices)
     jac_g = ca.Function("nlp_jac_g", [w, params], [g, jac.matrix((n_g, n_w))], ["x", "p"], ["g", "jac_g_x"])
     hess_lag = ca.Function("nlp_hess_l", [w, params, lam_f, lam_g], [hess.matrix((n_w, n_w), upper=True)],
                            ["x", "p", "lam_f", "lam_g"], ["triu_hess_gamma_x_x"])
     return jac_g, hess_lag
+
+
+def _smoothing_block(hess: _Assembly, phase, v_index: np.ndarray, sigma: ca.MX) -> None:
+    """The constant Hessian ``2 w sigma L^T L`` of ``w sum_i |v_{i+1} - v_i|^2`` (``Phase.control_smoothing``):
+    ``2 w`` on the diagonal of an inner node (``4 w``: it has two neighbours) and ``-2 w`` beside it."""
+    w, (nv, n) = phase.control_smoothing, v_index.shape
+    if not (w and nv and n > 1):
+        return
+    neighbours = np.full(n, 2.0)
+    neighbours[[0, -1]] = 1.0
+    diagonal = np.tile(2.0 * w * neighbours, (nv, 1))
+    hess.add(v_index, v_index, sigma * ca.DM(diagonal))
+    hess.add(v_index[:, :-1], v_index[:, 1:], sigma * ca.DM(np.full((nv, n - 1), -2.0 * w)))
 
 
 def _final_blocks(jac: _Assembly, hess: _Assembly, nx: int, final: ca.Function, objective: ca.Function,

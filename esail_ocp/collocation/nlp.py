@@ -118,6 +118,10 @@ class Phase:
         ``path_lower <= g <= path_upper``.
     duration_lower, duration_upper : float
         Bounds of the phase duration (equal values fix it).
+    control_smoothing : float
+        Weight ``w`` of the term ``w sum_i |v_{i+1} - v_i|^2`` (successive nodes of the phase) added to the
+        objective: a regularisation for a singular arc, on which the Hamiltonian does not fix the control
+        and the collocated control otherwise chatters from node to node (0: none).
     """
 
     ode: ca.Function
@@ -129,6 +133,7 @@ class Phase:
     path_upper: tuple[float, ...] = ()
     duration_lower: float = 0.0
     duration_upper: float = np.inf
+    control_smoothing: float = 0.0
 
     @property
     def n_controls(self) -> int:
@@ -316,6 +321,9 @@ def _build(phases: Sequence[Phase], nx: int, n_p: int, n_q: int, final: ca.Funct
     g.append(g_final)
     ng += g_final.numel()
     J = objective(x_prev_end, t_start, q) if objective.n_in() == 3 else objective(x_prev_end, t_start)
+    for ph, sym in zip(phases, symbols):  # the regularisation of a singular arc (Phase.control_smoothing)
+        if ph.control_smoothing and ph.n_controls and sym.V.shape[1] > 1:
+            J = J + ph.control_smoothing * ca.sumsqr(sym.V[:, 1:] - sym.V[:, :-1])
     nlp = {"x": x_all, "p": p_all, "f": J, "g": ca.vertcat(*g)}
     if _ASSEMBLED:
         jac_g, hess_lag = nlp_derivatives(symbols, nx, x_all, p_all, p, q, nlp["g"], nw, g_fin[0],
@@ -381,7 +389,8 @@ class MultiPhaseCollocation:
         opts.update({f"ipopt.{key}": value for key, value in (ipopt_options or {}).items()})
         key = (
             self.nx, p.size, q.size,
-            tuple((ph.mesh.degrees, _fingerprint(ph.ode), _fingerprint(ph.path)) for ph in self.phases),
+            tuple((ph.mesh.degrees, _fingerprint(ph.ode), _fingerprint(ph.path), ph.control_smoothing)
+                  for ph in self.phases),
             _fingerprint(final), _fingerprint(objective), tuple(sorted((k, repr(v)) for k, v in opts.items())),
         )
         cache = SOLVER_CACHE if cache is None else cache

@@ -16,7 +16,7 @@ from __future__ import annotations
 import math
 import time
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import cached_property
 
 import casadi as ca
@@ -158,8 +158,12 @@ def solve_phases(problem: Transfer, options: Collocation, kinds: Sequence[str], 
     x0 = np.array([problem.initial_radius / SUN_AU.length, 0.0, 0.0,
                    math.sqrt(problem.initial_radius / SUN_AU.length)])
     cap = options.heuristics.warm_max_iter if max_iter is None else max_iter
+    smoothing = options.heuristics.singular_smoothing  # a singular arc's regularisation (Phase.control_smoothing)
+    phases = [c.phase(problem, m, b) for c, m, b in zip(sets, meshes, bounds)]
+    phases = [replace(ph, control_smoothing=smoothing) if c.arc_kind == "singular" else ph
+              for ph, c in zip(phases, sets)]
     ocp = MultiPhaseCollocation(
-        [c.phase(problem, m, b) for c, m, b in zip(sets, meshes, bounds)], params, x0, _STATE_LOWER, _STATE_UPPER,
+        phases, params, x0, _STATE_LOWER, _STATE_UPPER,
         final, np.zeros(n_final), np.zeros(n_final), objective,
         {"tol": options.ipopt_tol, "linear_solver": options.linear_solver,
          "max_iter": min(options.max_iterations, cap) if len(kinds) > 1 else options.max_iterations,

@@ -28,6 +28,9 @@ __all__ = ["plot_trajectory", "plot_states_controls", "plot_switching_function"]
 
 _THRUST_COLOR = "tab:red"
 _COAST_COLOR = "tab:blue"
+_SINGULAR_COLOR = "tab:green"
+_ARC_STYLE = {"thrust": (_THRUST_COLOR, "-"), "coast": (_COAST_COLOR, "--"), "singular": (_SINGULAR_COLOR, "-.")}
+"""Colour and line style of each arc kind (a singular arc: interior throttle)."""
 
 
 def _arc_masks(result):
@@ -52,7 +55,7 @@ def _polar_samples(t, r, theta, per_interval: int = 12):
 
 
 def plot_trajectory(result: MinTimeResult, ax: Axes | None = None) -> tuple[Figure, Axes]:
-    """Trajectory in the orbital plane, thrust arcs solid red, coast arcs dashed blue.
+    """Trajectory in the orbital plane, thrust arcs solid red, coast arcs dashed blue, singular arcs dash-dot green.
 
     Parameters
     ----------
@@ -73,10 +76,10 @@ def plot_trajectory(result: MinTimeResult, ax: Axes | None = None) -> tuple[Figu
     x, y = r * np.cos(theta), r * np.sin(theta)
     labelled = set()
     for arc, mask in _arc_masks(result):
-        thrust = arc.kind == "thrust"
+        color, style = _ARC_STYLE[arc.kind]
         r_arc, theta_arc = _polar_samples(result.t[mask], r[mask], theta[mask])
-        ax.plot(r_arc * np.cos(theta_arc), r_arc * np.sin(theta_arc), color=_THRUST_COLOR if thrust else _COAST_COLOR,
-                ls="-" if thrust else "--", lw=1.4, label=None if arc.kind in labelled else f"{arc.kind} arc")
+        ax.plot(r_arc * np.cos(theta_arc), r_arc * np.sin(theta_arc), color=color,
+                ls=style, lw=1.4, label=None if arc.kind in labelled else f"{arc.kind} arc")
         labelled.add(arc.kind)
     if x.size:
         ax.plot([x[0]], [y[0]], "o", color="k", ms=4, label="departure")
@@ -119,7 +122,7 @@ def plot_states_controls(result: MinTimeResult) -> tuple[Figure, np.ndarray]:
     axes[2, 0].axhline(-alpha_max, color="0.6", lw=0.6, ls=":")
     for ax in axes[-1]:
         ax.set_xlabel("time [days]")
-    fig.suptitle(f"{result.problem.name}: states and controls (coast arcs shaded)")
+    fig.suptitle(f"{result.problem.name}: states and controls (coast arcs shaded blue, singular arcs green)")
     return fig, axes
 
 
@@ -153,9 +156,10 @@ def plot_switching_function(result: MinTimeResult) -> tuple[Figure, np.ndarray]:
 
 
 def _shade_coasts(ax: Axes, result) -> None:
+    """Coast arcs shaded blue, singular arcs green."""
     for arc in result.arcs:
-        if arc.kind == "coast":
-            ax.axvspan(arc.start / DAY, arc.end / DAY, color=_COAST_COLOR, alpha=0.12, lw=0)
+        if arc.kind in ("coast", "singular"):
+            ax.axvspan(arc.start / DAY, arc.end / DAY, color=_ARC_STYLE[arc.kind][0], alpha=0.12, lw=0)
 
 
 def _new(n: int):

@@ -13,6 +13,9 @@ Quarta & Mengali, Eqs. (2)-(4); Pontryagin's minimum principle.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from dataclasses import dataclass
+
 import casadi as ca
 import numpy as np
 
@@ -20,7 +23,8 @@ from esail_ocp.collocation.nlp import Solution
 from esail_ocp.dynamics.thrust import ThrustModel
 from esail_ocp.mintime.problem import Heuristics
 
-__all__ = ["node_costates", "switching_function", "hamiltonian", "sign_violations"]
+__all__ = ["node_costates", "switching_function", "hamiltonian", "sign_violations", "SingularCheck",
+           "singular_checks"]
 
 
 def node_costates(solution: Solution) -> np.ndarray:
@@ -111,3 +115,63 @@ def sign_violations(switching: np.ndarray, throttle: np.ndarray, heuristics: Heu
     s = np.asarray(switching, dtype=float)
     clear = np.abs(s) > h.switching_clear * np.max(np.abs(s))
     return int(np.sum((s[clear] > 0) != (np.asarray(throttle)[clear] > h.throttle_on)))
+
+
+@dataclass(frozen=True)
+class SingularCheck:
+    """The minimum principle on one singular arc: S vanishes along it, H = -1, the throttle interior.
+
+    Attributes
+    ----------
+    start, end : float
+        The arc [s].
+    switching : float
+        ``max |S| / max|S|`` over the arc's inner nodes (the scale: the whole trajectory's switching function).
+    hamiltonian : float
+        ``max |H + 1|`` over the arc's nodes.
+    throttle_min, throttle_max : float
+        The throttle's range over the arc's nodes.
+    ok : bool
+        ``switching <= Heuristics.singular_switching`` and ``hamiltonian <= Heuristics.singular_hamiltonian``.
+    """
+
+    start: float
+    end: float
+    switching: float
+    hamiltonian: float
+    throttle_min: float
+    throttle_max: float
+    ok: bool
+
+    def describe(self) -> str:
+        """One line: the arc in days and the three figures."""
+        return (f"singular arc {self.start / 86400.0:.3f}-{self.end / 86400.0:.3f} d: max|S|/max|S| "
+                f"{self.switching:.1e}, max|H+1| {self.hamiltonian:.1e}, throttle [{self.throttle_min:.3f}, "
+                f"{self.throttle_max:.3f}] {'ok' if self.ok else 'FAILS'}")
+
+
+def singular_checks(arcs: Sequence, t: np.ndarray, switching: np.ndarray, hamiltonian_values: np.ndarray,
+                    throttle: np.ndarray, heuristics: Heuristics | None = None) -> tuple[SingularCheck, ...]:
+    """A :class:`SingularCheck` for each singular arc of ``arcs`` (kind ``"singular"``), from the node values.
+
+    ``t`` [s], ``switching`` (canonical S), ``hamiltonian_values`` and ``throttle`` at the nodes.  The inner
+    nodes are those strictly inside the arc: a junction node carries the neighbouring arc's control.
+    """
+    h = Heuristics() if heuristics is None else heuristics
+    s, ham, eta = (np.asarray(v, dtype=float) for v in (switching, hamiltonian_values, throttle))
+    scale = float(np.max(np.abs(s))) if s.size else 0.0
+    out = []
+    for arc in arcs:
+        if arc.kind != "singular":
+            continue
+        inner = (t > arc.start) & (t < arc.end)
+        if not inner.any() or not scale > 0.0:
+            out.append(SingularCheck(arc.start, arc.end, float("nan"), float("nan"), float("nan"), float("nan"),
+                                     False))
+            continue
+        s_rel = float(np.max(np.abs(s[inner])) / scale)
+        h_err = float(np.max(np.abs(ham[inner] + 1.0)))
+        ok = s_rel <= h.singular_switching and h_err <= h.singular_hamiltonian
+        out.append(SingularCheck(arc.start, arc.end, s_rel, h_err, float(eta[inner].min()), float(eta[inner].max()),
+                                 bool(ok)))
+    return tuple(out)

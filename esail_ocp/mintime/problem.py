@@ -181,6 +181,10 @@ class Heuristics(Validated):
         Re-centrings of a continuation attempt that converges with an arc on its trust-region bound.
     structure_retries : int
         Short arcs dropped (one per retry) after a failed multi-phase re-solve.
+    structure_recentres : int
+        Re-centrings of the re-solve of the structure read off the single-phase solution when it converges with
+        an arc on its trust-region bound (the single phase placed that switch poorly: a singular arc's ends, a
+        coast that the first mesh smeared).
     max_insertions : int
         Rounds of inserting the arcs the switching function asks for.
     max_collapses : int
@@ -202,6 +206,24 @@ class Heuristics(Validated):
         ``S / max|S|`` of the wrong sign beyond which an arc is inserted, in (0, 1).
     vanished_arc_fraction : float
         A phase shorter than this fraction of t_f is an arc the re-solve shrank to nothing, in [0, 1).
+    chatter_arc_fraction : float
+        A run of at least ``chatter_min_arcs`` consecutive detected arcs, each shorter than this fraction of t_f,
+        is a chattering throttle, re-solved as one singular arc, in (0, 1).
+    chatter_min_arcs : int
+        Arcs of such a run, >= 2.
+    singular_throttle_margin : float
+        A detected thrust arc whose median throttle is below ``1 - margin`` is a singular arc, in (0, 1).
+    singular_trim : float
+        A singular phase's leading or trailing nodes whose throttle is within this of zero (or one) are split
+        off as a coast (or thrust) arc for the next re-solve, in (0, 1).
+    singular_smoothing : float
+        Weight of the control smoothing on a singular phase (``Phase.control_smoothing``, canonical; the
+        objective t_f is about 58 days per unit), >= 0.
+    singular_switching : float
+        ``|S| / max|S|`` that a singular arc's switching function may reach at its inner nodes and still pass
+        the minimum-principle check, in (0, 1).
+    singular_hamiltonian : float
+        ``|H + 1|`` that the Hamiltonian may reach on a singular arc and still pass that check, > 0.
     """
 
     short_arc_fraction: float = 0.02
@@ -217,6 +239,7 @@ class Heuristics(Validated):
     continuation_after_fallback: bool = True
     continuation_recentres: int = 2
     structure_retries: int = 2
+    structure_recentres: int = 2
     max_insertions: int = 2
     max_collapses: int = 4
     long_spiral_revolutions: float = 5.0
@@ -228,17 +251,28 @@ class Heuristics(Validated):
     switching_clear: float = 1e-3
     insertion_threshold: float = 2e-4
     vanished_arc_fraction: float = 1e-9
+    chatter_arc_fraction: float = 0.02
+    chatter_min_arcs: int = 4
+    singular_throttle_margin: float = 0.05
+    singular_trim: float = 1e-3
+    singular_smoothing: float = 1e-6
+    singular_switching: float = 1e-3
+    singular_hamiltonian: float = 1e-3
 
     FIELDS: ClassVar[dict[str, Spec]] = {
         "short_arc_fraction": FRACTION, "min_gain": SMALL_FRACTION, "duration_bound_factor": Real(1.0, lo_open=True),
         "arc_freedom_relative": _NONNEGATIVE, "arc_freedom_total": _NONNEGATIVE, "bound_tolerance": FRACTION,
         "warm_max_iter": Int(1, 100000), "continuation_max_iter": Int(1, 100000), "continuation_warm_barrier": Bool(),
         "continuation_dual_limit": POSITIVE, "continuation_after_fallback": Bool(),
-        "continuation_recentres": Int(0, 100), "structure_retries": Int(0, 100), "max_insertions": Int(0, 100),
+        "continuation_recentres": Int(0, 100), "structure_retries": Int(0, 100),
+        "structure_recentres": Int(0, 100), "max_insertions": Int(0, 100),
         "max_collapses": Int(0, 100), "long_spiral_revolutions": POSITIVE,
         "long_spiral_mu_init": Real(0.0, 1.0, lo_open=True), "intervals_per_revolution": Int(0, 1000),
         "phase_intervals_per_revolution": Int(0, 1000), "max_arcs": Int(1, 100000), "throttle_on": FRACTION,
         "switching_clear": SMALL_FRACTION, "insertion_threshold": FRACTION, "vanished_arc_fraction": SMALL_FRACTION,
+        "chatter_arc_fraction": FRACTION, "chatter_min_arcs": Int(2, 100000), "singular_throttle_margin": FRACTION,
+        "singular_trim": FRACTION, "singular_smoothing": _NONNEGATIVE, "singular_switching": FRACTION,
+        "singular_hamiltonian": POSITIVE,
     }
 
 

@@ -23,12 +23,13 @@ Eqs. (5)-(6) (constant-pitch flight time to a radius) and the flyby times of
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from functools import lru_cache
 from typing import Any
 
 from esail_ocp.constants import AU, DAY, MM_PER_S2
 
-__all__ = ["RESULT_COLUMNS", "constant_pitch_comparison", "problem_record", "result_record"]
+__all__ = ["RESULT_COLUMNS", "constant_pitch_comparison", "eq5_holds", "problem_record", "result_record"]
 
 RESULT_COLUMNS: dict[str, str] = {
     # the problem solved
@@ -53,6 +54,8 @@ RESULT_COLUMNS: dict[str, str] = {
     "coast_arcs": "number of coast arcs",
     "switch_times_days": "interior arc boundaries [days] (';'-separated in a CSV)",
     "revolutions": "(theta_f - theta_0) / 2 pi",
+    "singular_arcs": "number of singular arcs (interior throttle; a departure from bang-coast, so Eq. (5) fails)",
+    "singular_time_days": "total time on singular arcs [days]",
     # constant pitch alpha = +-alpha_max to the target radius: Eqs. (5)-(6) against propagation
     "pitch_angle_deg": "the constant pitch +-alpha_max, signed by the transfer (raising or lowering) [deg]",
     "t_constant_pitch_analytic_days": "flight time to the target radius at constant pitch, Eqs. (5)-(6) [days]",
@@ -69,6 +72,22 @@ RESULT_COLUMNS: dict[str, str] = {
     "wall_time_s": "wall-clock time of the solve [s] (depends on the machine's load)",
 }
 """Columns of the record of one result, in order, with a one-line description each; units in the names."""
+
+
+def eq5_holds(record: Mapping[str, Any], tolerance: float) -> bool | None:
+    """Whether Eq. (5) holds for the record of a verified optimum: ``|thrust_ratio_eq5 - 1| <= tolerance`` on a
+    bang-coast optimum; a singular arc is a departure from bang-coast, so it fails there.  None when the ratio
+    is not a finite number (or a record of another form: ``singular_arcs`` missing is read as none)."""
+    ratio = record.get("thrust_ratio_eq5")
+    if isinstance(ratio, str):
+        try:
+            ratio = float(ratio)
+        except ValueError:
+            return None
+    if not isinstance(ratio, (int, float)) or not math.isfinite(ratio):
+        return None
+    singular = record.get("singular_arcs") or 0
+    return abs(ratio - 1.0) <= tolerance and not int(float(singular))
 
 
 def _label(value: float) -> float:
@@ -191,12 +210,14 @@ def result_record(result: Any, problem: Any = None) -> dict[str, Any]:
     eq5 = float(_get(result, "thrust_time_eq5"))
     iterations = _get(result, "iterations", None)
     coast_arcs = _get(result, "coast_arcs", None)
+    singular_arcs = _get(result, "singular_arcs", 0)
     record.update(
         status=status, reason=reason, solver_status=str(_get(result, "status", "")),
         t_f_days=t_f / DAY, thrust_time_days=thrust / DAY, thrust_time_eq5_days=eq5 / DAY,
         thrust_ratio_eq5=thrust / eq5 if eq5 else math.nan,
         coast_fraction=1.0 - thrust / t_f if t_f else math.nan,
         coast_arcs=None if coast_arcs is None else int(coast_arcs),
+        singular_arcs=int(singular_arcs), singular_time_days=float(_get(result, "singular_time", 0.0)) / DAY,
         switch_times_days=[float(t) / DAY for t in _get(result, "switch_times", ())],
         revolutions=float(_get(result, "revolutions")),
         verification_ok=verification is not None and bool(_get(verification, "ok", False)),

@@ -186,6 +186,16 @@ class MinTimeResult:
         return sum(a.kind == "thrust" for a in self.arcs)
 
     @property
+    def singular_arcs(self) -> int:
+        """Number of singular arcs (interior throttle, :data:`esail_ocp.mintime.structure.SINGULAR`)."""
+        return sum(a.kind == "singular" for a in self.arcs)
+
+    @property
+    def singular_time(self) -> float:
+        """Total time on singular arcs [s]."""
+        return float(sum(a.duration for a in self.arcs if a.kind == "singular")) if self.t.size else float("nan")
+
+    @property
     def throttle_time(self) -> float:
         """Integral of the throttle over time [s] (equals thrust_time on a bang-coast solution)."""
         if self.t.size < 2:
@@ -216,8 +226,10 @@ class MinTimeResult:
                 f"  thrust time      {self.thrust_time / DAY:12.2f} days "
                 f"(Eq. 5: {self.thrust_time_eq5 / DAY:.2f} days, ratio {self.thrust_ratio:.6f})",
                 f"  throttle time    {self.throttle_time / DAY:12.2f} days (integral of the throttle)",
-                f"  arcs             {self.thrust_arcs} thrust, {self.coast_arcs} coast; "
-                f"{self.revolutions:.3f} revolutions",
+                f"  arcs             {self.thrust_arcs} thrust, {self.coast_arcs} coast"
+                + (f", {self.singular_arcs} singular ({self.singular_time / DAY:.2f} days)" if self.singular_arcs
+                   else "")
+                + f"; {self.revolutions:.3f} revolutions",
             ]
             for a in self.arcs:
                 pitch = (
@@ -226,12 +238,16 @@ class MinTimeResult:
                     if a.pitch_angle is not None
                     else ""
                 )
+                throttle = (f" throttle [{a.throttle_min:.3f}, {a.throttle_max:.3f}]"
+                            if a.kind == "singular" and a.throttle_max is not None else "")
                 lines.append(
-                    f"    {a.kind:6s} {a.start / DAY:10.3f} -> {a.end / DAY:10.3f} days "
-                    f"({a.duration / DAY:9.3f} d) {pitch}"
+                    f"    {a.kind:8s} {a.start / DAY:10.3f} -> {a.end / DAY:10.3f} days "
+                    f"({a.duration / DAY:9.3f} d) {pitch}{throttle}"
                 )
             verdict = "ok" if self.verification.ok else "FAILED"
-            lines.append(f"  verification     {verdict}: {self.verification.message}")
+            lines.append(f"  verification     {verdict}: {self.verification.message.split('; singular arc')[0]}")
+            for check in self.verification.singular:  # the minimum principle on each singular arc
+                lines.append(f"  PMP              {check.describe()}")
             finite = self.hamiltonian[np.isfinite(self.hamiltonian)]
             if finite.size:
                 wrong = sign_violations(self.switching_function_canonical, self.throttle, self.options.heuristics)

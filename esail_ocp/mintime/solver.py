@@ -59,7 +59,7 @@ from esail_ocp.mintime.attempt import Attempt, as_guess
 from esail_ocp.mintime.budget import check_budget
 from esail_ocp.mintime.guess import GuessLike, InitialGuess, analytic_guess, eq5_thrust_time, linear_guess, time_scaled
 from esail_ocp.mintime.interpolant import ControlInterpolant
-from esail_ocp.mintime.pmp import hamiltonian, sign_violations
+from esail_ocp.mintime.pmp import hamiltonian, sign_violations, singular_checks
 from esail_ocp.mintime.problem import Collocation, Transfer
 from esail_ocp.mintime.result import Continuation, MinTimeResult, Stage, StageKind
 from esail_ocp.mintime.stages import AttemptPolicy, MeshOutcome, SolveContext, SolveLog, StructureState
@@ -236,7 +236,8 @@ def refine_structure(ctx: SolveContext, first: MeshOutcome, log: SolveLog) -> At
     """One phase per detected arc with free switch times, then arc insertion; the single phase if more accurate."""
     h, tol = ctx.heuristics, ctx.options.mesh_tolerance
     single = first.best
-    best = resolve_structure(ctx, single, first.guess, arcs_of(single, h), AttemptPolicy.refinement(h), log)
+    best = resolve_structure(ctx, single, first.guess, arcs_of(single, h, singular=True),
+                             AttemptPolicy.refinement(h), log)
     if best is not single:
         best = insert_arcs(ctx, best, log)
     if best is not single and best.max_error > max(single.max_error, tol):
@@ -348,6 +349,9 @@ def assemble(ctx: SolveContext, att: Attempt, stages: Sequence[Stage], tic: floa
                                   control_at.breaks)
         except Exception as exc:  # a propagator failure must not hide the NLP outcome
             ver = Verification.unverified(f"re-integration failed: {exc}")
+        # the minimum principle on each singular arc (S = 0, H = -1): a singular arc that fails it is not certified
+        throttle = problem.thrust.pitch_throttle(n.controls)[1]
+        ver = ver.with_singular(singular_checks(arcs, t, s_fun, ham, throttle, options.heuristics))
     if success and not ver.ok:
         message = f"{message}; verification FAILED" if message else "verification FAILED"
     return MinTimeResult(
@@ -399,14 +403,24 @@ def _solve_until_accepted(ctx: SolveContext, state: StructureState, policy: Atte
         att = ctx.solve(tuple(a.kind for a in arcs), state.meshes, state.guess, [a.start for a in arcs],
                         [a.duration for a in arcs], warm=warm, max_iter=policy.max_iter, dual_limit=policy.dual_limit)
         log.stage(state.stage_name(policy.kind), att)
+        if att.solution.success and att.at_bound and state.bound_flight_time is not None and \
+                abs(att.flight_time - state.bound_flight_time) <= h.min_gain * att.flight_time:
+            # re-centring moved the bound but not t_f: a flat direction (a singular arc's zero-throttle end beside
+            # a coast trades time with it at no cost), not a constraint; accepted where it is
+            log.note(f"arc durations {list(att.at_bound)} on their trust-region bounds, but t_f did not move "
+                     "when re-centred (a flat direction); kept")
+            return replace(state, attempt=att, bound_flight_time=None)
         if att.solution.success and att.at_bound and state.recentres < policy.max_recentres:
-            # converged, but an arc wants to move beyond the trust region: re-centre it there and re-mesh
+            # converged, but an arc wants to move beyond the trust region: re-centre it there; the phase meshes
+            # are kept if the policy says so and no arc vanished (a refined mesh is not lost), else laid out afresh
             log.note(f"arc durations {list(att.at_bound)} on their trust-region bounds; re-centred and re-solved")
-            state = replace(state, arcs=arcs_of(att, h), meshes=None, guess=as_guess(att),
-                            recentres=state.recentres + 1)
+            arcs_now = arcs_of(att, h)
+            keep = policy.recentre_keeps_meshes and len(arcs_now) == len(arcs)
+            state = replace(state, arcs=arcs_now, meshes=state.meshes if keep else None, guess=as_guess(att),
+                            recentres=state.recentres + 1, bound_flight_time=att.flight_time if keep else None)
             continue
         if att.solution.success and not att.at_bound:
-            return replace(state, attempt=att)
+            return replace(state, attempt=att, bound_flight_time=None)
         why = att.solution.status if not att.solution.success else f"arc durations {list(att.at_bound)} on bounds"
         i = arc_to_drop(arcs, h) if state.retries < policy.max_retries else None
         if i is None:

@@ -83,6 +83,9 @@ class AttemptPolicy:
         Re-centrings of a converged solve with a duration on its trust-region bound.
     dual_limit : float or None
         Dual infeasibility at which a solve is abandoned (a tentative one, whose failure costs nothing).
+    recentre_keeps_meshes : bool
+        A re-centred solve keeps the phase meshes (normalised to each arc, perhaps refined) instead of laying
+        them out afresh.
     """
 
     kind: StageKind
@@ -91,11 +94,13 @@ class AttemptPolicy:
     max_iter: int
     max_recentres: int
     dual_limit: float | None = None
+    recentre_keeps_meshes: bool = False
 
     @classmethod
     def refinement(cls, h: Heuristics) -> AttemptPolicy:
         """The structure read off the single-phase solution."""
-        return cls(StageKind.PHASES, True, h.structure_retries, h.warm_max_iter, 0)
+        return cls(StageKind.PHASES, True, h.structure_retries, h.warm_max_iter, h.structure_recentres,
+                   recentre_keeps_meshes=True)
 
     @classmethod
     def insertion(cls, h: Heuristics) -> AttemptPolicy:
@@ -151,7 +156,8 @@ class StructureState:
     ``arcs``, ``meshes`` (one per arc; None: laid out afresh by :func:`~esail_ocp.mintime.structure.arc_meshes`)
     and the SI ``guess`` are those of the next solve, ``attempt`` the last one accepted (converged, no duration
     on its trust-region bound); the counts are what is spent (phase-mesh refinements, re-meshings after a
-    vanished arc, short arcs dropped after a failure, re-centrings), and ``done`` says that no solve is due.
+    vanished arc, short arcs dropped after a failure, re-centrings), ``bound_flight_time`` the t_f of the
+    solve just re-centred on the same meshes (None otherwise), and ``done`` says that no solve is due.
     """
 
     arcs: tuple[Arc, ...]
@@ -162,6 +168,7 @@ class StructureState:
     collapses: int = 0
     retries: int = 0
     recentres: int = 0
+    bound_flight_time: float | None = None
     done: bool = False
 
     def stage_name(self, kind: StageKind) -> str:

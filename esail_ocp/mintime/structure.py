@@ -32,20 +32,24 @@ from esail_ocp.mintime.controls import control_set
 from esail_ocp.mintime.problem import Heuristics, Transfer
 
 __all__ = ["Arc", "detect_arcs", "merge_neighbours", "arcs_of", "arc_meshes", "neighbour_meshes",
-           "drop_arc", "arc_to_drop", "missing_arcs", "THRUST", "COAST"]
+           "drop_arc", "arc_to_drop", "missing_arcs", "singular_layout", "THRUST", "COAST", "SINGULAR", "ARC_KINDS"]
 
 THRUST = "thrust"
 COAST = "coast"
+SINGULAR = "singular"
+ARC_KINDS = (THRUST, COAST, SINGULAR)
+"""The arc kinds: full throttle, no throttle, and a singular arc, on which the throttle is interior (the
+switching function vanishes along it and the Hamiltonian does not fix the throttle)."""
 
 
 @dataclass(frozen=True)
 class Arc:
-    """One thrust or coast arc.
+    """One thrust, coast or singular arc.
 
     Attributes
     ----------
     kind : str
-        ``"thrust"`` or ``"coast"``.
+        ``"thrust"``, ``"coast"`` or ``"singular"`` (:data:`ARC_KINDS`).
     start, end : float
         Arc start and end times [s].
     pitch_angle : float or None
@@ -53,8 +57,9 @@ class Arc:
     pitch_min, pitch_max : float or None
         Extremes of the pitch angle on the arc [rad] (a constant-pitch arc has
         ``pitch_min == pitch_max``).
-    throttle_min : float or None
-        Smallest throttle on a thrust arc (one on a full-thrust arc).
+    throttle_min, throttle_max : float or None
+        Smallest and largest throttle on a thrust or singular arc (one on a full-thrust arc; ``throttle_max`` is
+        set on singular arcs only).
     """
 
     kind: str
@@ -64,10 +69,11 @@ class Arc:
     pitch_min: float | None = None
     pitch_max: float | None = None
     throttle_min: float | None = None
+    throttle_max: float | None = None
 
     def __post_init__(self) -> None:
-        if self.kind not in (THRUST, COAST):
-            raise ValueError(f"kind must be 'thrust' or 'coast', got {self.kind!r}")
+        if self.kind not in ARC_KINDS:
+            raise ValueError(f"kind must be one of {ARC_KINDS}, got {self.kind!r}")
         if not self.end >= self.start:
             raise ValueError(f"end ({self.end}) must not precede start ({self.start})")
 
@@ -149,23 +155,29 @@ def merge_neighbours(arcs: Sequence[Arc]) -> tuple[Arc, ...]:
             b = merged[-1]
             pitch = [p for p in (b.pitch_angle, a.pitch_angle) if p is not None]
             merged[-1] = Arc(
-                THRUST, b.start, a.end,
+                a.kind, b.start, a.end,
                 float(np.average(pitch, weights=[b.duration, a.duration][:len(pitch)])) if pitch else None,
                 min((p for p in (b.pitch_min, a.pitch_min) if p is not None), default=None),
                 max((p for p in (b.pitch_max, a.pitch_max) if p is not None), default=None),
                 min((p for p in (b.throttle_min, a.throttle_min) if p is not None), default=None),
+                max((p for p in (b.throttle_max, a.throttle_max) if p is not None), default=None),
             )
     return tuple(merged)
 
 
-def arcs_of(att: Attempt, heuristics: Heuristics | None = None) -> tuple[Arc, ...]:
-    """The arcs of a solve: detected from the throttle of a single phase, one per (non-vanished) phase otherwise."""
+def arcs_of(att: Attempt, heuristics: Heuristics | None = None, singular: bool = False) -> tuple[Arc, ...]:
+    """The arcs of a solve: detected from the throttle of a single phase, one per (non-vanished) phase otherwise.
+
+    ``singular`` reads a single phase's chattering runs and interior-throttle arcs as singular arcs
+    (:func:`singular_layout`): the layout of its multi-phase re-solve.
+    """
     h = Heuristics() if heuristics is None else heuristics
     t = att.nodes.t * SUN_AU.time
     sets = [control_set(k) for k in att.kinds]
     if len(sets) == 1 and sets[0].arc_kind is None:
         pitch, throttle = sets[0].pitch_throttle(att.nodes.controls)
-        return detect_arcs(t, throttle, pitch, h.throttle_on)
+        arcs = detect_arcs(t, throttle, pitch, h.throttle_on)
+        return singular_layout(arcs, t, throttle, h) if singular else arcs
     arcs = []
     for ph, cs in zip(att.solution.phases, sets):
         lo, hi = ph.start * SUN_AU.time, (ph.start + ph.duration) * SUN_AU.time
@@ -175,6 +187,9 @@ def arcs_of(att: Attempt, heuristics: Heuristics | None = None) -> tuple[Arc, ..
             arcs.append(Arc(COAST, lo, hi))
             continue
         p, eta = cs.pitch_throttle(cs.model_controls(ph.controls))
+        if cs.arc_kind == SINGULAR:
+            arcs += _singular_phase_arcs(lo, hi, ph.t[:-1] * SUN_AU.time, p, eta, h.singular_trim)
+            continue
         finite = p[np.isfinite(p)]
         if finite.size:
             arcs.append(Arc(THRUST, lo, hi, float(finite.mean()), float(finite.min()), float(finite.max()),
@@ -182,6 +197,80 @@ def arcs_of(att: Attempt, heuristics: Heuristics | None = None) -> tuple[Arc, ..
         else:
             arcs.append(Arc(THRUST, lo, hi, throttle_min=float(eta.min())))
     return merge_neighbours(arcs)
+
+
+def _singular_phase_arcs(lo: float, hi: float, t: np.ndarray, pitch: np.ndarray, eta: np.ndarray,
+                         trim: float) -> list[Arc]:
+    """The arcs of a singular phase on ``[lo, hi]`` [s] from its node times ``t``, pitch and throttle ``eta``.
+
+    A leading or trailing run of at least two nodes at which the throttle is within ``trim`` of zero or of one
+    is a coast or thrust arc the singular phase swallowed (its junction sits elsewhere): it is split off, so
+    that the next re-solve moves that junction directly instead of walking its trust region there.
+    """
+    def run(mask: np.ndarray) -> int:  # leading nodes of mask
+        return int(np.argmin(mask)) if not mask.all() else mask.size
+
+    pieces = []
+    a, b = 0, eta.size
+    for label, mask in ((COAST, eta < trim), (THRUST, eta > 1.0 - trim)):
+        k = run(mask)
+        if 2 <= k < eta.size:
+            pieces.append((label, lo, 0.5 * (t[k - 1] + t[k])))
+            a = k
+            break
+    tail = []
+    for label, mask in ((COAST, eta < trim), (THRUST, eta > 1.0 - trim)):
+        k = run(mask[::-1][: eta.size - a])
+        if 2 <= k < eta.size - a:
+            tail.append((label, 0.5 * (t[b - k - 1] + t[b - k]), hi))
+            b = b - k
+            break
+    start = pieces[0][2] if pieces else lo
+    end = tail[0][1] if tail else hi
+    p, e = pitch[a:b], eta[a:b]
+    finite = p[np.isfinite(p)]
+    core = Arc(SINGULAR, start, end, *((float(finite.mean()), float(finite.min()), float(finite.max())) if finite.size
+                                        else (None, None, None)), float(e.min()), float(e.max()))
+    out = [Arc(k, x, y) if k == COAST else Arc(k, x, y, throttle_min=1.0) for k, x, y in pieces]
+    return out + [core] + [Arc(k, x, y) if k == COAST else Arc(k, x, y, throttle_min=1.0) for k, x, y in tail]
+
+
+def singular_layout(arcs: Sequence[Arc], t: np.ndarray, throttle: np.ndarray,
+                    heuristics: Heuristics | None = None) -> tuple[Arc, ...]:
+    """The arcs of a single-phase solution with its chattering runs and interior-throttle arcs made singular.
+
+    A run of at least ``chatter_min_arcs`` consecutive arcs each shorter than ``chatter_arc_fraction`` of t_f
+    (many short alternating arcs: the collocated throttle chatters around an interior mean) becomes one
+    singular arc, and so does a thrust arc whose median node throttle is below ``1 - singular_throttle_margin``
+    (an interior throttle held over the arc).  Neighbouring singular arcs merge.  ``t`` [s] and ``throttle``
+    are the solution's nodes (the last repeating the last control).  The arcs are returned unchanged when
+    there is neither.
+    """
+    h = Heuristics() if heuristics is None else heuristics
+    arcs = list(arcs)
+    t_f = arcs[-1].end
+    short = [a.duration < h.chatter_arc_fraction * t_f for a in arcs]
+    out, i = [], 0
+    while i < len(arcs):
+        j = i
+        while j < len(arcs) and short[j]:
+            j += 1
+        if j - i >= h.chatter_min_arcs:
+            out.append(Arc(SINGULAR, arcs[i].start, arcs[j - 1].end))
+            i = j
+            continue
+        a = arcs[i]
+        inside = (t[:-1] >= a.start) & (t[:-1] < a.end)
+        if a.kind == THRUST and inside.any() and np.median(throttle[:-1][inside]) < 1.0 - h.singular_throttle_margin:
+            a = replace(a, kind=SINGULAR)
+        out.append(a)
+        i += 1
+    for k, a in enumerate(out):  # the throttle range of each singular arc, from its nodes
+        if a.kind == SINGULAR:
+            inside = (t[:-1] >= a.start) & (t[:-1] < a.end)
+            out[k] = replace(a, throttle_min=float(throttle[:-1][inside].min()),
+                             throttle_max=float(throttle[:-1][inside].max())) if inside.any() else a
+    return merge_neighbours(out)
 
 
 def arc_meshes(arcs: tuple[Arc, ...], intervals: int, degree: int) -> tuple[Mesh, ...]:
@@ -274,6 +363,8 @@ def missing_arcs(att: Attempt, problem: Transfer, heuristics: Heuristics | None 
 
 def _split_arc(arc: Arc, t: np.ndarray, s_rel: np.ndarray, alpha_star: np.ndarray, threshold: float) -> list[Arc]:
     """``arc`` with the opposite arc inserted over the worst run of nodes where ``s_rel`` has the wrong sign."""
+    if arc.kind == SINGULAR:  # S vanishes along a singular arc: its sign asks for nothing
+        return [arc]
     inside = np.nonzero((t > arc.start) & (t < arc.end))[0]
     sign = -1.0 if arc.kind == THRUST else 1.0
     bad = inside[sign * s_rel[inside] > threshold]

@@ -15,7 +15,7 @@ simulations section (Adams-Bashforth-Moulton, tolerances 1e-12).
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from functools import lru_cache
 from typing import TYPE_CHECKING
 
@@ -26,6 +26,7 @@ from esail_ocp.constants import SUN_AU
 from esail_ocp.dynamics.model import N_STATES, esail_ode
 from esail_ocp.dynamics.propagate import circular_state, propagate_checked, to_canonical_state, to_si_state
 from esail_ocp.interrupts import interrupts_reraised
+from esail_ocp.mintime.pmp import SingularCheck
 
 if TYPE_CHECKING:
     from esail_ocp.dynamics.thrust import ThrustModel
@@ -55,6 +56,9 @@ class Verification:
         Human-readable verdict with the tolerances used.
     pieces : int
         Number of constant-control pieces integrated.
+    singular : tuple of SingularCheck
+        The minimum principle on each singular arc (:func:`esail_ocp.mintime.pmp.singular_checks`); ``ok``
+        requires every one to pass.
     """
 
     miss_radius: float
@@ -64,6 +68,19 @@ class Verification:
     ok: bool
     message: str
     pieces: int = 0
+    singular: tuple[SingularCheck, ...] = ()
+
+    def __post_init__(self) -> None:  # a loaded result gives the checks as dictionaries
+        object.__setattr__(self, "singular", tuple(c if isinstance(c, SingularCheck) else SingularCheck(**c)
+                                                   for c in self.singular))
+
+    def with_singular(self, checks: Sequence[SingularCheck]) -> Verification:
+        """This verification with the minimum-principle checks of the singular arcs: not ok if one fails."""
+        if not checks:
+            return self
+        failed = [c for c in checks if not c.ok]
+        message = self.message + "; " + "; ".join(c.describe() for c in checks)
+        return replace(self, singular=tuple(checks), ok=self.ok and not failed, message=message)
 
     @classmethod
     def unverified(cls, message: str) -> Verification:

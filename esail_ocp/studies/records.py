@@ -57,7 +57,7 @@ RECORD_COLUMNS: tuple[str, ...] = (
     "status", "reason", "solver_status",
     # minimum-time optimum
     "t_f_days", "t_f_other_days", "thrust_time_days", "thrust_time_eq5_days", "thrust_ratio_eq5", "coast_fraction",
-    "coast_arcs", "switch_times_days", "revolutions",
+    "coast_arcs", "switch_times_days", "revolutions", "singular_arcs", "singular_time_days",
     # constant pitch alpha = +-alpha_max to the target radius: Eqs. (5)-(6) against propagation
     "pitch_angle_deg", "t_constant_pitch_analytic_days", "t_constant_pitch_numerical_days",
     "constant_pitch_relative_error", "constant_pitch_note",

@@ -30,6 +30,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any, ClassVar
 
 from esail_ocp.constants import AU, MM_PER_S2
+from esail_ocp.mintime.record import eq5_holds
 from esail_ocp.studies.records import is_finite
 from esail_ocp.validation import POSITIVE, Bool, Choice, Int, Spec, Validated
 
@@ -139,10 +140,10 @@ def indicator_values(record: Mapping[str, Any], refinement: Refinement) -> tuple
     out: list[Any] = []
     for name in refinement.indicators:
         if name == "eq5":
-            ratio = record.get("thrust_ratio_eq5")
-            if not is_finite(ratio):
+            holds = eq5_holds(record, refinement.ratio_tolerance)
+            if holds is None:
                 return None
-            out.append(abs(ratio - 1.0) <= refinement.ratio_tolerance)
+            out.append(holds)
         elif name == "coast_arcs":
             out.append(record.get("coast_arcs"))
         elif name == "revolutions":

@@ -61,7 +61,18 @@ CASES = {
                                   characteristic_acceleration=0.3 * MM_PER_S2),
         ("pitch",), (Mesh.uniform(3, 5),), (2.0,)),
     "Bryson-Ho, two phases, objective on x_f and t_f": _bryson_ho,
+    "thrust, smoothed singular sector, coast": lambda: _smoothed(_esail(
+        EARTH_MARS, ("thrust", "sector", "coast"), (Mesh.uniform(2, 3), Mesh((0, 0.4, 1), (3, 4)),
+                                                    Mesh.uniform(2, 3)), (1.0, 2.0, 0.5)), 1, 0.37),
 }
+
+
+def _smoothed(kwargs, phase, weight):
+    """The case with ``control_smoothing = weight`` on one phase (the regularisation of a singular arc)."""
+    from dataclasses import replace
+
+    kwargs["phases"][phase] = replace(kwargs["phases"][phase], control_smoothing=weight)
+    return kwargs
 
 
 def _oracles(kwargs, assembled: bool, monkeypatch):

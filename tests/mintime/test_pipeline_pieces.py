@@ -59,8 +59,10 @@ def test_collocation_takes_heuristics_as_a_dictionary_and_round_trips():
 # ------------------------------------------------------------------ control sets
 def test_control_set_registry_is_the_one_vocabulary():
     sets = {cls.name: cls for law in THRUST_LAWS.values() for cls in law.control_sets()}
-    assert set(sets) == {"sector", "pitch", "thrust", "coast", "huo-hull", "huo-cone", "huo-pitch", "huo-thrust"}
-    assert {r.value for r in Role} <= set(free_forms()) | {"thrust", "coast"}
+    assert set(sets) == {"sector", "pitch", "thrust", "coast", "singular", "huo-hull", "huo-cone", "huo-pitch",
+                         "huo-thrust", "huo-singular"}
+    assert {r.value for r in Role} <= set(free_forms()) | {"thrust", "coast", "singular"}
+    assert "singular" not in free_forms() and "huo-singular" not in free_forms()  # an arc's set, not a first mesh's
     for name, cls in sets.items():
         assert issubclass(cls, ControlSet) and cls.name == name and control_set(name).name == name
     for law in THRUST_LAWS.values():

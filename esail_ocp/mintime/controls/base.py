@@ -48,6 +48,7 @@ class Role(str, enum.Enum):
     PITCH = "pitch"  # free throttle, written as the sail pitch and the throttle
     THRUST = "thrust"  # full throttle: a thrust arc of the multi-phase solve
     COAST = "coast"  # no thrust: a coast arc
+    SINGULAR = "singular"  # free throttle on one arc of the multi-phase solve: a singular arc
 
 
 class ControlSet:
@@ -73,8 +74,9 @@ class ControlSet:
     n_controls: ClassVar[int] = 0
     """Decision controls per node."""
     arc_kind: ClassVar[str | None] = None
-    """The arc a phase of this set is (``"thrust"`` or ``"coast"``), or None when its throttle is free and the
-    arcs are detected from it (:func:`esail_ocp.mintime.structure.arcs_of`)."""
+    """The arc a phase of this set is (``"thrust"``, ``"coast"`` or ``"singular"``: a free throttle on one arc of
+    the multi-phase solve), or None when its throttle is free and the arcs are detected from it
+    (:func:`esail_ocp.mintime.structure.arcs_of`)."""
     n_parameters: ClassVar[int] = 2
     """Length of the NLP parameter vector ``p`` of :meth:`parameters` that :meth:`ode` and the path take."""
 

@@ -175,6 +175,14 @@ class HuoPitch(_Huo):
         return Phase(self.ode(), mesh, (-a, tau_lower), (a, 1.0), duration_lower=bounds[0], duration_upper=bounds[1])
 
 
+class HuoSingular(HuoPitch):
+    """``v = (alpha_n, tau)`` on a singular arc of the multi-phase solve (``Heuristics.singular_smoothing``
+    regularises it)."""
+
+    name = "huo-singular"
+    arc_kind = "singular"
+
+
 class HuoThrust(_Huo):
     """``v = (alpha_n,)`` at tau = 1: a thrust arc."""
 
@@ -199,7 +207,8 @@ class Huo2018(ThrustLaw):
 
     name = "huo2018"
     parameters = ()
-    sets = {Role.FREE: HuoPitch, Role.PITCH: HuoPitch, Role.THRUST: HuoThrust, Role.COAST: Coast}
+    sets = {Role.FREE: HuoPitch, Role.PITCH: HuoPitch, Role.THRUST: HuoThrust, Role.COAST: Coast,
+            Role.SINGULAR: HuoSingular}
     forms = (HuoHull, HuoCone)
     plot_pitch_limit = HUO_PEAK_CONE_PITCH
 

@@ -28,7 +28,7 @@ from esail_ocp.validation import PITCH_LIMIT
 if TYPE_CHECKING:
     from esail_ocp.mintime.problem import Transfer
 
-__all__ = ["Ideal", "Sector", "PitchThrottle", "FullThrust"]
+__all__ = ["Ideal", "Sector", "PitchThrottle", "FullThrust", "SingularSector"]
 
 
 def _guess_pitch(u: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -116,6 +116,14 @@ class FullThrust(ControlSet):
         return Phase(self.ode(), mesh, (-a,), (a,), duration_lower=bounds[0], duration_upper=bounds[1])
 
 
+class SingularSector(Sector):
+    """The sector on a singular arc of the multi-phase solve: the throttle free in [0, 1], the pitch bounded as
+    on a thrust arc (``Heuristics.singular_smoothing`` regularises it)."""
+
+    name = "singular"
+    arc_kind = "singular"
+
+
 class Ideal(ThrustLaw):
     """Eq. (1): ``u = eta (cos alpha, sin alpha)``, ``|alpha| <= alpha_max``; pitch and cone angle coincide.
 
@@ -127,7 +135,8 @@ class Ideal(ThrustLaw):
 
     name = "ideal"
     parameters = ("alpha_max",)
-    sets = {Role.FREE: Sector, Role.PITCH: PitchThrottle, Role.THRUST: FullThrust, Role.COAST: Coast}
+    sets = {Role.FREE: Sector, Role.PITCH: PitchThrottle, Role.THRUST: FullThrust, Role.COAST: Coast,
+            Role.SINGULAR: SingularSector}
 
     def __init__(self, alpha_max: float = ALPHA_MAX_DEFAULT) -> None:
         self.alpha_max = PITCH_LIMIT.check("alpha_max", alpha_max)  # the one range of alpha_max
