@@ -255,7 +255,7 @@ class Heuristics(Validated):
     chatter_min_arcs: int = 4
     singular_throttle_margin: float = 0.05
     singular_trim: float = 1e-3
-    singular_smoothing: float = 1e-6
+    singular_smoothing: float = 1e-5
     singular_switching: float = 1e-3
     singular_hamiltonian: float = 1e-3
 

@@ -57,10 +57,21 @@ def test_the_singular_arc_shows_in_the_summary_record_and_verdict(far, tmp_path)
 
 
 def test_the_regularisation_does_not_move_t_f(far):
-    # Phase.control_smoothing biases t_f by O(w): a hundred times weaker, the same t_f to 1e-5 d
+    # Phase.control_smoothing biases t_f by O(w): a thousand times weaker, the same t_f to 1e-5 d
     weak = solve_min_time(FAR, Collocation(heuristics={"singular_smoothing": 1e-8}))
     assert weak.verification.ok and weak.singular_arcs == 1
     assert abs(weak.flight_time - far.flight_time) / DAY < 1e-5
+
+
+@pytest.mark.slow
+def test_huo2018_singular_arcs_verify():
+    # Earth to 3.31 and 5.2 AU at 1 mm/s^2 under the Huo-Mengali-Quarta law: thrust, coast, singular, coast,
+    # thrust (measured 1865.0978 d; with a smoothing weight of 1e-6 its re-solve stopped "acceptable")
+    for au in (3.31, 5.2):
+        problem = FAR.with_overrides(thrust_model="huo2018", target_radius=au * AU)
+        r = solve_min_time(problem)
+        assert r.success and r.verification.ok, r.summary()
+        assert r.singular_arcs == 1 and all(c.ok for c in r.verification.singular)
 
 
 def test_mars_at_ten_degrees_has_a_singular_arc():
