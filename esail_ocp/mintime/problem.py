@@ -211,6 +211,9 @@ class Heuristics(Validated):
         is a chattering throttle, re-solved as one singular arc, in (0, 1).
     chatter_min_arcs : int
         Arcs of such a run, >= 2.
+    chatter_arc_nodes : int
+        Collocation nodes an arc of such a run holds at most (a many-revolution bang-coast optimum has coasts
+        shorter than ``chatter_arc_fraction`` of t_f, but its thrust arcs between them hold many nodes), >= 1.
     singular_throttle_margin : float
         A detected thrust arc whose median throttle is below ``1 - margin`` is a singular arc, in (0, 1).
     singular_trim : float
@@ -253,6 +256,7 @@ class Heuristics(Validated):
     vanished_arc_fraction: float = 1e-9
     chatter_arc_fraction: float = 0.02
     chatter_min_arcs: int = 4
+    chatter_arc_nodes: int = 8
     singular_throttle_margin: float = 0.05
     singular_trim: float = 1e-3
     singular_smoothing: float = 1e-5
@@ -270,7 +274,8 @@ class Heuristics(Validated):
         "long_spiral_mu_init": Real(0.0, 1.0, lo_open=True), "intervals_per_revolution": Int(0, 1000),
         "phase_intervals_per_revolution": Int(0, 1000), "max_arcs": Int(1, 100000), "throttle_on": FRACTION,
         "switching_clear": SMALL_FRACTION, "insertion_threshold": FRACTION, "vanished_arc_fraction": SMALL_FRACTION,
-        "chatter_arc_fraction": FRACTION, "chatter_min_arcs": Int(2, 100000), "singular_throttle_margin": FRACTION,
+        "chatter_arc_fraction": FRACTION, "chatter_min_arcs": Int(2, 100000),
+        "chatter_arc_nodes": Int(1, 100000), "singular_throttle_margin": FRACTION,
         "singular_trim": FRACTION, "singular_smoothing": _NONNEGATIVE, "singular_switching": FRACTION,
         "singular_hamiltonian": POSITIVE,
     }

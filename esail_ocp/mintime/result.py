@@ -197,9 +197,20 @@ class MinTimeResult:
 
     @property
     def throttle_time(self) -> float:
-        """Integral of the throttle over time [s] (equals thrust_time on a bang-coast solution)."""
+        """Integral of the throttle over time [s] (equals thrust_time on a bang-coast solution).
+
+        By 8-point Gauss-Legendre quadrature of the collocation control polynomials on every mesh interval
+        (the node trapezoid of a result without them, an old file, is first order: it read 0.03 d below
+        the Eq. (5) bound on a singular arc of 8400 days, which ``int throttle dt >= T5`` forbids).
+        """
         if self.t.size < 2:
             return float("nan")
+        if self.control_interpolant is not None:
+            x, w = np.polynomial.legendre.leggauss(8)
+            lo, hi = self.control_interpolant.bounds[:, :1], self.control_interpolant.bounds[:, 1:]
+            times = (0.5 * (lo + hi) + 0.5 * (hi - lo) * x).ravel()
+            _, eta = self.problem.thrust.pitch_throttle(self.control_interpolant(times))
+            return float(np.sum(eta.reshape(-1, x.size) * w * 0.5 * (hi - lo)))
         eta = np.where(np.isfinite(self.throttle), self.throttle, 0.0)
         return float(np.sum(0.5 * (eta[1:] + eta[:-1]) * np.diff(self.t)))
 

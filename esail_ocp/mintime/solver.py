@@ -236,8 +236,20 @@ def refine_structure(ctx: SolveContext, first: MeshOutcome, log: SolveLog) -> At
     """One phase per detected arc with free switch times, then arc insertion; the single phase if more accurate."""
     h, tol = ctx.heuristics, ctx.options.mesh_tolerance
     single = first.best
-    best = resolve_structure(ctx, single, first.guess, arcs_of(single, h, singular=True),
-                             AttemptPolicy.refinement(h), log)
+    arcs, layout = arcs_of(single, h), arcs_of(single, h, singular=True)
+    best = single
+    if layout != arcs:  # chattering runs or interior-throttle arcs: try them as singular arcs first
+        local = log.branch()
+        best = resolve_structure(ctx, single, first.guess, layout, AttemptPolicy.refinement(h), local)
+        failed = [c for c in _singular_checks(ctx, best) if not c.ok] if best is not single else None
+        if failed is None or failed:
+            why = "its re-solve failed" if failed is None else failed[0].describe()
+            log.note(f"the singular-arc layout was rejected ({why}); bang-coast re-solve")
+            best = single
+        else:
+            log.notes += local.notes
+    if best is single:
+        best = resolve_structure(ctx, single, first.guess, arcs, AttemptPolicy.refinement(h), log)
     if best is not single:
         best = insert_arcs(ctx, best, log)
     if best is not single and best.max_error > max(single.max_error, tol):
@@ -312,6 +324,16 @@ def warm_structure(ctx: SolveContext, guess: GuessLike, log: SolveLog,
         log.note(text)
     log.note("warm start: arc structure of the initial guess kept (switching function agrees)")
     return att
+
+
+def _singular_checks(ctx: SolveContext, att: Attempt):
+    """The minimum-principle checks of an attempt's singular arcs (:func:`~esail_ocp.mintime.pmp.singular_checks`)."""
+    n, problem = att.nodes, ctx.problem
+    s_fun, _ = n.switching(problem)
+    ham = hamiltonian(n.states, n.costates, n.controls, problem.characteristic_acceleration / SUN_AU.acceleration,
+                      esail_ode())
+    return singular_checks(arcs_of(att, ctx.heuristics), n.t * SUN_AU.time, s_fun, ham,
+                           problem.thrust.pitch_throttle(n.controls)[1], ctx.heuristics)
 
 
 def _violations(ctx: SolveContext, att: Attempt) -> int:

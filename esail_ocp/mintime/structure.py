@@ -240,7 +240,8 @@ def singular_layout(arcs: Sequence[Arc], t: np.ndarray, throttle: np.ndarray,
     """The arcs of a single-phase solution with its chattering runs and interior-throttle arcs made singular.
 
     A run of at least ``chatter_min_arcs`` consecutive arcs each shorter than ``chatter_arc_fraction`` of t_f
-    (many short alternating arcs: the collocated throttle chatters around an interior mean) becomes one
+    and holding at most ``chatter_arc_nodes`` nodes (many short alternating arcs, a node or an interval each:
+    the collocated throttle chatters around an interior mean) becomes one
     singular arc, and so does a thrust arc whose median node throttle is below ``1 - singular_throttle_margin``
     (an interior throttle held over the arc).  Neighbouring singular arcs merge.  ``t`` [s] and ``throttle``
     are the solution's nodes (the last repeating the last control).  The arcs are returned unchanged when
@@ -249,7 +250,8 @@ def singular_layout(arcs: Sequence[Arc], t: np.ndarray, throttle: np.ndarray,
     h = Heuristics() if heuristics is None else heuristics
     arcs = list(arcs)
     t_f = arcs[-1].end
-    short = [a.duration < h.chatter_arc_fraction * t_f for a in arcs]
+    nodes = [int(np.count_nonzero((t[:-1] >= a.start) & (t[:-1] < a.end))) for a in arcs]
+    short = [a.duration < h.chatter_arc_fraction * t_f and k <= h.chatter_arc_nodes for a, k in zip(arcs, nodes)]
     out, i = [], 0
     while i < len(arcs):
         j = i

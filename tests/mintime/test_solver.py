@@ -272,16 +272,21 @@ def test_converged_and_verified_across_the_parameter_space(ac, target, alpha):
     r = solve_min_time(problem)
     assert r.success and r.verification.ok, r.summary()
     assert r.max_mesh_error <= r.options.mesh_tolerance
-    assert r.thrust_time >= r.thrust_time_eq5 * (1 - 1e-6)
+    # Eq. (5): dh/dt = a_c r_E throttle sin(alpha), so the throttle's integral is at least T5 (the full-throttle
+    # thrust time on a bang-coast optimum; on a singular arc the throttle is interior)
+    assert r.throttle_time >= r.thrust_time_eq5 * (1 - 1e-6)
+    assert r.singular_arcs or r.thrust_time >= r.thrust_time_eq5 * (1 - 1e-6)
     assert np.max(np.abs(r.hamiltonian + 1.0)) < 1e-2
 
 
 @pytest.mark.slow
-def test_chattering_throttle_is_reported_not_hidden():
-    # a_c = 1 mm/s^2, alpha_max = 10 deg to 1.524 AU: measured 257 arcs on the single-phase mesh, i.e. a
-    # chattering or singular throttle; the solver must say so and the re-integration must not pass
+def test_a_chattering_throttle_that_no_singular_arc_explains_is_reported_not_hidden():
+    # a_c = 1 mm/s^2, alpha_max = 10 deg to 1.524 AU: 257 arcs on the single-phase mesh, re-solved as one
+    # singular arc (tests/mintime/test_singular.py).  With the singular layout switched off
+    # (chatter_min_arcs beyond the arcs' count) the bang-coast re-solve cannot represent it: the solver says so
+    # and the re-integration must not pass
     problem = EARTH_MARS.with_overrides(characteristic_acceleration=1.0 * MM_PER_S2, alpha_max=math.radians(10.0))
-    r = solve_min_time(problem)
+    r = solve_min_time(problem, Collocation(heuristics={"chatter_min_arcs": 100000, "singular_throttle_margin": 0.99}))
     assert "chatters or is singular" in r.message
     assert not r.verification.ok and "verification FAILED" in r.message
 
