@@ -145,7 +145,8 @@ def write_band_table(records: Iterable[Mapping[str, Any]], refinement: Refinemen
     lines_md = [
         f"Bands of a_c where the thrust time leaves Eq. (5) by more than {refinement.ratio_tolerance:g} "
         f"(relative), from {ok} verified cases; each edge is the midpoint of a bracket of two verified cases, "
-        f"one on each side (+- half the bracket). Written by esail_ocp.analysis.bands.write_band_table.",
+        f"one on each side (+- half the bracket). Written by esail_ocp.analysis.bands.write_band_table."
+        + optima_disagreement_text(records),
         "",
         "| problem | alpha_max [deg] | lower edge [mm/s^2] | upper edge [mm/s^2] | cases inside | largest ratio "
         "| at a_c [mm/s^2] |",
@@ -175,6 +176,16 @@ def write_band_table(records: Iterable[Mapping[str, Any]], refinement: Refinemen
     return [atomic_write_text(directory / "eq5_bands.md", "\n".join(lines_md) + "\n"),
             atomic_write_text(directory / "eq5_bands.csv", buffer.getvalue()),
             atomic_write_text(directory / "eq5_bands_display.csv", display.getvalue())]
+
+
+def optima_disagreement_text(records: Iterable[Mapping[str, Any]]) -> str:
+    """A sentence counting the verified cases whose known optima disagree on Eq. (5); empty if none were kept."""
+    records = [r for r in records if r.get("status") == "ok" and r.get("optima_found") is not None]
+    if not records:
+        return ""
+    n = sum(1 for r in records if r.get("eq5_optima_disagree"))
+    return (f" Each case shows the shortest of the optima found for it; {n} of the {len(records)} verified cases "
+            "with their optima kept have optima that disagree on whether Eq. (5) holds (eq5_optima_disagree).")
 
 
 def edge_text(value: float | None, pm: float | None, missing: str) -> str:

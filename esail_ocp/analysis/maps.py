@@ -49,9 +49,13 @@ band table, :class:`esail_ocp.studies.refine.Refinement`: four orders above the 
 
 MAP_CSV_COLUMNS: tuple[str, ...] = (
     "problem", "a_c_mm_s2", "y_column", "y", "status", "t_f_days", "t_f_years", "thrust_ratio_eq5", "eq5_holds",
-    "coast_fraction", "coast_arcs", "revolutions", "case_id",
+    "coast_fraction", "coast_arcs", "revolutions", "case_id", "optima_found", "eq5_optima_disagree",
 )
-"""Columns of ``map.csv``: one row per cell; the values are empty where the case is not ``ok``."""
+"""Columns of ``map.csv``: one row per cell; the values are empty where the case is not ``ok``.
+
+Each cell shows the shortest optimum the run found; ``optima_found`` counts the distinct ones and
+``eq5_optima_disagree`` flags a cell whose known optima disagree on the Eq. (5) verdict
+(:mod:`esail_ocp.studies.optima`; empty for a record written before they were kept)."""
 
 _DAYS_PER_YEAR = YEAR / DAY
 _STATUSES = ("ok", "unverified", "failed", "missing")
@@ -91,6 +95,13 @@ class MapGrid:
             if self.status[i, j] == "ok":
                 if is_finite(record.get(column)):
                     out[i, j] = record[column]
+        return out
+
+    def disagreements(self) -> np.ndarray:
+        """True at every ``ok`` cell whose known optima disagree on the Eq. (5) verdict (shape (ny, nx))."""
+        out = np.zeros(self.status.shape, dtype=bool)
+        for (i, j), record in np.ndenumerate(self.records):
+            out[i, j] = self.status[i, j] == "ok" and bool(record.get("eq5_optima_disagree"))
         return out
 
     def counts(self) -> dict[str, int]:
@@ -278,16 +289,24 @@ def plot_thrust_ratio_map(grids: Sequence[MapGrid], tolerance: float = EQ5_TOLER
     norm = LogNorm(vmin=1e-9, vmax=1.0)
     mesh = None
     handles: list = [Line2D([], [], color="k", lw=2.0, label="edge of the Eq. (5) region")]
+    marker = dict(ls="", marker="o", ms=3, mfc="none", mec="tab:cyan", mew=0.8)
+    disagreeing = sum(int(g.disagreements().sum()) for g in grids)
+    if disagreeing:  # the verdict shown rests on the shortest optimum found; another optimum's disagrees
+        handles.append(Line2D([], [], label=f"optima disagree on Eq. (5): {disagreeing}", **marker))
+    not_ok: list = []
     for ax, grid in zip(axes, grids):
         xe, ye = _frame(ax, grid)
         dev = np.abs(grid.values("thrust_ratio_eq5") - 1.0)
         mesh = ax.pcolormesh(xe, ye, np.ma.masked_invalid(np.clip(dev, 1e-9, 1.0)), norm=norm, cmap="magma_r",
                              shading="flat")
         _outline(ax, np.where(np.isfinite(dev), dev <= tolerance, np.nan), xe, ye)
-        handles = handles[:1] + (_not_ok(ax, grid, xe, ye) or handles[1:])
+        cells = np.argwhere(grid.disagreements())
+        if len(cells):
+            ax.plot(grid.a_c[cells[:, 1]], grid.y[cells[:, 0]], **marker)
+        not_ok = _not_ok(ax, grid, xe, ye) or not_ok
     if mesh is not None:
         fig.colorbar(mesh, ax=axes, label="|thrust time / Eq. (5) thrust time - 1|")
-    _legend(fig, handles)
+    _legend(fig, handles + not_ok)
     return fig, axes
 
 
@@ -355,13 +374,14 @@ def plot_revolutions_map(grids: Sequence[MapGrid]):
 
 EQ5_ROW_COLUMNS: tuple[str, ...] = (
     "problem", "y_column", "y", "cells", "ok", "unverified", "failed", "eq5_holds", "holds_below_mm_s2",
-    "fails_at_mm_s2", "largest_ratio", "largest_ratio_at_mm_s2",
+    "fails_at_mm_s2", "largest_ratio", "largest_ratio_at_mm_s2", "eq5_optima_disagree",
 )
 """Columns of ``eq5_rows.csv``: one row of a map (fixed target radius or alpha_max) each.
 
 ``holds_below_mm_s2`` is the first sampled a_c (from below) where Eq. (5) fails, empty if it holds at
 every verified sample; ``fails_at_mm_s2`` lists the runs of sampled a_c where it fails (``lo-hi`` each,
-``;``-separated), a run broken by a cell that is not ok."""
+``;``-separated), a run broken by a cell that is not ok; ``eq5_optima_disagree`` counts the verified cells
+whose known optima disagree on the Eq. (5) verdict (the row's verdict there rests on the shortest found)."""
 
 
 def eq5_rows(grids: Sequence[MapGrid], tolerance: float = EQ5_TOLERANCE) -> list[dict[str, Any]]:
@@ -390,6 +410,7 @@ def eq5_rows(grids: Sequence[MapGrid], tolerance: float = EQ5_TOLERANCE) -> list
                                             else f"{grid.a_c[r[0]]:.4g}" for r in runs),
                 "largest_ratio": None if worst is None else float(ratio[i, worst]),
                 "largest_ratio_at_mm_s2": None if worst is None else float(grid.a_c[worst]),
+                "eq5_optima_disagree": int(np.count_nonzero(grid.disagreements()[i])),
             })
     return rows
 
@@ -425,7 +446,8 @@ def write_map_csv(grids: Sequence[MapGrid], path: str | os.PathLike, tolerance: 
                 writer.writerow([csv_cell(v) for v in (
                     grid.label, float(a_c), grid.y_column, float(y), grid.status[i, j], t_f,
                     None if t_f is None else t_f / _DAYS_PER_YEAR, ratio, holds, get("coast_fraction"),
-                    get("coast_arcs"), get("revolutions"), r.get("case_id"))])
+                    get("coast_arcs"), get("revolutions"), r.get("case_id"), get("optima_found"),
+                    get("eq5_optima_disagree"))])
     path = Path(path)
     atomic_write_text(path, out.getvalue())
     return path

@@ -13,7 +13,7 @@ import io
 import math
 import os
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -45,6 +45,10 @@ CASE_COLUMNS: dict[str, str] = {
                               "change of structure, or monotonicity in a_c) found a faster optimum",
     "status_before_repair": "status of that first solve: 'ok' where the re-solve found a faster optimum, "
                             "'failed' or 'unverified' where a re-solve from a verified neighbour repaired it",
+    "optima_found": "distinct local optima (t_f more than Refinement.relax_tolerance apart) the run found for the "
+                    "case; the record's numbers are the shortest's, the record's 'optima' lists them all "
+                    "(esail_ocp.studies.optima)",
+    "eq5_optima_disagree": "true where the known optima of the case disagree on whether Eq. (5) holds",
 }
 """The study's columns of a case record, with a one-line description each."""
 
@@ -69,6 +73,8 @@ RECORD_COLUMNS: tuple[str, ...] = (
     "package_version", "solver_source_hash",
     # adaptive refinement and monotonicity repair (esail_ocp.studies.refine)
     "refinement_round", "t_f_before_repair_days", "status_before_repair",
+    # the distinct local optima found (esail_ocp.studies.optima)
+    "optima_found", "eq5_optima_disagree",
 )
 """Columns of the summary table, in order; also the keys of every case record.
 
@@ -215,7 +221,13 @@ class StudyResult:
     resume_stale: bool = True
     """Whether those were kept (True) or solved again (False)."""
     repaired: int = 0
-    """Cases that a re-solve from a neighbour improved (Study.refine): cross-solves and monotonicity repairs."""
+    """Cases that a re-solve from a neighbour improved (Study.refine): cross-solves, repairs and the relaxation."""
+    stage_times: Mapping[str, float] = field(default_factory=dict)
+    """Wall time of each stage of the run [s]: ``grid`` (the cases), ``refinement`` (bisection, cross-solves and
+    repairs), ``relaxation``."""
+    relaxation: Mapping[str, Any] | None = None
+    """What the relaxation did (Refinement.relax): ``passes``, ``solves``, ``improved``,
+    ``largest_improvement_days``, ``fixed_point``; None if it did not run."""
 
     @property
     def summary_path(self) -> Path:

@@ -103,6 +103,24 @@ class Refinement(Validated):
     passes : int
         Rounds of (bisection, cross-solve, monotonicity repair) at most,
         repeated while the last improved some case.
+    relax : bool
+        After the rounds, the relaxation (:func:`esail_ocp.studies.relax.relaxation_pairs`): re-solve
+        verified cases from verified neighbours along every swept axis and keep
+        the shorter, until its fixed point.
+    relax_tolerance : float
+        [days] A neighbour start improves a case when its verified t_f is
+        shorter by more than this; two optima of a case are distinct when
+        their t_f differ by more than this.
+    relax_bump : float
+        [days] A verified case is a relaxation target when its t_f lies above
+        the chord of its two verified neighbours along an axis by more than this.
+    relax_revolutions : float
+        A target with at least this many revolutions is also started from the
+        neighbours two steps away along that axis (another revolution count and
+        other coast placements than the adjacent neighbour's).
+    relax_passes : int
+        Relaxation passes at most (a safety bound: the run says whether the
+        fixed point was reached).
     """
 
     axis: str = "characteristic_acceleration"
@@ -115,11 +133,18 @@ class Refinement(Validated):
     repair_failed: bool = True
     cross_solve: bool = True
     passes: int = 3
+    relax: bool = False
+    relax_tolerance: float = 1e-3
+    relax_bump: float = 1e-3
+    relax_revolutions: float = 5.0
+    relax_passes: int = 30
 
     FIELDS: ClassVar[dict[str, Spec]] = {
         "axis": Choice(AXIS_COLUMNS), "width": POSITIVE, "indicators": Choice(INDICATORS, many=True),
         "ratio_tolerance": POSITIVE, "slope_tolerance": POSITIVE, "max_rounds": Int(1, 60),
         "repair_monotone": Bool(), "repair_failed": Bool(), "cross_solve": Bool(), "passes": Int(1, 10),
+        "relax": Bool(), "relax_tolerance": POSITIVE, "relax_bump": POSITIVE, "relax_revolutions": POSITIVE,
+        "relax_passes": Int(1, 1000),
     }
     PREFIX = "refine."
 
@@ -355,3 +380,4 @@ def failed_case_pairs(records: Iterable[Mapping[str, Any]],
             right = [j for j in ok if j > k]
             pairs += [(line[j], r) for j in (left[-1:] + right[:1])]
     return pairs
+

@@ -42,16 +42,17 @@ from typing import Any
 from esail_ocp.studies.balance import case_cost
 from esail_ocp.studies.definition import Case, Study
 from esail_ocp.studies.executors import ProgressBar, SerialExecutor, resolve_executor, usable_cores
+from esail_ocp.studies.optima import with_optimum
 from esail_ocp.studies.provenance import solver_source_hash
 from esail_ocp.studies.records import StudyResult
 from esail_ocp.studies.refine import (
-    MONOTONE_AXES,
+    Refinement,
     bisection_cases,
     failed_case_pairs,
-    monotonicity_violations,
     stored_refined_cases,
     structure_changes,
 )
+from esail_ocp.studies.relax import NeighbourResolves
 from esail_ocp.studies.store import JSONWarmStart, ResultStore
 from esail_ocp.studies.tasks import MinTimeSolver, Provenance, SolveCase, run_case, solver_id
 
@@ -149,10 +150,11 @@ def run_study(
         finally:
             close()
     return StudyResult(study=study, directory=store.directory, records=tuple(run.ordered()),
-                       solved_now=run.solved_now, stale=run.stale, resume_stale=resume_stale, repaired=run.repaired)
+                       solved_now=run.solved_now, stale=run.stale, resume_stale=resume_stale, repaired=run.repaired,
+                       stage_times=dict(run.stage_times), relaxation=run.relaxation)
 
 
-class StudyRun:
+class StudyRun(NeighbourResolves):
     """The cases of one run on a locked store: what is reused, what is solved, in which order.
 
     The grid's chains run first (:meth:`solve_pending`); with :attr:`Study.refine`
@@ -190,6 +192,15 @@ class StudyRun:
         """Stored records taken from another solver source (:attr:`StudyResult.stale`)."""
         self.repaired = 0
         """Cases that a re-solve from a neighbour improved."""
+        self.stage_times: dict[str, float] = {}
+        """Wall time of each stage of :meth:`run` [s]: ``grid``, ``refinement``, ``relaxation``."""
+        self.relaxation: dict[str, Any] | None = None
+        """What :meth:`relax` did (:attr:`StudyResult.relaxation`), None if it did not run."""
+        self.improvements: list[float] = []
+        """By how much each improving re-solve shortened t_f [days] (inf for a repaired failure)."""
+        settings = study.refine if study.refine is not None else Refinement()
+        self.optimum_tolerances = {"tolerance": settings.relax_tolerance, "ratio_tolerance": settings.ratio_tolerance}
+        """How optima are told apart and given their Eq. (5) verdict (:mod:`esail_ocp.studies.optima`)."""
         store.write_definition({**study.to_dict(), "solver": self.provenance.solver_id})
 
     def ordered(self) -> list[dict[str, Any]]:
@@ -204,10 +215,13 @@ class StudyRun:
                           "solved by another solver source (solver_source_hash differs or is missing) and are kept; "
                           "run_study(..., resume_stale=False) solves them again", stacklevel=4)
         self.store.write_summary(self.ordered())
+        tic = time.perf_counter()
         self.solved_now += self.solve_pending(executor, workers)
+        self.stage_times["grid"] = time.perf_counter() - tic
         refinement = self.study.refine
         if refinement is None:
             return
+        tic = time.perf_counter()
         # the refined cases a stopped run stored, back in their rows
         for case in stored_refined_cases(self.study, self.cases, self.known):
             self.stale += self._add(case)
@@ -227,6 +241,11 @@ class StudyRun:
             self.repaired += improved
             if not improved:
                 break
+        self.stage_times["refinement"] = time.perf_counter() - tic
+        if refinement.relax:
+            tic = time.perf_counter()
+            self.relax(executor, workers)
+            self.stage_times["relaxation"] = time.perf_counter() - tic
 
     def _add(self, case: Case, warm_from: str = "") -> bool:
         """Make ``case`` a chain of its own, warm-started from the stored solution of ``warm_from``; True if stale."""
@@ -302,63 +321,6 @@ class StudyRun:
                 self._add(case, warm_from)
             self.solved_now += self.solve_pending(executor, workers)
 
-    def improve(self, executor: Any, workers: int | None, pairs: list[tuple[dict, dict]]) -> int:
-        """Re-solve each ``target`` of ``(source, target)`` from ``source``'s solution; returns how many improved.
-
-        A re-solve is kept only if it is verified and faster (its record then
-        says ``t_f_before_repair_days``).  Futures are read in submission
-        order, so the outcome does not depend on the executor.
-        """
-        by_id = {c.case_id: c for c in self.cases}
-        key = lambda s, t: f"{s['case_id']}>{t['case_id']}"  # noqa: E731
-        # a pair tried before (by this run or one that was stopped) is not solved again
-        pairs = [(s, t) for s, t in pairs if s.get("status") == "ok" and key(s, t) not in self.attempted]
-        if not pairs:
-            return 0
-        self.solved_now += len(pairs)
-        pool, close = resolve_executor(executor, workers, len(pairs))
-        improved = 0
-        try:
-            futures = [(pool.submit(run_case, self.solver, self.study.name, by_id[target["case_id"]],
-                                    self.store.load_solution(source["case_id"]), source["case_id"],
-                                    self.provenance), source["case_id"], target["case_id"]) for source, target in pairs]
-            for future, source_id, case_id in futures:
-                record, solution = future.result()
-                old = self.records[case_id]
-                better = old.get("status") != "ok" or record["t_f_days"] < old["t_f_days"] * (1.0 - 1e-9)
-                if record["status"] == "ok" and better:
-                    record["t_f_before_repair_days"] = old.get("t_f_before_repair_days") or old.get("t_f_days")
-                    record["status_before_repair"] = old.get("status_before_repair") or old.get("status")
-                    record["refinement_round"] = old.get("refinement_round", 0)
-                    self.store.write_record(record, solution)
-                    self.records[case_id] = record
-                    improved += 1
-                self.attempted.add(f"{source_id}>{case_id}")
-        finally:
-            close()
-            self.store.write_summary(self.ordered())
-            self.store.write_attempts(self.attempted)
-        return improved
-
-    def repair_monotone(self, executor: Any, workers: int | None, passes: int = 3) -> int:
-        """Re-solve each case whose t_f grows with a_c or alpha_max from its better neighbour; count the improved.
-
-        A sail can throttle down to fly a weaker sail's trajectory, and a wider
-        pitch bound admits every pitch history of a narrower one, so the
-        minimum t_f grows with neither: a case that does stopped in a worse
-        local optimum.  Each swept axis of :data:`~esail_ocp.studies.refine.MONOTONE_AXES`
-        is checked; passes repeat while they improve something.
-        """
-        axes = [a for a in MONOTONE_AXES if len(self.study.axes.get(a) or ()) > 1 or a == self.study.refine.axis]
-        repaired = 0
-        for _ in range(passes):
-            improved = sum(self.improve(executor, workers, monotonicity_violations(self.ordered(), axis=axis))
-                           for axis in axes)
-            repaired += improved
-            if not improved:
-                break
-        return repaired
-
     def _submit_next(self, pool: cf.Executor, k: int) -> None:
         """Submit the next case of chain ``k`` without a record, warm-started from its nearest solved neighbour."""
         chain = self.chains[k]
@@ -384,6 +346,8 @@ class StudyRun:
             raise StudyExecutionError(
                 f"study {self.study.name!r}: the executor failed: {type(exc).__name__}: {exc}"
             ) from exc
+        if record["status"] == "ok":
+            record = with_optimum(record, None, "", **self.optimum_tolerances)
         self.store.write_record(record, solution)
         self.records[record["case_id"]] = record
         if solution is not None:

@@ -260,8 +260,12 @@ class ResultStore:
                 self.warm_start_path(case_id).unlink()
             except OSError:
                 pass
+        return self.update_record(record)
+
+    def update_record(self, record: Mapping[str, Any]) -> Path:
+        """Rewrite a case record atomically, keeping its cached solution (the result is the same, its notes grew)."""
         text = json.dumps(_json_safe(dict(record)), indent=1, allow_nan=False)
-        return atomic_write_text(self.record_path(case_id), text + "\n")
+        return atomic_write_text(self.record_path(record["case_id"]), text + "\n")
 
     def load_solution(self, case_id: str) -> Any:
         """The cached solution of a case, or None if missing or unreadable."""

@@ -47,15 +47,17 @@ def test_record_columns_are_the_case_columns_and_the_result_columns_once_each():
     assert not set(CASE_COLUMNS) & set(RESULT_COLUMNS)
     for name, description in {**CASE_COLUMNS, **RESULT_COLUMNS}.items():
         assert description.strip() and "\n" not in description, name
-    assert RECORD_COLUMNS[-5:] == ("package_version", "solver_source_hash", "refinement_round",
-                                   "t_f_before_repair_days", "status_before_repair")
+    assert RECORD_COLUMNS[-7:-2] == ("package_version", "solver_source_hash", "refinement_round",
+                                     "t_f_before_repair_days", "status_before_repair")
+    assert RECORD_COLUMNS[-2:] == ("optima_found", "eq5_optima_disagree")
 
 
 @pytest.mark.parametrize("table", COMMITTED_TABLES, ids=lambda p: p.parent.name)
 def test_committed_tables_keep_their_header_and_read_back(table):
     header = table.read_text().splitlines()[0].split(",")
-    # tables written before the provenance, refinement and repair columns existed have the header without them
-    assert tuple(header) in (RECORD_COLUMNS, RECORD_COLUMNS[:-1], RECORD_COLUMNS[:-5])
+    # tables written before the provenance, refinement, repair and optima columns existed have the header without
+    # them
+    assert tuple(header) in (RECORD_COLUMNS, RECORD_COLUMNS[:-2], RECORD_COLUMNS[:-3], RECORD_COLUMNS[:-7])
     rows = read_summary(table)
     assert rows and all(r["status"] in ("ok", "unverified", "failed", "error") for r in rows)
     ok = [r for r in rows if r["status"] == "ok"]
@@ -110,7 +112,8 @@ def _function_lengths(path: Path) -> dict[str, int]:
             if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef))}
 
 
-@pytest.mark.parametrize("module", ["records", "store", "provenance", "run", "tasks", "refine", "definition"])
+@pytest.mark.parametrize("module", ["records", "store", "provenance", "run", "tasks", "refine", "definition", "relax",
+                                    "optima"])
 def test_study_modules_stay_small(module):
     path = REPO / "esail_ocp" / "studies" / f"{module}.py"
     assert len(path.read_text().splitlines()) <= 400
