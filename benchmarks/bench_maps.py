@@ -7,7 +7,10 @@
 Not a test: it solves the whole study (thousands of cases, tens of minutes) into a fresh folder and prints
 the wall time, the cases solved, their outcome and, with ``--compare``, the largest difference of t_f, of the
 thrust ratio and of the coast-arc count against another run of the same study (the numbers must not depend
-on the executor).
+on the executor).  The wall time is split into the run's stages (``grid``: the cases; ``refinement``:
+bisection, cross-solves and repairs; ``relaxation``: Refinement.relax) and the writing of the outputs; for a
+relaxed study it prints the relaxation's solves, passes, improvements, largest improvement and whether it
+reached its fixed point.
 """
 
 from __future__ import annotations
@@ -69,7 +72,9 @@ def main() -> int:
     tic = time.perf_counter()
     try:
         result = run_study(study, args.out, executor=executor, workers=args.workers, progress=True)
+        ran = time.perf_counter()
         write_study_outputs(result)  # the figures and band table, as esail-ocp study writes them
+        outputs = time.perf_counter() - ran
     finally:
         if cluster is not None:
             executor.close()
@@ -81,14 +86,27 @@ def main() -> int:
     where = "Dask LocalCluster" if args.dask else "process pool"
     print(f"{study.name}: {len(rows)} cases ({counts}), {result.solved_now} solved now, {result.repaired} repaired, "
           f"on a {where} of {args.workers} workers: wall {wall:.1f} s (sum of case solve times {solve_sum:.1f} s)")
+    stages = {name: round(seconds, 1) for name, seconds in result.stage_times.items()} | {"outputs": round(outputs, 1)}
+    print("  stages [s]: " + ", ".join(f"{name} {seconds:.1f}" for name, seconds in stages.items()))
+    relaxation = dict(result.relaxation) if result.relaxation is not None else None
+    if relaxation is not None:
+        print(f"  relaxation: {relaxation['solves']} solves in {relaxation['passes']} passes, {relaxation['improved']} "
+              f"improved, largest improvement {relaxation['largest_improvement_days']:.4g} d, fixed point "
+              f"{'reached' if relaxation['fixed_point'] else 'NOT reached'}")
     line = compare(rows, args.compare) if args.compare else ""
     if line:
         print(line)
+    if args.record and args.record.exists() and relaxation is not None:
+        before = [e for e in map(json.loads, args.record.read_text().splitlines())
+                  if e.get("study") == study.name and e.get("workers") == args.workers and not e.get("relaxation")]
+        if before:
+            print(f"  {wall / before[-1]['wall_s']:.2f} times the last recorded run without the relaxation "
+                  f"({before[-1]['wall_s']} s, {before[-1]['date']}; the budget is 1.5)")
     if args.record:
         entry = {"study": study.name, "executor": where, "workers": args.workers, "wall_s": round(wall, 1),
                  "cases": len(rows), "solved_now": result.solved_now, "repaired": result.repaired,
-                 "statuses": counts, "sum_of_case_solve_times_s": round(solve_sum, 1),
-                 "date": time.strftime("%Y-%m-%d"), "comparison": line}
+                 "statuses": counts, "sum_of_case_solve_times_s": round(solve_sum, 1), "stages_s": stages,
+                 "relaxation": relaxation, "date": time.strftime("%Y-%m-%d"), "comparison": line}
         with args.record.open("a") as f:
             f.write(json.dumps(entry) + "\n")
     return 0

@@ -102,16 +102,19 @@ EQ5_BANDS = Study(
     name="eq5-bands",
     problem=(EARTH_MARS, EARTH_VENUS),
     axes={"characteristic_acceleration": _ac_grid(0.02, 1.0, 200)},
-    refine=Refinement(width=1e-3 * MM_PER_S2, indicators=("eq5", "coast_arcs")),
+    refine=Refinement(width=1e-3 * MM_PER_S2, indicators=("eq5", "coast_arcs"), relax=True, relax_bump=10.0,
+                      relax_revolutions=10.0),
     description="where Eq. (5) holds: a_c from 0.02 to 1 mm/s^2 (200 values), every change of the Eq. (5) ratio or "
-                "of the coast arcs bisected to 0.001 mm/s^2",
+                "of the coast arcs bisected to 0.001 mm/s^2; relaxed",
 )
 """Earth-Mars and Earth-Venus at alpha_max = 30 deg, 200 log-spaced a_c (2 % apart), refined where structure changes.
 
 Each interval of a_c where ``|thrust_ratio_eq5 - 1| > 1e-4``, and each change in the number of
 coast arcs, is bracketed by verified cases to 0.001 mm/s^2 (``eq5_bands.md``); a case whose t_f
-grows with a_c is re-solved from its neighbour.  A band narrower than the grid spacing (2 % of
-a_c) that no sample falls into, and that changes no coast arc, can still be missed.
+grows with a_c is re-solved from its neighbour, and the relaxation re-solves every case more than 10 days
+above the chord of its two neighbours from both (from the neighbours two steps away too from 10 revolutions
+on), and the neighbours of every case that changed, until its fixed point.  A band narrower than the grid
+spacing (2 % of a_c) that no sample falls into, and that changes no coast arc, can still be missed.
 """
 
 EARTH_CIRCULAR = EARTH_MARS.with_overrides(name="earth-circular")
@@ -131,14 +134,19 @@ EQ5_MAP_RADIUS = Study(
     problem=EARTH_CIRCULAR,
     axes={"characteristic_acceleration": _ac_grid(0.02, 1.0, MAP_AC_POINTS),
           "target_radius": tuple(r * AU for r in MAP_RADII_AU)},
-    refine=Refinement(indicators=(), cross_solve=False),
+    refine=Refinement(indicators=(), cross_solve=False, relax=True, relax_bump=50.0, relax_revolutions=40.0),
     description="where Eq. (5) holds over a_c (0.02-1 mm/s^2, 40 values) and target radius (0.387-5.2 AU, 30 "
-                "values), alpha_max = 30 deg; t_f made monotone in a_c",
+                "values), alpha_max = 30 deg; t_f made monotone in a_c; relaxed",
 )
 """The design map: 40 a_c x 30 target radii (Mercury to Jupiter, raising and lowering), alpha_max = 30 deg.
 
 No bisection (``Refinement(indicators=())``): the grid is the resolution, 10.6 % in a_c and 7.6 %
 (inside 1 AU) or 12 % (outside) in r; every case whose t_f grows with a_c is re-solved from its neighbour.
+The relaxation then re-solves every case more than 50 days above the chord of its two neighbours along a_c
+or r from both (and from the neighbours two steps away from 40 revolutions on), and the neighbours of every
+case that changed, until its fixed point: thresholds chosen so that its first pass (325 re-solves on the
+committed table) costs about 500 s of solves, estimated as 1.3 times the targets' own solve times (a 3x3
+slice measured 1.3), to stay within 1.5 times the map's run without it (676 s on 2 workers).
 """
 
 EQ5_MAP_ALPHA = Study(
@@ -146,13 +154,17 @@ EQ5_MAP_ALPHA = Study(
     problem=(EARTH_MARS, EARTH_VENUS),
     axes={"characteristic_acceleration": _ac_grid(0.02, 1.0, MAP_AC_POINTS),
           "alpha_max": tuple(math.radians(d) for d in np.arange(10.0, 35.01, 2.5))},
-    refine=Refinement(indicators=(), cross_solve=False),
+    refine=Refinement(indicators=(), cross_solve=False, relax=True, relax_bump=20.0, relax_revolutions=10.0),
     description="where Eq. (5) holds over a_c (0.02-1 mm/s^2, 40 values) and alpha_max (10-35 deg, 11 values), "
-                "Earth-Mars and Earth-Venus; t_f made monotone in a_c and alpha_max",
+                "Earth-Mars and Earth-Venus; t_f made monotone in a_c and alpha_max; relaxed",
 )
 """40 a_c x 11 pitch limits (10 to 35 deg in 2.5 deg steps) for Earth-Mars and Earth-Venus.
 
-Every case whose t_f grows with a_c or with alpha_max is re-solved from its better neighbour.
+Every case whose t_f grows with a_c or with alpha_max is re-solved from its better neighbour.  The
+relaxation then re-solves every case more than 20 days above the chord of its two neighbours along a_c or
+alpha_max from both (and from the neighbours two steps away from 10 revolutions on), and the neighbours of
+every case that changed, until its fixed point (first pass 284 re-solves, about 200 s of solves, on the
+committed table; budget: 1.5 times the 283 s of the run without it, on 2 workers).
 """
 
 STUDIES: dict[str, Study] = {s.name: s for s in (AC_SWEEP, ALPHA_MAX_SWEEP, PHASED_MARS, THRUST_MODELS_STUDY,
