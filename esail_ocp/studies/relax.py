@@ -119,7 +119,7 @@ class NeighbourResolves:
         ``Refinement.relax_tolerance`` days.  Every verified re-solve is added to
         the target's optima (:mod:`esail_ocp.studies.optima`).  A pair tried
         before is not solved again: the ``"source>target"`` case ids, or for the
-        relaxation the two stored results (:func:`~esail_ocp.studies.refine.result_key`),
+        relaxation the two stored results (:func:`result_key`),
         are kept in the store after each re-solve.  Futures are read in submission
         order, so the outcome does not depend on the executor.
         """

@@ -6,7 +6,9 @@ phase angle, ...).  :func:`run_study` solves every case, each warm-started from 
 the sweep, on any executor, and writes each finished case at once to a
 resumable store (:mod:`esail_ocp.studies.store`).  With :attr:`Study.refine`
 it then adds the cases that :mod:`esail_ocp.studies.refine` plans (bisection,
-cross-solves at changes of structure, repairs).  The figures and the band table
+cross-solves at changes of structure, repairs) and, with ``Refinement.relax``,
+re-solves cases from their neighbours until the relaxation's fixed point
+(:mod:`esail_ocp.studies.relax`).  The figures and the band table
 are the analysis wing's (:mod:`esail_ocp.analysis`), written after the run.
 
 The case solver is injectable: any picklable top-level callable
@@ -208,7 +210,7 @@ class StudyRun(NeighbourResolves):
         return [self.records[c.case_id] for c in self.cases if c.case_id in self.records]
 
     def run(self, executor: Any, workers: int | None) -> None:
-        """Take the stored records, solve the grid, then the rounds of :attr:`Study.refine`."""
+        """Take the stored records, solve the grid, then the rounds of :attr:`Study.refine` and its relaxation."""
         self.stale = sum(self._reuse(c) for c in self.cases)
         if self.stale and self.resume_stale:
             warnings.warn(f"study {self.study.name!r}: {self.stale} stored cases in {self.store.directory} were "
