@@ -145,8 +145,8 @@ No bisection (``Refinement(indicators=())``): the grid is the resolution, 10.6 %
 The relaxation then re-solves every case more than 50 days above the chord of its two neighbours along a_c
 or r from both (and from the neighbours two steps away from 40 revolutions on), and the neighbours of every
 case that changed, until its fixed point: thresholds chosen so that its first pass (325 re-solves on the
-committed table) costs about 500 s of solves, estimated as 1.3 times the targets' own solve times (a 3x3
-slice measured 1.3), to stay within 1.5 times the map's run without it (676 s on 2 workers).
+committed table) costs about 420 s of solves, 1.08 times the targets' own solve times (as measured on
+eq5-map-alpha), to stay within 1.5 times the map's run without it (676 s on 2 workers).
 """
 
 EQ5_MAP_ALPHA = Study(
@@ -163,8 +163,9 @@ EQ5_MAP_ALPHA = Study(
 Every case whose t_f grows with a_c or with alpha_max is re-solved from its better neighbour.  The
 relaxation then re-solves every case more than 20 days above the chord of its two neighbours along a_c or
 alpha_max from both (and from the neighbours two steps away from 10 revolutions on), and the neighbours of
-every case that changed, until its fixed point (first pass 284 re-solves, about 200 s of solves, on the
-committed table; budget: 1.5 times the 283 s of the run without it, on 2 workers).
+every case that changed, until its fixed point (284 re-solves in one pass, 1.08 times the targets' own
+solve times, none shorter by more than 1e-3 d; budget: 1.5 times the 283 s of the run without it, on 2
+workers).
 """
 
 STUDIES: dict[str, Study] = {s.name: s for s in (AC_SWEEP, ALPHA_MAX_SWEEP, PHASED_MARS, THRUST_MODELS_STUDY,

@@ -254,6 +254,13 @@ class StudyResult:
         lines = [f"study {self.study.name}: {len(self.records)}/{len(self.study.cases())} cases, {ok} ok"
                  + (", " + ", ".join(f"{n} {s}" for s, n in bad.items()) if bad else "")
                  + f" ({self.solved_now} solved in this run)", f"table: {self.summary_path}"]
+        if self.relaxation is not None:
+            r = self.relaxation
+            disagree = sum(1 for x in self.records if x.get("eq5_optima_disagree"))
+            lines.append(f"relaxation: {r['solves']} re-solves from neighbours in {r['passes']} passes, "
+                         f"{r['improved']} improved (largest by {r['largest_improvement_days']:.4g} d), fixed point "
+                         + ("reached" if r["fixed_point"] else "NOT reached (relax_passes)")
+                         + f"; {disagree} cases whose optima disagree on Eq. (5)")
         if self.stale:
             lines.append(f"{self.stale} stored cases were solved by another solver source: "
                          + ("kept (resume_stale=False solves them again)" if self.resume_stale else "solved again"))

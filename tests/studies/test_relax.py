@@ -92,6 +92,16 @@ def test_the_relaxation_carries_the_shorter_branch_to_every_case_and_stops_at_it
                 assert again.flight_time / DAY >= r["t_f_days"] - 1e-3
 
 
+def test_the_relaxation_does_not_depend_on_the_executor(tmp_path):
+    from tests._fakes import summary_text
+
+    serial = run_study(_study(), tmp_path / "serial", solve_case=branch_solve, executor="serial", progress=False)
+    pool = run_study(_study(), tmp_path / "pool", solve_case=branch_solve, workers=2, progress=False)
+    assert summary_text(tmp_path / "serial") == summary_text(tmp_path / "pool")
+    assert serial.relaxation == pool.relaxation
+    assert "relaxation: " in pool.summary() and "fixed point reached; 12 cases" in pool.summary()
+
+
 def test_the_relaxation_prunes_continued_from_and_tried_pairs(tmp_path):
     CALLS.clear()
     result = run_study(_study(), tmp_path, solve_case=branch_solve, executor="serial", progress=False)
