@@ -25,6 +25,7 @@ from __future__ import annotations
 from collections.abc import Mapping
 from typing import Any
 
+from esail_ocp.mintime.record import eq5_holds
 from esail_ocp.studies.records import is_finite
 
 __all__ = ["known_optima", "optimum", "with_optimum"]
@@ -33,10 +34,9 @@ _ENTRY_KEYS = ("t_f_days", "thrust_ratio_eq5", "coast_arcs", "revolutions")
 
 
 def optimum(record: Mapping[str, Any], start: str, ratio_tolerance: float) -> dict[str, Any]:
-    """The optimum entry of a verified record; ``start`` names the start that found it."""
-    ratio = record.get("thrust_ratio_eq5")
-    holds = abs(ratio - 1.0) <= ratio_tolerance if is_finite(ratio) else None
-    return {**{k: record.get(k) for k in _ENTRY_KEYS}, "eq5_holds": holds, "from": start}
+    """The optimum entry of a verified record (its Eq. (5) verdict: :func:`~esail_ocp.mintime.record.eq5_holds`)."""
+    return {**{k: record.get(k) for k in _ENTRY_KEYS}, "eq5_holds": eq5_holds(record, ratio_tolerance),
+            "from": start}
 
 
 def _start_of(record: Mapping[str, Any]) -> str:
