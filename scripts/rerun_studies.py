@@ -29,6 +29,11 @@ AFTER = (
     [sys.executable, "benchmarks/huo2018_report.py"],
     [sys.executable, "benchmarks/thrust_models_findings.py"],
     [sys.executable, "scripts/explain_eq5_bands.py"],
+    # the optima of earlier committed runs of the same studies (issue 18: before the singular arcs and the
+    # relaxation, 5cfbff7 and 8af83c7; e53d5234, the last table before them)
+    *([sys.executable, "scripts/compare_runs.py", name, "5cfbff7", "8af83c7", "e53d5234",
+       "--out", f"results/studies/{name}/other_optima.csv"]
+      for name in ("eq5-bands", "eq5-map-alpha", "eq5-map-radius")),
     [sys.executable, "scripts/write_findings.py"],
     [sys.executable, "benchmarks/compare_reference.py"],
     [sys.executable, "scripts/write_speed_table.py"],

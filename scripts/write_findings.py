@@ -121,6 +121,35 @@ def _wall_times(name: str) -> str:
     return "; ".join(parts) if parts else "not measured"
 
 
+def _relaxation(name: str) -> str:
+    """The relaxation of the newest recorded run of ``name`` (``benchmarks/bench_maps.py --record``), or ""."""
+    import json
+
+    if not WALL_TIMES.exists():
+        return ""
+    entries = [json.loads(line) for line in WALL_TIMES.read_text().splitlines() if line.strip()]
+    runs = [e for e in entries if e["study"] == name]
+    relax = runs[-1].get("relaxation") if runs else None
+    if not relax:
+        return ""
+    return (f" Relaxation (re-solves from verified neighbours, Refinement.relax): {relax['solves']} re-solves in "
+            f"{relax['passes']} passes, {relax['improved']} cases improved (by up to "
+            f"{relax['largest_improvement_days']:.4g} d); fixed point "
+            + ("reached: a further pass has no candidate left" if relax["fixed_point"] else "NOT reached") + ".")
+
+
+def _singular(records: list[dict], what: str, y_column: str, unit: str) -> str:
+    """The verified cases with a singular arc, or ""."""
+    singular = [r for r in records if r["status"] == "ok" and (r.get("singular_arcs") or 0) > 0]
+    if not singular:
+        return ""
+    return (f" {len(singular)} verified cases carry a singular arc (an interior throttle, a departure from "
+            f"bang-coast: Eq. (5) fails there), at {what} from {min(r[y_column] for r in singular):g} to "
+            f"{max(r[y_column] for r in singular):g} {unit} and a_c from {min(r['a_c_mm_s2'] for r in singular):.3g} "
+            f"to {max(r['a_c_mm_s2'] for r in singular):.3g} mm/s^2, "
+            f"{sum(r['singular_time_days'] for r in singular) / len(singular):.0f} days of singular arc on average.")
+
+
 def _other_optima(name: str, link_prefix: str) -> str:
     """What ``scripts/compare_runs.py`` found against earlier runs (``other_optima.csv``), or ""."""
     import csv
@@ -288,13 +317,14 @@ def map_findings(link_prefix: str, tables: bool) -> str:
                f"coast arcs, all at {what} from {min(r[y_column] for r in chattering):g} to "
                f"{max(r[y_column] for r in chattering):g} {unit} and a_c >= "
                f"{min(r['a_c_mm_s2'] for r in chattering):.3g} mm/s^2: the single-phase solution's throttle chatters "
-               "from mesh interval to mesh interval and the multi-phase re-solve of its arcs failed or was skipped "
-               "(more than 100 arcs), so t_f there is approximate, not a verified optimum)" if chattering else "")
+               "from mesh interval to mesh interval and neither its re-solve as singular arcs nor the bang-coast one "
+               "verified, so t_f there is approximate, not a verified optimum)" if chattering else "")
             + f", {len(failed)} not solved"
             + (f" ({len(budget)} refused by the budget before any solve: an Eq. (5) thrust time beyond "
                "MAX_FLIGHT_TIME or more than MAX_REVOLUTIONS)" if budget else "")
             + f". Eq. (5) holds (|ratio - 1| <= {EQ5_TOLERANCE:g}) in {holds} of the {len(ok)} verified cases "
-            f"({100 * holds / max(len(ok), 1):.0f} %)." + _where_text(rows, y_column, unit) + _critical_text(records)
+            f"({100 * holds / max(len(ok), 1):.0f} %)." + _singular(records, what, y_column, unit)
+            + _where_text(rows, y_column, unit) + _critical_text(records)
             + f" Monotonicity (t_f cannot grow with a_c{' or alpha_max' if y_column == 'alpha_max_deg' else ''}): "
             + (f"{len(repaired)} cases whose t_f grew against a neighbour were re-solved from it and improved, by up "
                f"to {gain:.2f} d" if repaired else "no verified case's t_f grew against its neighbour (beyond 1e-6 "
@@ -312,7 +342,7 @@ def map_findings(link_prefix: str, tables: bool) -> str:
                   "next revolution" if all(_near_whole(j) for j in jumps) else "")
                if jumps else "t_f is smooth (log-log secant slopes within 50 %) wherever the structure "
                              "(coast arcs, whole revolutions, Eq. (5) verdict) does not change")
-            + _other_optima(name, link_prefix)
+            + _other_optima(name, link_prefix) + _relaxation(name)
             + f". Wall time: {_wall_times(name)}. Figures: [design chart]({link_prefix}{name}/map_flight_time.png), "
             f"[thrust ratio]({link_prefix}{name}/map_thrust_ratio.png), "
             f"[coast fraction]({link_prefix}{name}/map_coast_fraction.png), "

@@ -92,9 +92,10 @@ class Refinement(Validated):
         of the two that the study sweeps.
     repair_failed : bool
         After the rounds, re-solve every case that failed or was not verified
-        from the nearest verified case on each side along the axis, keeping a
-        verified answer (a case the budget refused before any solve is left
-        as it is: it would be refused again).
+        from the nearest verified case on each side along the axis, then, if it
+        is still not verified, from its own cold start, keeping a verified
+        answer (a case the budget refused before any solve is left as it is:
+        it would be refused again).
     cross_solve : bool
         After the rounds, solve both cases of every change of structure from
         each other's solution and keep the faster: continuation follows one

@@ -155,6 +155,37 @@ class NeighbourResolves:
             self.store.write_attempts(self.attempted)
         return improved
 
+    def repair_cold(self, executor: Any, workers: int | None) -> int:
+        """Solve each case still failed or unverified after the neighbour repairs from a cold start; count the kept.
+
+        Every start a neighbour gave it led Ipopt astray (at a_c = 0.9046 mm/s^2 to 4.645 AU the neighbours'
+        singular arc did not verify, the cold solve's bang-coast optimum does): the analytic (or straight-line)
+        guess of the case itself is one more start, free of its neighbours' local optima.  Cases solved cold
+        already, and those the budget refused (their reason names a ``MAX_`` limit), are left out; a case tried
+        is marked ``cold>case_id`` in the store, so a run again solves nothing.
+        """
+        by_id = {c.case_id: c for c in self.cases}
+        targets = [r for r in self.ordered() if r.get("status") != "ok" and r.get("start") != "cold"
+                   and "MAX_" not in str(r.get("reason") or "") and f"cold>{r['case_id']}" not in self.attempted]
+        if not targets:
+            return 0
+        self.solved_now += len(targets)
+        pool, close = resolve_executor(executor, workers, len(targets))
+        improved = 0
+        try:
+            futures = [(pool.submit(run_case, self.solver, self.study.name, by_id[t["case_id"]], None, "",
+                                    self.provenance), t) for t in targets]
+            for future, target in futures:
+                record, solution = future.result()
+                improved += self._keep(target["case_id"], record, solution, "cold", lambda old: 1e-9 * old, None)
+                self.attempted.add(f"cold>{target['case_id']}")
+                self.store.write_attempts(self.attempted)
+        finally:
+            close()
+            self.store.write_summary(self.ordered())
+            self.store.write_attempts(self.attempted)
+        return improved
+
     def _keep(self, case_id: str, record: dict[str, Any], solution: Any, found: str, margin: Any,
               tried: str | None) -> bool:
         """Keep a re-solve of a case if verified and shorter than its record by ``margin(t_f)``; True if kept.

@@ -238,8 +238,9 @@ class StudyRun(NeighbourResolves):
                 improved += self.improve(executor, workers, [p for a, b in pairs for p in ((a, b), (b, a))])
             if refinement.repair_monotone:
                 improved += self.repair_monotone(executor, workers)
-            if refinement.repair_failed:
+            if refinement.repair_failed:  # from the verified neighbours, then from the case's own cold start
                 improved += self.improve(executor, workers, failed_case_pairs(self.ordered(), refinement))
+                improved += self.repair_cold(executor, workers)
             self.repaired += improved
             if not improved:
                 break

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 import pytest
 
 from esail_ocp.analysis.bands import eq5_bands
@@ -171,3 +173,32 @@ def test_a_refined_study_killed_with_kill_9_resumes_to_the_same_cases(tmp_path, 
     # the same cases and numbers; the bookkeeping columns (row order, refinement_round, the warm-start source of
     # a case planned in another round than the uninterrupted run planned it) may differ
     assert _outcome(out) == _outcome(tmp_path / "reference")
+
+
+WARM_FAILS_AC = 0.2 * MM_PER_S2
+"""warm_fails_solve misses the target at this a_c from every warm start, and verifies from a cold one."""
+
+
+def warm_fails_solve(problem, warm_start):
+    from dataclasses import replace
+
+    from tests._fakes import fake_solve
+
+    result = fake_solve(problem, warm_start)
+    if math.isclose(problem.characteristic_acceleration, WARM_FAILS_AC) and warm_start is not None:
+        return replace(result, verification=replace(result.verification, ok=False))
+    return result
+
+
+def test_a_case_no_neighbour_start_verifies_is_repaired_from_its_cold_start(tmp_path):
+    from tests._fakes import FakeResult
+
+    warm_fails_solve.result_type = FakeResult  # (a top-level function: picklable for any executor)
+    study = Study("cold", "earth-mars", axes={"characteristic_acceleration": ac_values(0.1, 0.15, 0.2, 0.25)},
+                  chain_length=4, refine=Refinement(width=1e-3 * MM_PER_S2, repair_monotone=False))
+    first = run_study(study, tmp_path, solve_case=warm_fails_solve, executor="serial", progress=False)
+    (row,) = [r for r in first.records if r["status_before_repair"] is not None]
+    assert row["a_c_mm_s2"] == pytest.approx(0.2) and row["status"] == "ok"
+    assert row["status_before_repair"] == "unverified" and row["start"] == "cold"  # the kept solve's start
+    again = run_study(study, tmp_path, solve_case=warm_fails_solve, executor="serial", progress=False)
+    assert again.solved_now == 0  # the cold start was tried and kept: nothing left to solve
