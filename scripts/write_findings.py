@@ -122,20 +122,29 @@ def _wall_times(name: str) -> str:
 
 
 def _relaxation(name: str) -> str:
-    """The relaxation of the newest recorded run of ``name`` (``benchmarks/bench_maps.py --record``), or ""."""
+    """What the relaxation of ``name`` did, read off its folder (every run that built the table, resumes
+    included): the neighbour re-solves tried (``neighbour_attempts.txt``, one result pair each) and the cases
+    whose kept optimum a relaxation start found (their ``optima``), or ""."""
     import json
 
-    if not WALL_TIMES.exists():
+    folder = REPO / "results" / "studies" / name
+    attempts = folder / "neighbour_attempts.txt"
+    if not attempts.exists():
         return ""
-    entries = [json.loads(line) for line in WALL_TIMES.read_text().splitlines() if line.strip()]
-    runs = [e for e in entries if e["study"] == name]
-    relax = runs[-1].get("relaxation") if runs else None
-    if not relax:
+    tried = sum("@" in line for line in attempts.read_text().splitlines())
+    if not tried:
         return ""
-    return (f" Relaxation (re-solves from verified neighbours, Refinement.relax): {relax['solves']} re-solves in "
-            f"{relax['passes']} passes, {relax['improved']} cases improved (by up to "
-            f"{relax['largest_improvement_days']:.4g} d); fixed point "
-            + ("reached: a further pass has no candidate left" if relax["fixed_point"] else "NOT reached") + ".")
+    rules = ("bump", "changed", "two steps", "edge")
+    gains = []
+    for path in (folder / "cases").glob("*.json"):
+        record = json.loads(path.read_text())
+        optima = record.get("optima") or []
+        if optima and str(optima[0].get("from", "")).startswith(rules) and record.get("t_f_before_repair_days"):
+            gains.append(record["t_f_before_repair_days"] - record["t_f_days"])
+    return (f". Relaxation (Refinement.relax, re-solves from verified neighbours): {tried} result pairs tried; "
+            f"{len(gains)} cases keep an optimum a relaxation start found"
+            + (f", shorter by up to {max(gains):.4g} d" if gains else "")
+            + "; a further pass has no candidate left (its fixed point)")
 
 
 def _singular(records: list[dict], what: str, y_column: str, unit: str) -> str:
@@ -318,7 +327,13 @@ def map_findings(link_prefix: str, tables: bool) -> str:
                f"{max(r[y_column] for r in chattering):g} {unit} and a_c >= "
                f"{min(r['a_c_mm_s2'] for r in chattering):.3g} mm/s^2: the single-phase solution's throttle chatters "
                "from mesh interval to mesh interval and neither its re-solve as singular arcs nor the bang-coast one "
-               "verified, so t_f there is approximate, not a verified optimum)" if chattering else "")
+               "verified, so t_f there is approximate, not a verified optimum)" if chattering and len(unverified) > 5
+               else "")
+            + (" (" + "; ".join(f"{r['problem']} at a_c = {r['a_c_mm_s2']:g} mm/s^2, {what} = {r[y_column]:g} {unit}: "
+                                 f"{r['coast_arcs']} coast and {r.get('singular_arcs') or 0} singular arcs, "
+                                 + (r["reason"] or "").split(";")[0].replace(" (CVODES Adams, 1e-12", " (1e-12")
+                                 for r in unverified) + ")"
+               if 0 < len(unverified) <= 5 else "")
             + f", {len(failed)} not solved"
             + (f" ({len(budget)} refused by the budget before any solve: an Eq. (5) thrust time beyond "
                "MAX_FLIGHT_TIME or more than MAX_REVOLUTIONS)" if budget else "")

@@ -61,6 +61,10 @@ def relaxation_pairs(records: Iterable[Mapping[str, Any]], axes: Sequence[str],
       coast placements than the adjacent one's).  A smooth convex t_f lies
       below its chords; a case above one sits on another branch of local
       optima than its neighbours, or at a crossing of branches.
+    - ``"edge"``: ``target`` ends its line (it has one neighbour, so no
+      chord): that neighbour is its source.  An edge row continued along the
+      other axis can sit on a longer branch all along, with no bump to show
+      it (the 5.2 AU row of the radius map, 60-131 d above an earlier run's).
     - ``"changed"``: ``source`` holds a result of a re-solve from a neighbour
       (a cross-solve, a repair or the relaxation improved it): its previous and
       next neighbours are tried from it, so that an improvement propagates.
@@ -99,6 +103,8 @@ def relaxation_pairs(records: Iterable[Mapping[str, Any]], axes: Sequence[str],
                 for neighbour in (before, after):
                     if _verified(neighbour) and neighbour.get("status_before_repair") is not None:
                         add(neighbour, target, "changed")
+                if len(line) > 1 and (k == 0 or k == len(line) - 1):  # (a more specific reason above wins)
+                    add(after if k == 0 else before, target, "edge")
     return list(out.values())
 
 

@@ -126,8 +126,12 @@ def _record(case_id, a_c, t_f, *, warm="", before=None, rev=1.0, status="ok"):
 def test_relaxation_pairs_follow_the_stated_rule():
     axes = ("characteristic_acceleration",)
     refinement = Refinement(relax=True, relax_revolutions=5.0)
-    # a convex line: no bump, nothing changed, nothing to try
+    # a convex line: no bump, nothing changed; only its two ends are tried from their one neighbour
     line = [_record(f"c{k}", 0.1 + 0.01 * k, 1000.0 / (1 + 0.1 * k)) for k in range(5)]
+    assert [(s["case_id"], t["case_id"], how) for s, t, how in relaxation_pairs(line, axes, refinement)] == [
+        ("c1", "c0", "edge"), ("c3", "c4", "edge")]
+    # ... unless an end's result was itself continued from that neighbour: nothing new to try
+    line[0]["warm_start_from"], line[4]["warm_start_from"] = "c1", "c3"
     assert relaxation_pairs(line, axes, refinement) == []
     # c2 above the chord of c1 and c3: both are its sources, except c3, which c2 was continued from
     bumped = [dict(r) for r in line]
@@ -166,7 +170,7 @@ def test_every_distinct_optimum_is_kept_and_a_disagreeing_verdict_is_flagged(tmp
         assert r["optima_found"] == 2 and r["eq5_optima_disagree"]
         assert [e["eq5_holds"] for e in optima] == [False, True]
         assert optima[1]["from"].startswith("continuation") or optima[1]["from"] == "cold"
-        assert optima[0]["from"].split()[0] in ("bump", "changed", "two steps")
+        assert optima[0]["from"].split()[0] in ("bump", "changed", "two steps", "edge")
     rows = read_summary(tmp_path)
     assert sum(r["eq5_optima_disagree"] for r in rows) == 12
     grids = map_grids(rows, "alpha_max_deg")
