@@ -326,14 +326,21 @@ def warm_structure(ctx: SolveContext, guess: GuessLike, log: SolveLog,
     return att
 
 
-def _singular_checks(ctx: SolveContext, att: Attempt):
-    """The minimum-principle checks of an attempt's singular arcs (:func:`~esail_ocp.mintime.pmp.singular_checks`)."""
+def _pmp_values(ctx: SolveContext, att: Attempt) -> tuple[np.ndarray, np.ndarray]:
+    """The switching function and the Hamiltonian at an attempt's nodes (canonical)."""
     n, problem = att.nodes, ctx.problem
     s_fun, _ = n.switching(problem)
     ham = hamiltonian(n.states, n.costates, n.controls, problem.characteristic_acceleration / SUN_AU.acceleration,
                       esail_ode())
+    return s_fun, ham
+
+
+def _singular_checks(ctx: SolveContext, att: Attempt):
+    """The minimum-principle checks of an attempt's singular arcs (:func:`~esail_ocp.mintime.pmp.singular_checks`)."""
+    n = att.nodes
+    s_fun, ham = _pmp_values(ctx, att)
     return singular_checks(arcs_of(att, ctx.heuristics), n.t * SUN_AU.time, s_fun, ham,
-                           problem.thrust.pitch_throttle(n.controls)[1], ctx.heuristics)
+                           ctx.problem.thrust.pitch_throttle(n.controls)[1], ctx.heuristics)
 
 
 def _violations(ctx: SolveContext, att: Attempt) -> int:
@@ -359,9 +366,7 @@ def assemble(ctx: SolveContext, att: Attempt, stages: Sequence[Stage], tic: floa
     n = att.nodes
     t = n.t * SUN_AU.time
     arcs = arcs_of(att, options.heuristics)
-    s_fun, _ = n.switching(problem)
-    ham = hamiltonian(n.states, n.costates, n.controls, problem.characteristic_acceleration / SUN_AU.acceleration,
-                      esail_ode())
+    s_fun, ham = _pmp_values(ctx, att)
     control_at = ControlInterpolant.from_attempt(att)
     if not success:  # an unconverged iterate is no optimum to verify
         ver = Verification.unverified("not verified: Ipopt did not converge")
@@ -372,8 +377,8 @@ def assemble(ctx: SolveContext, att: Attempt, stages: Sequence[Stage], tic: floa
         except Exception as exc:  # a propagator failure must not hide the NLP outcome
             ver = Verification.unverified(f"re-integration failed: {exc}")
         # the minimum principle on each singular arc (S = 0, H = -1): a singular arc that fails it is not certified
-        throttle = problem.thrust.pitch_throttle(n.controls)[1]
-        ver = ver.with_singular(singular_checks(arcs, t, s_fun, ham, throttle, options.heuristics))
+        ver = ver.with_singular(singular_checks(arcs, t, s_fun, ham, problem.thrust.pitch_throttle(n.controls)[1],
+                                                options.heuristics))
     if success and not ver.ok:
         message = f"{message}; verification FAILED" if message else "verification FAILED"
     return MinTimeResult(

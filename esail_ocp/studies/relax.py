@@ -129,7 +129,6 @@ class NeighbourResolves:
         are kept in the store after each re-solve.  Futures are read in submission
         order, so the outcome does not depend on the executor.
         """
-        by_id = {c.case_id: c for c in self.cases}
         if relaxation:
             key = lambda s, t: f"{result_key(s)}>{result_key(t)}"  # noqa: E731
             margin = lambda old: self.study.refine.relax_tolerance  # noqa: E731
@@ -140,26 +139,10 @@ class NeighbourResolves:
         planned = [(p[0], p[1], p[2] if len(p) > 2 else "neighbour") for p in pairs]
         planned = [(s, t, start) for s, t, start in planned
                    if s.get("status") == "ok" and key(s, t) not in self.attempted]
-        if not planned:
-            return 0
-        self.solved_now += len(planned)
-        pool, close = resolve_executor(executor, workers, len(planned))
-        improved = 0
-        try:
-            futures = [(pool.submit(run_case, self.solver, self.study.name, by_id[target["case_id"]],
-                                    self.store.load_solution(source["case_id"]), source["case_id"],
-                                    self.provenance), source, target, start) for source, target, start in planned]
-            for future, source, target, start in futures:
-                record, solution = future.result()
-                improved += self._keep(target["case_id"], record, solution, f"{start} {source['case_id']}",
-                                       margin, key(source, record) if relaxation else None)
-                self.attempted.add(key(source, target))
-                self.store.write_attempts(self.attempted)  # after the record: a kill in between re-tries one pair
-        finally:
-            close()
-            self.store.write_summary(self.ordered())
-            self.store.write_attempts(self.attempted)
-        return improved
+        jobs = [(target["case_id"], source["case_id"], f"{start} {source['case_id']}", key(source, target),
+                 (lambda record, source=source: key(source, record)) if relaxation else None)
+                for source, target, start in planned]
+        return self._solve_and_keep(executor, workers, jobs, margin)
 
     def repair_cold(self, executor: Any, workers: int | None) -> int:
         """Solve each case still failed or unverified after the neighbour repairs from a cold start; count the kept.
@@ -170,21 +153,34 @@ class NeighbourResolves:
         already, and those the budget refused (their reason names a ``MAX_`` limit), are left out; a case tried
         is marked ``cold>case_id`` in the store, so a run again solves nothing.
         """
-        by_id = {c.case_id: c for c in self.cases}
         targets = [r for r in self.ordered() if r.get("status") != "ok" and r.get("start") != "cold"
                    and "MAX_" not in str(r.get("reason") or "") and f"cold>{r['case_id']}" not in self.attempted]
-        if not targets:
+        jobs = [(t["case_id"], None, "cold", f"cold>{t['case_id']}", None) for t in targets]
+        return self._solve_and_keep(executor, workers, jobs, lambda old: 1e-9 * old)
+
+    def _solve_and_keep(self, executor: Any, workers: int | None, jobs: list[tuple], margin: Any) -> int:
+        """Solve ``jobs`` ``(target id, source id or None for a cold start, found, attempt key, tried)`` on the
+        executor and keep each answer as :meth:`_keep` says; returns how many were kept.
+
+        Futures are read in submission order; each job's attempt key is stored after its record (a kill in
+        between re-tries one job), and ``tried(record)``, if given, names the pair a kept result came from.
+        """
+        if not jobs:
             return 0
-        self.solved_now += len(targets)
-        pool, close = resolve_executor(executor, workers, len(targets))
+        by_id = {c.case_id: c for c in self.cases}
+        self.solved_now += len(jobs)
+        pool, close = resolve_executor(executor, workers, len(jobs))
         improved = 0
         try:
-            futures = [(pool.submit(run_case, self.solver, self.study.name, by_id[t["case_id"]], None, "",
-                                    self.provenance), t) for t in targets]
-            for future, target in futures:
+            futures = [(pool.submit(run_case, self.solver, self.study.name, by_id[target],
+                                    None if source is None else self.store.load_solution(source), source or "",
+                                    self.provenance), target, found, attempt, tried)
+                       for target, source, found, attempt, tried in jobs]
+            for future, target, found, attempt, tried in futures:
                 record, solution = future.result()
-                improved += self._keep(target["case_id"], record, solution, "cold", lambda old: 1e-9 * old, None)
-                self.attempted.add(f"cold>{target['case_id']}")
+                improved += self._keep(target, record, solution, found, margin,
+                                       None if tried is None else tried(record))
+                self.attempted.add(attempt)
                 self.store.write_attempts(self.attempted)
         finally:
             close()
