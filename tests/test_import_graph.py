@@ -17,6 +17,7 @@ ROOTS = {"esail_ocp": REPO / "esail_ocp", "esail_ocp.problems": REPO / "problems
 WINGS = [  # lowest first; a module belongs to the longest prefix that names it
     ("esail_ocp.constants", 0), ("esail_ocp.validation", 0), ("esail_ocp.interrupts", 0),
     ("esail_ocp.dynamics", 1),
+    ("esail_ocp.orbits", 1),
     ("esail_ocp.collocation", 2),
     ("esail_ocp.mintime", 3),
     ("esail_ocp.problems", 4),  # the named transfers: a study may name its transfer
