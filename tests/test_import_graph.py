@@ -20,6 +20,7 @@ WINGS = [  # lowest first; a module belongs to the longest prefix that names it
     ("esail_ocp.orbits", 1),
     ("esail_ocp.collocation", 2),
     ("esail_ocp.mintime", 3),
+    ("esail_ocp.spatial", 3),  # the three-dimensional orbit transfers, beside the planar solver
     ("esail_ocp.problems", 4),  # the named transfers: a study may name its transfer
     ("esail_ocp.studies", 5),
     ("esail_ocp.problems.studies", 6),  # the named studies

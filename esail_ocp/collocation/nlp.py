@@ -351,7 +351,7 @@ class MultiPhaseCollocation:
         Values of the parameter ``p`` of the ODEs and path constraints (a function whose third input is
         shorter reads the leading entries).
     initial_state : sequence of float
-        State at t = 0 (fixed).
+        State at t = 0 (fixed, unless ``initial_lower`` and ``initial_upper`` are given).
     state_lower, state_upper : sequence of float
         Box bounds of the states at every node.
     final : casadi.Function
@@ -364,6 +364,9 @@ class MultiPhaseCollocation:
         Options passed to Ipopt (``ipopt.`` prefix added).
     cache : SolverCache, optional
         Where built NLPs are kept; :data:`SOLVER_CACHE` by default, ``SolverCache(0)`` builds every time.
+    initial_lower, initial_upper : sequence of float, optional
+        Bounds of the state at t = 0 instead of fixing it to ``initial_state`` (e.g. a departure position free
+        along the departure orbit: its orbital elements fixed, its longitude free).
     """
 
     def __init__(
@@ -380,6 +383,8 @@ class MultiPhaseCollocation:
         ipopt_options: dict | None = None,
         cache: SolverCache | None = None,
         final_parameters: Sequence[float] = (),
+        initial_lower: Sequence[float] | None = None,
+        initial_upper: Sequence[float] | None = None,
     ) -> None:
         self.phases = tuple(phases)
         self.nx = int(self.phases[0].ode.size1_in(0))
@@ -409,7 +414,8 @@ class MultiPhaseCollocation:
             m = n - (0 if k == 0 else 1)
             lo, hi = np.tile(xl[:, None], (1, m)), np.tile(xu[:, None], (1, m))
             if k == 0:
-                lo[:, 0] = hi[:, 0] = x_init
+                lo[:, 0] = x_init if initial_lower is None else np.asarray(initial_lower, dtype=float)
+                hi[:, 0] = x_init if initial_upper is None else np.asarray(initial_upper, dtype=float)
             lbw[slice(*idx["X"])], ubw[slice(*idx["X"])] = lo.ravel(order="F"), hi.ravel(order="F")
             lbw[slice(*idx["V"])] = np.tile(np.asarray(ph.control_lower, dtype=float), n - 1)
             ubw[slice(*idx["V"])] = np.tile(np.asarray(ph.control_upper, dtype=float), n - 1)

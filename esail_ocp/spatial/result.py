@@ -1,0 +1,245 @@
+"""The outcome of a three-dimensional orbit-to-orbit solve: trajectory, arcs, PMP figures, verification.
+
+SI at the surface: times [s], positions [m], velocities [m/s]; the equinoctial states keep p in metres.
+Saved as one JSON file (``save`` / ``load``), checked when loaded.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import tempfile
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from esail_ocp.constants import AU, DAY, SUN_AU
+from esail_ocp.dynamics.spatial import controls_to_cone
+from esail_ocp.mintime.problem import Collocation
+from esail_ocp.mintime.structure import Arc
+from esail_ocp.orbits import cartesian_to_mee, keplerian_from_mee, mee_to_cartesian
+from esail_ocp.spatial.guess import SpatialGuess
+from esail_ocp.spatial.problem import OrbitTransfer
+from esail_ocp.spatial.verify import SpatialVerification
+
+__all__ = ["OrbitTransferResult", "FORMAT"]
+
+FORMAT = "esail_ocp.spatial.OrbitTransferResult/1"
+
+
+@dataclass(frozen=True, repr=False)
+class OrbitTransferResult:
+    """A solved (or failed) :class:`~esail_ocp.spatial.problem.OrbitTransfer`.
+
+    Attributes
+    ----------
+    problem, numerics, coordinates
+        What was solved and how (``coordinates``: the NLP's state, ``"mee"`` or ``"cartesian"``).
+    success, status : bool, str
+        Ipopt's verdict on the last solve.
+    flight_time : float
+        t_f [s].
+    t : ndarray (n,)
+        Node times [s].
+    mee : ndarray (n, 6)
+        Modified equinoctial elements (p [m], f, g, h, k, L [rad]) at ``t``.
+    controls : ndarray (n, 3)
+        ``(u_r, u_t, u_n)`` in units of ``a_c r_E / r`` at ``t``.
+    arcs : tuple of Arc
+        Thrust, coast and singular arcs of the multi-phase solve (empty for a single phase).
+    verification : SpatialVerification
+    switching : ndarray or None
+        Switching function at the nodes (canonical; positive asks for thrust).
+    hamiltonian : ndarray or None
+        Hamiltonian at the nodes (-1 on an exact minimum-time solution; NaN at phase ends).
+    mesh_error : float
+        Largest interval error estimate of the last mesh.
+    iterations, wall_time : int, float
+        Ipopt iterations of the first solve, and the solve's wall time [s].
+    """
+
+    problem: OrbitTransfer
+    numerics: Collocation
+    coordinates: str
+    success: bool
+    status: str
+    flight_time: float
+    t: np.ndarray
+    mee: np.ndarray
+    controls: np.ndarray
+    arcs: tuple[Arc, ...]
+    verification: SpatialVerification
+    switching: np.ndarray | None
+    hamiltonian: np.ndarray | None
+    mesh_error: float
+    iterations: int
+    wall_time: float
+    nodes: int = 0
+    notes: tuple[str, ...] = field(default_factory=tuple)
+
+    @classmethod
+    def from_solution(cls, problem, numerics, coordinates, solution, nodes, arcs, verification, switching,
+                      hamiltonian, mesh_error, iterations, wall) -> OrbitTransferResult:
+        """Build from a collocation solution (canonical) and its node arrays."""
+        if nodes is None:
+            empty = np.zeros((0, 6))
+            return cls(problem, numerics, coordinates, False, solution.status, float("nan"), np.zeros(0), empty,
+                       np.zeros((0, 3)), (), verification, None, None, mesh_error, iterations, wall)
+        states = nodes.states if coordinates == "mee" else _unwrapped_mee(nodes.states)
+        mee = states.copy()
+        mee[:, 0] *= AU
+        keep = _node_rows(solution)
+        return cls(problem, numerics, coordinates, bool(solution.success), solution.status,
+                   float(solution.objective * SUN_AU.time), nodes.t * SUN_AU.time, mee, nodes.controls, tuple(arcs),
+                   verification, None if switching is None else switching[keep],
+                   None if hamiltonian is None else hamiltonian[keep], float(mesh_error), int(iterations),
+                   float(wall), sum(ph.mesh.n_nodes for ph in solution.phases))
+
+    # ---- derived quantities -------------------------------------------------------------------------------
+
+    @property
+    def flight_time_days(self) -> float:
+        """t_f [d]."""
+        return self.flight_time / DAY
+
+    @property
+    def verified(self) -> bool:
+        """Converged and confirmed by the re-integration."""
+        return self.success and self.verification.ok
+
+    def cartesian(self) -> np.ndarray:
+        """Positions [m] and velocities [m/s] at ``t``, shape (n, 6), heliocentric ecliptic J2000."""
+        canonical = self.mee.copy()
+        canonical[:, 0] /= AU
+        x = mee_to_cartesian(canonical, mu=1.0)
+        return x * np.array([AU] * 3 + [SUN_AU.velocity] * 3)
+
+    def angles(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Pitch, clock angle [rad] and throttle at ``t`` (NaN where undefined: coast, zero pitch)."""
+        return controls_to_cone(self.controls)
+
+    def revolutions(self) -> float:
+        """Revolutions about the Sun: the true longitude's change over 2 pi."""
+        return float((self.mee[-1, 5] - self.mee[0, 5]) / (2.0 * math.pi)) if self.mee.size else float("nan")
+
+    def thrust_time(self) -> float:
+        """Time on thrust and singular arcs [s] (t_f when the solution has no arcs)."""
+        if not self.arcs:
+            return self.flight_time
+        return float(sum(a.duration for a in self.arcs if a.kind != "coast"))
+
+    def final_orbit(self) -> tuple[float, float, float]:
+        """Semi-major axis [m], eccentricity and inclination [rad] at arrival."""
+        canonical = self.mee[-1].copy()
+        canonical[0] /= AU
+        a, e, i = keplerian_from_mee(canonical)[:3]
+        return float(a * AU), float(e), float(i)
+
+    def as_guess(self) -> SpatialGuess:
+        """This solution as the start of another solve (canonical)."""
+        states = self.mee.copy()
+        states[:, 0] /= AU
+        return SpatialGuess(self.t / SUN_AU.time, states, self.controls)
+
+    def summary(self) -> str:
+        """A few lines: the problem, t_f, arcs, PMP and the verification."""
+        lines = [f"{self.problem.name}: {self.problem.label()}",
+                 f"  {'converged' if self.success else 'NOT converged'} ({self.status}), coordinates "
+                 f"{self.coordinates}, {self.nodes} nodes, mesh error {self.mesh_error:.2e}, {self.iterations} "
+                 f"iterations (first mesh), {self.wall_time:.2f} s"]
+        if self.mee.size:
+            lines.append(f"  t_f = {self.flight_time_days:.3f} d, {self.revolutions():.2f} revolutions, thrust "
+                         f"{self.thrust_time() / DAY:.3f} d")
+            kinds = [a.kind for a in self.arcs]
+            if kinds:
+                lines.append(f"  arcs: {len(kinds)} ({kinds.count('thrust')} thrust, {kinds.count('coast')} coast, "
+                             f"{kinds.count('singular')} singular)")
+            if self.hamiltonian is not None:
+                lines.append(f"  PMP: max|H + 1| = {np.nanmax(np.abs(self.hamiltonian + 1.0)):.2e}")
+        lines.append(f"  {self.verification.message}")
+        lines.append(f"  {'VERIFIED' if self.verified else 'NOT VERIFIED'}")
+        return "\n".join(lines)
+
+    def __repr__(self) -> str:
+        return (f"OrbitTransferResult({self.problem.name!r}, t_f = {self.flight_time_days:.6g} d, "
+                f"{'verified' if self.verified else 'not verified'})")
+
+    # ---- persistence ----------------------------------------------------------------------------------------
+
+    def to_dict(self) -> dict:
+        """JSON-serialisable dictionary (``load`` reads it back)."""
+        return {
+            "format": FORMAT, "problem": self.problem.to_dict(), "numerics": self.numerics.to_dict(),
+            "coordinates": self.coordinates, "success": self.success, "status": self.status,
+            "flight_time": self.flight_time, "t": self.t.tolist(), "mee": self.mee.tolist(),
+            "controls": self.controls.tolist(), "arcs": [a.__dict__ for a in self.arcs],
+            "verification": self.verification.to_dict(),
+            "switching": None if self.switching is None else self.switching.tolist(),
+            "hamiltonian": None if self.hamiltonian is None else np.where(np.isnan(self.hamiltonian), None,
+                                                                         self.hamiltonian).tolist(),
+            "mesh_error": self.mesh_error, "iterations": self.iterations, "wall_time": self.wall_time,
+            "nodes": self.nodes, "notes": list(self.notes),
+        }
+
+    def save(self, path: str | os.PathLike) -> Path:
+        """Write the result as JSON, atomically (a failed write leaves any previous file intact)."""
+        path = Path(path)
+        text = json.dumps(self.to_dict())
+        fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+        try:
+            with os.fdopen(fd, "w") as fh:
+                fh.write(text)
+            os.replace(tmp, path)
+        except BaseException:
+            Path(tmp).unlink(missing_ok=True)
+            raise
+        return path
+
+    @classmethod
+    def load(cls, path: str | os.PathLike) -> OrbitTransferResult:
+        """Read a result written by :meth:`save`; ValueError naming the file for anything else."""
+        path = Path(path)
+        try:
+            data = json.loads(path.read_text())
+        except (OSError, json.JSONDecodeError) as exc:
+            raise ValueError(f"{path}: not a readable OrbitTransferResult JSON file ({exc})") from None
+        if not isinstance(data, dict) or data.get("format") != FORMAT:
+            raise ValueError(f"{path}: not an OrbitTransferResult (format must be {FORMAT!r})")
+        try:
+            t = np.asarray(data["t"], dtype=float)
+            mee = np.asarray(data["mee"], dtype=float).reshape(-1, 6)
+            controls = np.asarray(data["controls"], dtype=float).reshape(-1, 3)
+            if not (t.shape[0] == mee.shape[0] == controls.shape[0]):
+                raise ValueError("t, mee and controls must have one row per node")
+            flight_time = float(data["flight_time"])
+            if data["success"] and not (math.isfinite(flight_time) and flight_time > 0.0
+                                        and np.all(np.isfinite(mee))):
+                raise ValueError("a converged result needs a finite positive flight_time and finite states")
+            ver = data["verification"]
+            return cls(
+                OrbitTransfer(**data["problem"]), Collocation(**data["numerics"]), str(data["coordinates"]),
+                bool(data["success"]), str(data["status"]), flight_time, t, mee, controls,
+                tuple(Arc(**a) for a in data["arcs"]),
+                SpatialVerification(ver["miss"], ver["tolerance"], bool(ver["ok"]), ver["message"],
+                                    ver["coordinates"], int(ver["pieces"])),
+                None if data["switching"] is None else np.asarray(data["switching"], dtype=float),
+                None if data["hamiltonian"] is None else np.asarray(
+                    [np.nan if v is None else v for v in data["hamiltonian"]], dtype=float),
+                float(data["mesh_error"]), int(data["iterations"]), float(data["wall_time"]), int(data["nodes"]),
+                tuple(data.get("notes", ())))
+        except (KeyError, TypeError, ValueError) as exc:
+            raise ValueError(f"{path}: malformed OrbitTransferResult: {exc!r}") from None
+
+
+def _unwrapped_mee(cartesian: np.ndarray) -> np.ndarray:
+    mee = cartesian_to_mee(cartesian, mu=1.0)
+    mee[:, 5] = np.unwrap(mee[:, 5])
+    return mee
+
+
+def _node_rows(solution) -> np.ndarray:
+    """Rows of the phases' concatenated nodes that the strictly increasing node arrays keep."""
+    t = np.concatenate([ph.t for ph in solution.phases])
+    return np.concatenate([[True], np.diff(t) > 0.0])

@@ -1,0 +1,378 @@
+"""The three-dimensional minimum-time orbit-to-orbit solver: guess, mesh refinement, arc structure, PMP, check.
+
+The pipeline of the planar solver (:mod:`esail_ocp.mintime.solver`), on the six-state model of
+:mod:`esail_ocp.dynamics.spatial`:
+
+1. a single LGR phase with the free-throttle cone (:class:`~esail_ocp.spatial.controls.Cone`), from the
+   lifted spiral (:func:`~esail_ocp.spatial.guess.spiral_guess`) or a given guess, refined until the
+   per-interval error estimate is below ``mesh_tolerance``;
+2. the arc structure read off its throttle (thrust, coast, and singular where the throttle is intermediate),
+   re-solved with one phase per arc and free switch times, the arc durations re-centred while one sits on its
+   trust-region bound, and the phase meshes refined;
+3. costates, switching function and Hamiltonian from the NLP multipliers;
+4. verification by re-integration in the other coordinate set (:mod:`esail_ocp.spatial.verify`).
+
+The target orbit is a box on the final equinoctial elements ``(p, f, g, h, k)`` (the longitude free); the
+departure point's elements are fixed and its longitude free unless the problem fixes it.
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from collections.abc import Callable
+
+import casadi as ca
+import numpy as np
+
+from esail_ocp.collocation.nlp import MultiPhaseCollocation, PhaseGuess, Solution
+from esail_ocp.collocation.transcription import Mesh, interval_errors
+from esail_ocp.constants import SUN_AU
+from esail_ocp.dynamics.spatial import cartesian_elements, controls_to_cone
+from esail_ocp.mintime.pmp import node_costates
+from esail_ocp.mintime.problem import Collocation
+from esail_ocp.mintime.structure import Arc
+from esail_ocp.orbits import cartesian_to_mee, mee_to_cartesian
+from esail_ocp.spatial.controls import COORDINATES, SPATIAL_SETS, Cone, SpatialControlSet
+from esail_ocp.spatial.guess import SpatialGuess, spiral_guess
+from esail_ocp.spatial.problem import OrbitTransfer
+from esail_ocp.spatial.result import OrbitTransferResult
+from esail_ocp.spatial.verify import verify_solution
+
+__all__ = ["solve_orbit_transfer", "DEFAULT_SPATIAL_NUMERICS"]
+
+DEFAULT_SPATIAL_NUMERICS = Collocation(max_refinements=0, phase_refinements=4)
+"""The numerics of the three-dimensional solver: the planar defaults with up to four refinements of the phases."""
+
+_STATE_BOUNDS = {
+    "mee": ((0.01, -0.99, -0.99, -5.0, -5.0, -np.inf), (200.0, 0.99, 0.99, 5.0, 5.0, np.inf)),
+    "cartesian": ((-200.0,) * 3 + (-20.0,) * 3, (200.0,) * 3 + (20.0,) * 3),
+}
+_EXTRA: dict = {}
+"""Further Ipopt options of every solve (for experiments)."""
+_WARM = {"mu_init": 1e-6, "bound_push": 1e-9, "bound_frac": 1e-9}
+"""Ipopt options of a solve started from a converged neighbour (a refined mesh, the arc structure): the planar
+solver's (:mod:`esail_ocp.mintime.attempt`)."""
+_MUMPS = {"mumps_pivot_order": 6}
+_FIRST = {"mu_init": 1e-2}
+"""Ipopt options of the first solve from a guess."""
+_FREE_LONGITUDE = 2.0 * math.pi
+"""A free departure longitude may move this far from the guess's [rad]."""
+
+
+def _final_function(coordinates: str) -> ca.Function:
+    xf, tf, q = ca.SX.sym("xf", 6), ca.SX.sym("tf"), ca.SX.sym("q", 5)
+    elements = xf[:5] if coordinates == "mee" else cartesian_elements()(xf)
+    return ca.Function(f"target_orbit_{coordinates}", [xf, tf, q], [elements - q])
+
+
+def _objective() -> ca.Function:
+    xf, tf, q = ca.SX.sym("xf", 6), ca.SX.sym("tf"), ca.SX.sym("q", 5)
+    return ca.Function("min_time", [xf, tf, q], [tf])
+
+
+def _initial(problem: OrbitTransfer, coordinates: str, longitude: float):
+    """``(x0, lower, upper)`` of the departure state, canonical."""
+    mee0 = np.append(problem.departure_mee(), longitude)
+    if coordinates == "cartesian":
+        if problem.departure_longitude is None:
+            raise ValueError("coordinates='cartesian' needs a fixed departure position: set "
+                             "OrbitTransfer.departure_longitude (a free one is a box only in equinoctial elements)")
+        x0 = mee_to_cartesian(mee0, mu=1.0)
+        return x0, x0, x0
+    lower, upper = mee0.copy(), mee0.copy()
+    if problem.departure_longitude is None:
+        lower[5], upper[5] = longitude - _FREE_LONGITUDE, longitude + _FREE_LONGITUDE
+    return mee0, lower, upper
+
+
+def _to_coordinates(mee_states: np.ndarray, coordinates: str) -> np.ndarray:
+    return mee_states if coordinates == "mee" else mee_to_cartesian(mee_states, mu=1.0)
+
+
+def _longitudes(states: np.ndarray, coordinates: str) -> np.ndarray:
+    """The true longitude along a trajectory, unwrapped."""
+    if coordinates == "mee":
+        return states[:, 5]
+    return np.unwrap(cartesian_to_mee(states, mu=1.0)[:, 5])
+
+
+class _Nodes:
+    """A solution (or guess) as strictly increasing node times with states and model controls, to sample."""
+
+    def __init__(self, t: np.ndarray, states: np.ndarray, controls: np.ndarray) -> None:
+        keep = np.concatenate([[True], np.diff(t) > 0.0])
+        self.t, self.states, self.controls = t[keep], states[keep], controls[keep]
+
+    @classmethod
+    def of(cls, solution: Solution, sets: list[SpatialControlSet]) -> _Nodes:
+        ts, xs, us = [], [], []
+        for ph, cs in zip(solution.phases, sets):
+            u = cs.model_controls(ph.controls) if cs.n_controls else np.zeros((ph.controls.shape[0], 3))
+            ts.append(ph.t)
+            xs.append(ph.states)
+            us.append(np.vstack([u, u[-1:]]))
+        return cls(np.concatenate(ts), np.vstack(xs), np.vstack(us))
+
+    def sample(self, t: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        x = np.column_stack([np.interp(t, self.t, self.states[:, j]) for j in range(6)])
+        u = np.column_stack([np.interp(t, self.t, self.controls[:, j]) for j in range(3)])
+        return x, u
+
+
+def _phase_guess(nodes: _Nodes, cs: SpatialControlSet, problem: OrbitTransfer, start: float, duration: float,
+                 mesh: Mesh) -> PhaseGuess:
+    x, u = nodes.sample(start + duration * mesh.nodes())
+    return PhaseGuess(x, cs.decision_controls(u[:-1], problem), duration)
+
+
+def _solve(problem: OrbitTransfer, numerics: Collocation, coordinates: str, sets: list[SpatialControlSet],
+           meshes: list[Mesh], bounds: list[tuple[float, float]], guesses: list[PhaseGuess],
+           initial: tuple, warm: bool = False) -> Solution:
+    x0, lower, upper = initial
+    phases = [cs.phase(problem, mesh, b) for cs, mesh, b in zip(sets, meshes, bounds)]
+    lo, hi = _STATE_BOUNDS[coordinates]
+    nlp = MultiPhaseCollocation(
+        phases, Cone.parameters(problem), x0, lo, hi, _final_function(coordinates), np.zeros(5), np.zeros(5),
+        _objective(), {"tol": numerics.ipopt_tol, "max_iter": numerics.max_iterations,
+                       "linear_solver": numerics.linear_solver, "print_level": 5 if numerics.verbose else 0,
+                       **(_WARM if warm else _FIRST), **(_MUMPS if numerics.linear_solver == "mumps" else {}),
+                       **_EXTRA},
+        final_parameters=problem.target_mee(), initial_lower=lower, initial_upper=upper)
+    return nlp.solve(guesses)
+
+
+def _errors(solution: Solution, sets: list[SpatialControlSet], problem: OrbitTransfer) -> list[np.ndarray]:
+    p = Cone.parameters(problem)
+    return [interval_errors(ph.mesh, ph.states, ph.controls, ph.duration, cs.rhs(p))
+            for ph, cs in zip(solution.phases, sets)]
+
+
+def _refined(solution: Solution, sets: list[SpatialControlSet], problem: OrbitTransfer, numerics: Collocation,
+             coordinates: str, bounds: list[tuple[float, float]], initial: tuple, passes: int,
+             log: Callable[[str], None]) -> tuple[Solution, float]:
+    """Refine the meshes of a converged solve until the error estimate is below tolerance (``passes`` at most)."""
+    for _ in range(passes):
+        errors = _errors(solution, sets, problem)
+        worst = max(float(np.max(e)) for e in errors)
+        if worst <= numerics.mesh_tolerance or not solution.success:
+            return solution, worst
+        meshes = [ph.mesh.refine(e, numerics.mesh_tolerance) for ph, e in zip(solution.phases, errors)]
+        nodes = _Nodes.of(solution, sets)
+        guesses = [_phase_guess(nodes, cs, problem, ph.start, ph.duration, m)
+                   for ph, cs, m in zip(solution.phases, sets, meshes)]
+        new = _solve(problem, numerics, coordinates, sets, meshes, bounds, guesses, initial, warm=True)
+        log(f"  refined to {sum(m.n_nodes for m in meshes)} nodes (error was {worst:.2e}): {new.status}, "
+            f"{new.iterations} it, t_f = {new.objective * SUN_AU.time / 86400.0:.6f} d")
+        if not new.success:
+            return solution, worst
+        solution = new
+    return solution, max(float(np.max(e)) for e in _errors(solution, sets, problem))
+
+
+def _arcs_from_throttle(nodes: _Nodes, numerics: Collocation) -> list[tuple[str, float, float]]:
+    """Thrust, coast and singular arcs (canonical times) of a free-throttle solution's node throttles."""
+    heur = numerics.heuristics
+    throttle = np.linalg.norm(nodes.controls, axis=1)
+    on = throttle > heur.throttle_on
+    cuts = np.flatnonzero(np.diff(on.astype(int))) + 1
+    edges = np.concatenate([[0], cuts, [on.size]])
+    t = nodes.t
+    arcs = []
+    for a, b in zip(edges[:-1], edges[1:]):
+        start = t[0] if a == 0 else 0.5 * (t[a - 1] + t[a])
+        end = t[-1] if b == on.size else 0.5 * (t[b - 1] + t[b])
+        if not on[a]:
+            kind = "coast"
+        else:
+            kind = "singular" if np.median(throttle[a:b]) < 1.0 - heur.singular_throttle_margin else "thrust"
+        arcs.append((kind, float(start), float(end)))
+    return arcs
+
+
+def _phase_mesh(revolutions: float, numerics: Collocation) -> Mesh:
+    intervals = max(3, math.ceil(numerics.heuristics.phase_intervals_per_revolution * revolutions))
+    return Mesh.uniform(intervals, numerics.degree)
+
+
+def _merged(arcs: list[tuple[str, float, float]]) -> list[tuple[str, float, float]]:
+    """Neighbouring arcs of one kind joined; ``(kind, start, duration)``."""
+    out: list[tuple[str, float, float]] = []
+    for kind, start, duration in arcs:
+        if out and out[-1][0] == kind:
+            out[-1] = (kind, out[-1][1], out[-1][2] + duration)
+        else:
+            out.append((kind, start, duration))
+    return out
+
+
+def _structure(solution: Solution, problem: OrbitTransfer, numerics: Collocation, coordinates: str,
+               initial: tuple, log: Callable[[str], None]) -> tuple[Solution, list[SpatialControlSet]] | None:
+    """The multi-phase re-solve of the arc structure of a single-phase ``solution``; None if it fails.
+
+    An arc the re-solve shrinks below ``1e-6 t_f`` is removed (its neighbours merged) and the structure
+    re-solved, at most ``max_collapses`` times; an arc left on its trust-region bound is re-centred at most
+    ``structure_recentres`` times; a failed first re-solve drops its shortest arc, ``structure_retries`` times.
+    """
+    heur = numerics.heuristics
+    nodes = _Nodes.of(solution, [Cone(coordinates)])
+    found = _arcs_from_throttle(nodes, numerics)
+    if len(found) > heur.max_arcs:
+        log(f"  {len(found)} arcs: no multi-phase re-solve")
+        return None
+    arcs = _merged([(kind, start, end - start) for kind, start, end in found])
+    t_f = nodes.t[-1]
+    current: tuple[Solution, list[SpatialControlSet]] | None = None
+    recentres = collapses = retries = 0
+    while True:
+        longitudes = _longitudes(nodes.states, coordinates)
+        sets = [SPATIAL_SETS[kind](coordinates) for kind, _, _ in arcs]
+        meshes = [_phase_mesh(abs(np.interp(s + d, nodes.t, longitudes) - np.interp(s, nodes.t, longitudes))
+                              / (2.0 * math.pi), numerics) for _, s, d in arcs]
+        bounds = [(max(0.0, d - heur.arc_freedom_relative * d - heur.arc_freedom_total * t_f),
+                   d + heur.arc_freedom_relative * d + heur.arc_freedom_total * t_f) for _, _, d in arcs]
+        guesses = [_phase_guess(nodes, cs, problem, s, d, m) for cs, (_, s, d), m in zip(sets, arcs, meshes)]
+        log("  structure " + " ".join(f"{k}:{d * SUN_AU.time / 86400:.2f}d" for k, _, d in arcs))
+        new = _solve(problem, numerics, coordinates, sets, meshes, bounds, guesses, initial, warm=True)
+        log(f"  multi-phase ({len(sets)} arcs): {new.status}, {new.iterations} it, "
+            f"t_f = {new.objective * SUN_AU.time / 86400.0:.6f} d")
+        if not new.success:
+            if current is not None or retries >= heur.structure_retries or len(arcs) < 2:
+                return current
+            retries += 1
+            shortest = min(range(len(arcs)), key=lambda i: arcs[i][2])
+            arcs = _merged([a for i, a in enumerate(arcs) if i != shortest])
+            continue
+        vanished = [i for i, ph in enumerate(new.phases) if ph.duration < 1e-6 * t_f]
+        nodes = _Nodes.of(new, sets)
+        if vanished and len(arcs) > 1 and collapses < heur.max_collapses:
+            collapses += 1
+            arcs = _merged([(k, ph.start, ph.duration) for i, ((k, _, _), ph) in enumerate(zip(arcs, new.phases))
+                            if i not in vanished])
+            log(f"  {len(vanished)} arc(s) vanished: removed")
+            continue
+        new, _ = _refined(new, sets, problem, numerics, coordinates, bounds, initial, numerics.phase_refinements, log)
+        current = (new, sets)
+        nodes = _Nodes.of(new, sets)
+        on_bound = any(abs(ph.duration - b) <= heur.bound_tolerance * max(hi - lo, 1e-12)
+                       for ph, (lo, hi) in zip(new.phases, bounds) for b in (lo, hi) if b > 0.0)
+        if not on_bound or recentres >= heur.structure_recentres:
+            return current
+        recentres += 1
+        arcs = [(k, ph.start, ph.duration) for (k, _, _), ph in zip(arcs, new.phases)]
+        log("  an arc on its trust-region bound: re-centred")
+
+
+def _pmp(solution: Solution, sets: list[SpatialControlSet], problem: OrbitTransfer, coordinates: str):
+    """Switching function ``S`` and Hamiltonian ``H`` at every node (canonical); S > 0 asks for thrust."""
+    lam = node_costates(solution)
+    x = ca.SX.sym("x", 6)
+    u = ca.SX.sym("u", 3)
+    a_c = ca.SX.sym("a_c")
+    f = COORDINATES[coordinates]()(x, u, a_c)
+    B = ca.Function("B", [x, a_c], [ca.jacobian(f, u)])
+    F = ca.Function("f", [x, u, a_c], [f])
+    p = Cone.parameters(problem)
+    states = np.vstack([ph.states for ph in solution.phases])
+    controls = np.vstack([np.vstack([(cs.model_controls(ph.controls) if cs.n_controls
+                                      else np.zeros((ph.controls.shape[0], 3))),
+                                     np.full((1, 3), np.nan)]) for ph, cs in zip(solution.phases, sets)])
+    n = states.shape[0]
+    Bs = np.asarray(B.map(n)(states.T, p[0])).reshape(6, n, 3, order="F").transpose(1, 0, 2)
+    q = -np.einsum("nij,ni->nj", Bs, lam)
+    q_perp = np.hypot(q[:, 1], q[:, 2])
+    alpha_star = np.clip(np.arctan2(q_perp, q[:, 0]), 0.0, problem.alpha_max)
+    s = q[:, 0] * np.cos(alpha_star) + q_perp * np.sin(alpha_star)
+    filled = np.where(np.isnan(controls), 0.0, controls)
+    fx = np.asarray(F.map(n)(states.T, filled.T, p[0])).T
+    h = np.where(np.isnan(controls[:, 0]), np.nan, np.sum(lam * fx, axis=1))
+    return s, h
+
+
+def solve_orbit_transfer(problem: OrbitTransfer, numerics: Collocation | None = None,
+                         guess: SpatialGuess | OrbitTransferResult | None = None, coordinates: str = "mee",
+                         log: Callable[[str], None] | None = None) -> OrbitTransferResult:
+    """Minimum-time transfer between two heliocentric orbits in three dimensions.
+
+    Parameters
+    ----------
+    problem : OrbitTransfer
+    numerics : Collocation, optional
+        :data:`DEFAULT_SPATIAL_NUMERICS` by default.
+    guess : SpatialGuess or OrbitTransferResult, optional
+        The start; the lifted spiral (:func:`~esail_ocp.spatial.guess.spiral_guess`) by default.
+    coordinates : {"mee", "cartesian"}
+        The NLP's state: modified equinoctial elements (the default, measured faster and more robust:
+        ``benchmarks/bench_spatial.py``) or Cartesian position and velocity (needs a fixed departure position).
+    log : callable, optional
+        Receives one line per solve.
+
+    Returns
+    -------
+    OrbitTransferResult
+        Never raises on an Ipopt failure: an unconverged solve is a result with ``success`` False.
+    """
+    if not isinstance(problem, OrbitTransfer):
+        raise TypeError(f"problem must be an OrbitTransfer, got {type(problem).__name__}")
+    numerics = DEFAULT_SPATIAL_NUMERICS if numerics is None else numerics
+    if coordinates not in COORDINATES:
+        raise ValueError(f"coordinates must be one of {tuple(COORDINATES)}, got {coordinates!r}")
+    log = log or (lambda line: None)
+    tic = time.perf_counter()
+    if guess is None:
+        guess = spiral_guess(problem)
+    elif isinstance(guess, OrbitTransferResult):
+        guess = guess.as_guess()
+    t_g = guess.flight_time
+    l_span = abs(guess.states[-1, 5] - guess.states[0, 5])
+    per_revolution = numerics.heuristics.intervals_per_revolution
+    intervals = max(numerics.intervals, math.ceil(per_revolution * l_span / (2 * math.pi)))
+    mesh = Mesh.uniform(intervals, numerics.degree)
+    initial = _initial(problem, coordinates, float(guess.states[0, 5]))
+    nodes = _Nodes(guess.t, _to_coordinates(guess.states, coordinates), guess.controls)
+    cone = Cone(coordinates)
+    bounds = [(1e-6 * t_g, numerics.heuristics.duration_bound_factor * t_g)]
+    first = _solve(problem, numerics, coordinates, [cone], [mesh], bounds,
+                   [_phase_guess(nodes, cone, problem, 0.0, t_g, mesh)], initial)
+    iterations = first.iterations
+    log(f"single phase, {mesh.n_nodes} nodes: {first.status}, {first.iterations} it, "
+        f"t_f = {first.objective * SUN_AU.time / 86400.0:.6f} d")
+    solution, sets = first, [cone]
+    mesh_error = float("nan")
+    if first.success:
+        solution, mesh_error = _refined(first, sets, problem, numerics, coordinates, bounds, initial,
+                                        numerics.max_refinements, log)
+        if numerics.refine_structure:
+            structured = _structure(solution, problem, numerics, coordinates, initial, log)
+            if structured is not None:
+                solution, sets = structured
+                mesh_error = max(float(np.max(e)) for e in _errors(solution, sets, problem))
+    return _result(problem, numerics, coordinates, solution, sets, mesh_error, iterations,
+                   time.perf_counter() - tic)
+
+
+def _result(problem, numerics, coordinates, solution, sets, mesh_error, iterations, wall) -> OrbitTransferResult:
+    a_c = Cone.parameters(problem)[0]
+    if solution.phases:
+        verification, _ = verify_solution(solution, sets, a_c, problem.target_mee(), coordinates,
+                                          numerics.verify_tolerance)
+        switching, hamiltonian = _pmp(solution, sets, problem, coordinates) if solution.success else (None, None)
+    else:
+        from esail_ocp.spatial.verify import SpatialVerification
+        verification, switching, hamiltonian = SpatialVerification.unverified(solution.status), None, None
+    nodes = _Nodes.of(solution, sets) if solution.phases else None
+    arcs = []
+    for ph, cs in zip(solution.phases, sets):
+        kind = cs.arc_kind
+        if kind is None:
+            continue
+        u = cs.model_controls(ph.controls) if cs.n_controls else np.zeros((0, 3))
+        pitch, _, tau = controls_to_cone(u) if u.size else (np.array([np.nan]), None, np.array([0.0]))
+        arcs.append(Arc(kind, ph.start * SUN_AU.time, (ph.start + max(ph.duration, 0.0)) * SUN_AU.time,
+                        None if kind == "coast" else float(np.nanmean(pitch)),
+                        None if kind == "coast" else float(np.nanmin(pitch)),
+                        None if kind == "coast" else float(np.nanmax(pitch)),
+                        None if kind == "coast" else float(np.min(tau)),
+                        float(np.max(tau)) if kind == "singular" else None))
+    return OrbitTransferResult.from_solution(problem, numerics, coordinates, solution, nodes, arcs, verification,
+                                             switching, hamiltonian, mesh_error, iterations, wall)
