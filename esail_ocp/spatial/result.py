@@ -54,6 +54,11 @@ class OrbitTransferResult:
         Switching function at the nodes (canonical; positive asks for thrust).
     hamiltonian : ndarray or None
         Hamiltonian at the nodes (-1 on an exact minimum-time solution; NaN at phase ends).
+    pmp : dict
+        ``hamiltonian_error`` (max|H + 1|), ``sign_mismatches`` (nodes whose throttle disagrees with the sign
+        of the switching function) and ``direction_error`` (largest angle [rad] between a full thrust and the
+        primer's direction); empty when the solve did not converge
+        (:class:`~esail_ocp.spatial.pmp.SpatialPMP`).
     mesh_error : float
         Largest interval error estimate of the last mesh.
     iterations, wall_time : int, float
@@ -77,11 +82,12 @@ class OrbitTransferResult:
     iterations: int
     wall_time: float
     nodes: int = 0
+    pmp: dict = field(default_factory=dict)
     notes: tuple[str, ...] = field(default_factory=tuple)
 
     @classmethod
-    def from_solution(cls, problem, numerics, coordinates, solution, nodes, arcs, verification, switching,
-                      hamiltonian, mesh_error, iterations, wall) -> OrbitTransferResult:
+    def from_solution(cls, problem, numerics, coordinates, solution, nodes, arcs, verification, pmp, mesh_error,
+                      iterations, wall, insertion_rejected: bool = False) -> OrbitTransferResult:
         """Build from a collocation solution (canonical) and its node arrays."""
         if nodes is None:
             empty = np.zeros((0, 6))
@@ -91,11 +97,17 @@ class OrbitTransferResult:
         mee = states.copy()
         mee[:, 0] *= AU
         keep = _node_rows(solution)
+        switching = None if pmp is None else pmp.switching
+        hamiltonian = None if pmp is None else pmp.hamiltonian
+        figures = {} if pmp is None else {"hamiltonian_error": pmp.hamiltonian_error,
+                                          "sign_mismatches": pmp.sign_mismatches,
+                                          "worst_sign": pmp.worst_sign, "direction_error": pmp.direction_error,
+                                          "insertion_rejected": bool(insertion_rejected)}
         return cls(problem, numerics, coordinates, bool(solution.success), solution.status,
                    float(solution.objective * SUN_AU.time), nodes.t * SUN_AU.time, mee, nodes.controls, tuple(arcs),
                    verification, None if switching is None else switching[keep],
                    None if hamiltonian is None else hamiltonian[keep], float(mesh_error), int(iterations),
-                   float(wall), sum(ph.mesh.n_nodes for ph in solution.phases))
+                   float(wall), sum(ph.mesh.n_nodes for ph in solution.phases), figures)
 
     # ---- derived quantities -------------------------------------------------------------------------------
 
@@ -105,9 +117,16 @@ class OrbitTransferResult:
         return self.flight_time / DAY
 
     @property
+    def pmp_ok(self) -> bool:
+        """The throttle agrees with the sign of the switching function at every node, or where it does not, the
+        arc the switching function asks for was inserted and did not shorten t_f (a graze of S = 0 within the
+        costate estimate's accuracy)."""
+        return bool(self.pmp) and (self.pmp["sign_mismatches"] == 0 or self.pmp.get("insertion_rejected", False))
+
+    @property
     def verified(self) -> bool:
-        """Converged and confirmed by the re-integration."""
-        return self.success and self.verification.ok
+        """Converged, confirmed by the re-integration, and the throttle agreeing with the switching function."""
+        return self.success and self.verification.ok and self.pmp_ok
 
     def cartesian(self) -> np.ndarray:
         """Positions [m] and velocities [m/s] at ``t``, shape (n, 6), heliocentric ecliptic J2000."""
@@ -156,8 +175,15 @@ class OrbitTransferResult:
             if kinds:
                 lines.append(f"  arcs: {len(kinds)} ({kinds.count('thrust')} thrust, {kinds.count('coast')} coast, "
                              f"{kinds.count('singular')} singular)")
-            if self.hamiltonian is not None:
-                lines.append(f"  PMP: max|H + 1| = {np.nanmax(np.abs(self.hamiltonian + 1.0)):.2e}")
+            if self.pmp:
+                mism = self.pmp["sign_mismatches"]
+                lines.append(f"  PMP: max|H + 1| = {self.pmp['hamiltonian_error']:.2e}, thrust direction within "
+                             f"{math.degrees(self.pmp['direction_error']):.2e} deg of the primer's, "
+                             + ("sign of the switching function matches the throttle" if mism == 0
+                                else f"switching function of the wrong sign at {mism} nodes (down to "
+                                     f"{self.pmp['worst_sign']:.1e} of max|S|)"
+                                     + ("; the arc it asks for, inserted, did not shorten t_f"
+                                        if self.pmp.get("insertion_rejected") else "")))
         lines.append(f"  {self.verification.message}")
         lines.append(f"  {'VERIFIED' if self.verified else 'NOT VERIFIED'}")
         return "\n".join(lines)
@@ -180,7 +206,7 @@ class OrbitTransferResult:
             "hamiltonian": None if self.hamiltonian is None else np.where(np.isnan(self.hamiltonian), None,
                                                                          self.hamiltonian).tolist(),
             "mesh_error": self.mesh_error, "iterations": self.iterations, "wall_time": self.wall_time,
-            "nodes": self.nodes, "notes": list(self.notes),
+            "nodes": self.nodes, "pmp": self.pmp, "notes": list(self.notes),
         }
 
     def save(self, path: str | os.PathLike) -> Path:
@@ -228,7 +254,7 @@ class OrbitTransferResult:
                 None if data["hamiltonian"] is None else np.asarray(
                     [np.nan if v is None else v for v in data["hamiltonian"]], dtype=float),
                 float(data["mesh_error"]), int(data["iterations"]), float(data["wall_time"]), int(data["nodes"]),
-                tuple(data.get("notes", ())))
+                dict(data.get("pmp", {})), tuple(data.get("notes", ())))
         except (KeyError, TypeError, ValueError) as exc:
             raise ValueError(f"{path}: malformed OrbitTransferResult: {exc!r}") from None
 

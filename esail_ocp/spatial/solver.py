@@ -29,15 +29,15 @@ from esail_ocp.collocation.nlp import MultiPhaseCollocation, PhaseGuess, Solutio
 from esail_ocp.collocation.transcription import Mesh, interval_errors
 from esail_ocp.constants import SUN_AU
 from esail_ocp.dynamics.spatial import cartesian_elements, controls_to_cone
-from esail_ocp.mintime.pmp import node_costates
 from esail_ocp.mintime.problem import Collocation
 from esail_ocp.mintime.structure import Arc
 from esail_ocp.orbits import cartesian_to_mee, mee_to_cartesian
 from esail_ocp.spatial.controls import COORDINATES, SPATIAL_SETS, Cone, SpatialControlSet
 from esail_ocp.spatial.guess import SpatialGuess, spiral_guess
+from esail_ocp.spatial.pmp import primer_check
 from esail_ocp.spatial.problem import OrbitTransfer
 from esail_ocp.spatial.result import OrbitTransferResult
-from esail_ocp.spatial.verify import verify_solution
+from esail_ocp.spatial.verify import SpatialVerification, verify_solution
 
 __all__ = ["solve_orbit_transfer", "DEFAULT_SPATIAL_NUMERICS"]
 
@@ -207,12 +207,13 @@ def _merged(arcs: list[tuple[str, float, float]]) -> list[tuple[str, float, floa
 
 
 def _structure(solution: Solution, problem: OrbitTransfer, numerics: Collocation, coordinates: str,
-               initial: tuple, log: Callable[[str], None]) -> tuple[Solution, list[SpatialControlSet]] | None:
-    """The multi-phase re-solve of the arc structure of a single-phase ``solution``; None if it fails.
+               initial: tuple, log: Callable[[str], None]) -> tuple[Solution, list[SpatialControlSet], bool] | None:
+    """The multi-phase re-solve of the arc structure of a single-phase ``solution``, and whether an insertion the
+    switching function asked for was tried and did not shorten t_f; None if it fails.
 
-    An arc the re-solve shrinks below ``1e-6 t_f`` is removed (its neighbours merged) and the structure
-    re-solved, at most ``max_collapses`` times; an arc left on its trust-region bound is re-centred at most
-    ``structure_recentres`` times; a failed first re-solve drops its shortest arc, ``structure_retries`` times.
+    Then, at most ``max_insertions`` times, where the switching function has the wrong sign for its arc
+    (:func:`~esail_ocp.spatial.pmp.primer_check`) the arc it asks for is inserted there and the structure
+    re-solved; the new structure is kept if it shortens t_f by ``min_gain`` of t_f.
     """
     heur = numerics.heuristics
     nodes = _Nodes.of(solution, [Cone(coordinates)])
@@ -221,6 +222,61 @@ def _structure(solution: Solution, problem: OrbitTransfer, numerics: Collocation
         log(f"  {len(found)} arcs: no multi-phase re-solve")
         return None
     arcs = _merged([(kind, start, end - start) for kind, start, end in found])
+    current = _resolve(arcs, nodes, problem, numerics, coordinates, initial, log)
+    rejected = False
+    for _ in range(heur.max_insertions if current is not None else 0):
+        sol, sets = current
+        pmp = primer_check(sol, sets, problem, coordinates, heur.switching_clear)
+        inserted = _inserted(sol, sets, pmp.switching, heur.insertion_threshold) if pmp.sign_mismatches else None
+        if inserted is None:
+            break
+        log(f"  the switching function asks for {len(inserted) - len(sets)} more arc(s): inserted")
+        trial = _resolve(inserted, _Nodes.of(sol, sets), problem, numerics, coordinates, initial, log)
+        if trial is None or not trial[0].objective < sol.objective * (1.0 - heur.min_gain):
+            rejected = True
+            log("  the inserted arcs did not shorten t_f: the structure kept")
+            break
+        current = trial
+    return None if current is None else (*current, rejected)
+
+
+def _inserted(solution: Solution, sets: list[SpatialControlSet], switching: np.ndarray,
+              threshold: float) -> list[tuple[str, float, float]] | None:
+    """The arcs of ``solution`` with a coast inserted where S < 0 on a thrust arc and a thrust arc where S > 0 on
+    a coast (beyond ``threshold`` of max|S|); None if there is no such place."""
+    scale = threshold * float(np.max(np.abs(switching)))
+    arcs: list[tuple[str, float, float]] = []
+    changed = False
+    offset = 0
+    for ph, cs in zip(solution.phases, sets):
+        n = ph.mesh.n_nodes
+        s = switching[offset: offset + n - 1]
+        offset += n
+        t = ph.t[:-1]
+        wrong = (s < -scale) if cs.arc_kind == "thrust" else (s > scale) if cs.arc_kind == "coast" else None
+        if wrong is None or not np.any(wrong):
+            arcs.append((cs.arc_kind, ph.start, ph.duration))
+            continue
+        changed = True
+        idx = np.flatnonzero(wrong)
+        a = t[idx[0]] if idx[0] == 0 else 0.5 * (t[idx[0] - 1] + t[idx[0]])
+        b = ph.t[-1] if idx[-1] == n - 2 else 0.5 * (t[idx[-1]] + t[idx[-1] + 1])
+        other = "coast" if cs.arc_kind == "thrust" else "thrust"
+        pieces = [(cs.arc_kind, ph.start, a - ph.start), (other, a, b - a), (cs.arc_kind, b, ph.t[-1] - b)]
+        arcs.extend(p for p in pieces if p[2] > 0.0)
+    return _merged(arcs) if changed else None
+
+
+def _resolve(arcs: list[tuple[str, float, float]], nodes: _Nodes, problem: OrbitTransfer, numerics: Collocation,
+             coordinates: str, initial: tuple,
+             log: Callable[[str], None]) -> tuple[Solution, list[SpatialControlSet]] | None:
+    """Solve the structure ``arcs`` from ``nodes``, refine its meshes; None if it fails.
+
+    An arc the re-solve shrinks below ``1e-6 t_f`` is removed (its neighbours merged) and the structure
+    re-solved, at most ``max_collapses`` times; an arc left on its trust-region bound is re-centred at most
+    ``structure_recentres`` times; a failed first re-solve drops its shortest arc, ``structure_retries`` times.
+    """
+    heur = numerics.heuristics
     t_f = nodes.t[-1]
     current: tuple[Solution, list[SpatialControlSet]] | None = None
     recentres = collapses = retries = 0
@@ -261,32 +317,6 @@ def _structure(solution: Solution, problem: OrbitTransfer, numerics: Collocation
         recentres += 1
         arcs = [(k, ph.start, ph.duration) for (k, _, _), ph in zip(arcs, new.phases)]
         log("  an arc on its trust-region bound: re-centred")
-
-
-def _pmp(solution: Solution, sets: list[SpatialControlSet], problem: OrbitTransfer, coordinates: str):
-    """Switching function ``S`` and Hamiltonian ``H`` at every node (canonical); S > 0 asks for thrust."""
-    lam = node_costates(solution)
-    x = ca.SX.sym("x", 6)
-    u = ca.SX.sym("u", 3)
-    a_c = ca.SX.sym("a_c")
-    f = COORDINATES[coordinates]()(x, u, a_c)
-    B = ca.Function("B", [x, a_c], [ca.jacobian(f, u)])
-    F = ca.Function("f", [x, u, a_c], [f])
-    p = Cone.parameters(problem)
-    states = np.vstack([ph.states for ph in solution.phases])
-    controls = np.vstack([np.vstack([(cs.model_controls(ph.controls) if cs.n_controls
-                                      else np.zeros((ph.controls.shape[0], 3))),
-                                     np.full((1, 3), np.nan)]) for ph, cs in zip(solution.phases, sets)])
-    n = states.shape[0]
-    Bs = np.asarray(B.map(n)(states.T, p[0])).reshape(6, n, 3, order="F").transpose(1, 0, 2)
-    q = -np.einsum("nij,ni->nj", Bs, lam)
-    q_perp = np.hypot(q[:, 1], q[:, 2])
-    alpha_star = np.clip(np.arctan2(q_perp, q[:, 0]), 0.0, problem.alpha_max)
-    s = q[:, 0] * np.cos(alpha_star) + q_perp * np.sin(alpha_star)
-    filled = np.where(np.isnan(controls), 0.0, controls)
-    fx = np.asarray(F.map(n)(states.T, filled.T, p[0])).T
-    h = np.where(np.isnan(controls[:, 0]), np.nan, np.sum(lam * fx, axis=1))
-    return s, h
 
 
 def solve_orbit_transfer(problem: OrbitTransfer, numerics: Collocation | None = None,
@@ -339,27 +369,29 @@ def solve_orbit_transfer(problem: OrbitTransfer, numerics: Collocation | None = 
         f"t_f = {first.objective * SUN_AU.time / 86400.0:.6f} d")
     solution, sets = first, [cone]
     mesh_error = float("nan")
+    insertion_rejected = False
     if first.success:
         solution, mesh_error = _refined(first, sets, problem, numerics, coordinates, bounds, initial,
                                         numerics.max_refinements, log)
         if numerics.refine_structure:
             structured = _structure(solution, problem, numerics, coordinates, initial, log)
             if structured is not None:
-                solution, sets = structured
+                solution, sets, insertion_rejected = structured
                 mesh_error = max(float(np.max(e)) for e in _errors(solution, sets, problem))
     return _result(problem, numerics, coordinates, solution, sets, mesh_error, iterations,
-                   time.perf_counter() - tic)
+                   time.perf_counter() - tic, insertion_rejected)
 
 
-def _result(problem, numerics, coordinates, solution, sets, mesh_error, iterations, wall) -> OrbitTransferResult:
+def _result(problem, numerics, coordinates, solution, sets, mesh_error, iterations, wall,
+            insertion_rejected: bool) -> OrbitTransferResult:
     a_c = Cone.parameters(problem)[0]
     if solution.phases:
         verification, _ = verify_solution(solution, sets, a_c, problem.target_mee(), coordinates,
                                           numerics.verify_tolerance)
-        switching, hamiltonian = _pmp(solution, sets, problem, coordinates) if solution.success else (None, None)
+        pmp = primer_check(solution, sets, problem, coordinates, numerics.heuristics.switching_clear) \
+            if solution.success else None
     else:
-        from esail_ocp.spatial.verify import SpatialVerification
-        verification, switching, hamiltonian = SpatialVerification.unverified(solution.status), None, None
+        verification, pmp = SpatialVerification.unverified(solution.status), None
     nodes = _Nodes.of(solution, sets) if solution.phases else None
     arcs = []
     for ph, cs in zip(solution.phases, sets):
@@ -375,4 +407,4 @@ def _result(problem, numerics, coordinates, solution, sets, mesh_error, iteratio
                         None if kind == "coast" else float(np.min(tau)),
                         float(np.max(tau)) if kind == "singular" else None))
     return OrbitTransferResult.from_solution(problem, numerics, coordinates, solution, nodes, arcs, verification,
-                                             switching, hamiltonian, mesh_error, iterations, wall)
+                                             pmp, mesh_error, iterations, wall, insertion_rejected)
