@@ -12,6 +12,7 @@ Thrust Angle", Eq. (1) (the pitch limit), generalised to a cone about the Sun-sp
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 from typing import ClassVar
@@ -19,6 +20,7 @@ from typing import ClassVar
 import numpy as np
 
 from esail_ocp.constants import ALPHA_MAX_DEFAULT, AU, MM_PER_S2
+from esail_ocp.mintime.controls.ideal import Ideal
 from esail_ocp.orbits import Orbit, planet
 from esail_ocp.validation import (
     ANGLE,
@@ -95,6 +97,34 @@ class OrbitTransfer(Validated):
         super().__post_init__()
         if np.allclose(self.departure_mee(), self.target_mee(), rtol=0.0, atol=1e-9):
             raise ValueError(f"target must differ from departure (both {self.target}): nothing to transfer")
+
+    # ---- what the planar pipeline's records and the studies read (the Transfer protocol) -----------------
+
+    @property
+    def initial_radius(self) -> float:
+        """The departure orbit's semi-major axis [m] (the record's ``initial_radius_au``)."""
+        return self.departure.semi_major_axis
+
+    @property
+    def target_radius(self) -> float:
+        """The target orbit's semi-major axis [m] (the record's ``target_radius_au``)."""
+        return self.target.semi_major_axis
+
+    @property
+    def target_phase(self) -> None:
+        """No phasing: the target orbit, not a body on it."""
+        return None
+
+    @property
+    def raising(self) -> bool:
+        """True when the target orbit is larger than the departure orbit."""
+        return self.target.semi_major_axis > self.departure.semi_major_axis
+
+    @functools.cached_property
+    def thrust(self) -> Ideal:
+        """Eq. (1) with this transfer's alpha_max: the planar law, for the circle-to-circle reference values
+        (Eq. 5 between the two semi-major axes)."""
+        return Ideal(self.alpha_max)
 
     def departure_mee(self) -> np.ndarray:
         """The departure orbit's ``(p [AU], f, g, h, k)``, canonical."""

@@ -125,8 +125,9 @@ class OrbitTransferResult:
 
     @property
     def verified(self) -> bool:
-        """Converged, confirmed by the re-integration, and the throttle agreeing with the switching function."""
-        return self.success and self.verification.ok and self.pmp_ok
+        """Converged and verified: the re-integration within tolerance and the throttle agreeing with the
+        switching function (both part of ``verification.ok``)."""
+        return self.success and self.verification.ok
 
     def cartesian(self) -> np.ndarray:
         """Positions [m] and velocities [m/s] at ``t``, shape (n, 6), heliocentric ecliptic J2000."""
@@ -139,15 +140,53 @@ class OrbitTransferResult:
         """Pitch, clock angle [rad] and throttle at ``t`` (NaN where undefined: coast, zero pitch)."""
         return controls_to_cone(self.controls)
 
+    @property
     def revolutions(self) -> float:
         """Revolutions about the Sun: the true longitude's change over 2 pi."""
         return float((self.mee[-1, 5] - self.mee[0, 5]) / (2.0 * math.pi)) if self.mee.size else float("nan")
 
+    @property
     def thrust_time(self) -> float:
         """Time on thrust and singular arcs [s] (t_f when the solution has no arcs)."""
         if not self.arcs:
             return self.flight_time
         return float(sum(a.duration for a in self.arcs if a.kind != "coast"))
+
+    @property
+    def thrust_time_eq5(self) -> float:
+        """Eq. (5)'s thrust time of the coplanar circle-to-circle transfer between the two orbits' semi-major axes
+        at |alpha| = alpha_max [s]: the planar reference."""
+        return float(self.problem.thrust.best_pitch_thrust_time(
+            self.problem.initial_radius, self.problem.target_radius, self.problem.characteristic_acceleration))
+
+    @property
+    def coast_arcs(self) -> int:
+        """Number of coast arcs."""
+        return sum(a.kind == "coast" for a in self.arcs)
+
+    @property
+    def singular_arcs(self) -> int:
+        """Number of singular arcs."""
+        return sum(a.kind == "singular" for a in self.arcs)
+
+    @property
+    def singular_time(self) -> float:
+        """Time on singular arcs [s]."""
+        return float(sum(a.duration for a in self.arcs if a.kind == "singular"))
+
+    @property
+    def switch_times(self) -> tuple[float, ...]:
+        """Interior arc boundaries [s]."""
+        return tuple(a.end for a in self.arcs[:-1])
+
+    @property
+    def message(self) -> str:
+        """Why the result is not verified (empty when it is)."""
+        if not self.success:
+            return f"solver did not converge ({self.status})"
+        if not self.verification.ok:
+            return self.verification.message
+        return ""
 
     def final_orbit(self) -> tuple[float, float, float]:
         """Semi-major axis [m], eccentricity and inclination [rad] at arrival."""
@@ -169,8 +208,8 @@ class OrbitTransferResult:
                  f"{self.coordinates}, {self.nodes} nodes, mesh error {self.mesh_error:.2e}, {self.iterations} "
                  f"iterations (first mesh), {self.wall_time:.2f} s"]
         if self.mee.size:
-            lines.append(f"  t_f = {self.flight_time_days:.3f} d, {self.revolutions():.2f} revolutions, thrust "
-                         f"{self.thrust_time() / DAY:.3f} d")
+            lines.append(f"  t_f = {self.flight_time_days:.3f} d, {self.revolutions:.2f} revolutions, thrust "
+                         f"{self.thrust_time / DAY:.3f} d")
             kinds = [a.kind for a in self.arcs]
             if kinds:
                 lines.append(f"  arcs: {len(kinds)} ({kinds.count('thrust')} thrust, {kinds.count('coast')} coast, "

@@ -18,9 +18,12 @@ departure point's elements are fixed and its longitude free unless the problem f
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import time
 from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, ClassVar
 
 import casadi as ca
 import numpy as np
@@ -33,13 +36,13 @@ from esail_ocp.mintime.problem import Collocation
 from esail_ocp.mintime.structure import Arc
 from esail_ocp.orbits import cartesian_to_mee, mee_to_cartesian
 from esail_ocp.spatial.controls import COORDINATES, SPATIAL_SETS, Cone, SpatialControlSet
-from esail_ocp.spatial.guess import SpatialGuess, spiral_guess
+from esail_ocp.spatial.guess import SpatialGuess, guess_flight_time, spiral_guess
 from esail_ocp.spatial.pmp import primer_check
 from esail_ocp.spatial.problem import OrbitTransfer
 from esail_ocp.spatial.result import OrbitTransferResult
 from esail_ocp.spatial.verify import SpatialVerification, verify_solution
 
-__all__ = ["solve_orbit_transfer", "DEFAULT_SPATIAL_NUMERICS"]
+__all__ = ["solve_orbit_transfer", "DEFAULT_SPATIAL_NUMERICS", "SpatialSolver"]
 
 DEFAULT_SPATIAL_NUMERICS = Collocation(max_refinements=0, phase_refinements=4)
 """The numerics of the three-dimensional solver: the planar defaults with up to four refinements of the phases."""
@@ -171,7 +174,13 @@ def _refined(solution: Solution, sets: list[SpatialControlSet], problem: OrbitTr
 
 
 def _arcs_from_throttle(nodes: _Nodes, numerics: Collocation) -> list[tuple[str, float, float]]:
-    """Thrust, coast and singular arcs (canonical times) of a free-throttle solution's node throttles."""
+    """Thrust, coast and singular arcs (canonical times) of a free-throttle solution's node throttles.
+
+    A thrust run whose median throttle is below ``1 - singular_throttle_margin`` is a singular arc, and so is a
+    chattering run, as in the planar pipeline (:func:`esail_ocp.mintime.structure.singular_layout`): at least
+    ``chatter_min_arcs`` consecutive arcs, each shorter than ``chatter_arc_fraction`` of t_f and holding at most
+    ``chatter_arc_nodes`` nodes.
+    """
     heur = numerics.heuristics
     throttle = np.linalg.norm(nodes.controls, axis=1)
     on = throttle > heur.throttle_on
@@ -186,8 +195,22 @@ def _arcs_from_throttle(nodes: _Nodes, numerics: Collocation) -> list[tuple[str,
             kind = "coast"
         else:
             kind = "singular" if np.median(throttle[a:b]) < 1.0 - heur.singular_throttle_margin else "thrust"
-        arcs.append((kind, float(start), float(end)))
-    return arcs
+        arcs.append((kind, float(start), float(end), int(b - a)))
+    short = [e - s < heur.chatter_arc_fraction * (t[-1] - t[0]) and n <= heur.chatter_arc_nodes
+             for _, s, e, n in arcs]
+    out: list[tuple[str, float, float]] = []
+    i = 0
+    while i < len(arcs):
+        j = i
+        while j < len(arcs) and short[j]:
+            j += 1
+        if j - i >= heur.chatter_min_arcs:
+            out.append(("singular", arcs[i][1], arcs[j - 1][2]))
+            i = j
+            continue
+        out.append(arcs[i][:3])
+        i += 1
+    return out
 
 
 def _phase_mesh(revolutions: float, numerics: Collocation) -> Mesh:
@@ -390,6 +413,10 @@ def _result(problem, numerics, coordinates, solution, sets, mesh_error, iteratio
                                           numerics.verify_tolerance)
         pmp = primer_check(solution, sets, problem, coordinates, numerics.heuristics.switching_clear) \
             if solution.success else None
+        if pmp is not None and pmp.sign_mismatches and not insertion_rejected:  # the PMP verdict is part of it
+            verification = dataclasses.replace(
+                verification, ok=False, message=f"{verification.message}; minimum principle violated: switching "
+                                                f"function of the wrong sign at {pmp.sign_mismatches} nodes")
     else:
         verification, pmp = SpatialVerification.unverified(solution.status), None
     nodes = _Nodes.of(solution, sets) if solution.phases else None
@@ -408,3 +435,35 @@ def _result(problem, numerics, coordinates, solution, sets, mesh_error, iteratio
                         float(np.max(tau)) if kind == "singular" else None))
     return OrbitTransferResult.from_solution(problem, numerics, coordinates, solution, nodes, arcs, verification,
                                              pmp, mesh_error, iterations, wall, insertion_rejected)
+
+
+@dataclass(frozen=True)
+class SpatialSolver:
+    """:func:`solve_orbit_transfer` as a picklable study case solver (``solve_case(problem, warm_start)``).
+
+    A warm start is a neighbour's :class:`OrbitTransferResult`, stretched in time by the ratio of the two
+    problems' guessed flight times (:func:`~esail_ocp.spatial.guess.guess_flight_time`: the Eq. (5) rate, so
+    exact in a_c for a thrust-only transfer).
+
+    Parameters
+    ----------
+    options : Collocation, optional
+        :data:`DEFAULT_SPATIAL_NUMERICS` by default.
+    """
+
+    options: Any = None
+    result_type: ClassVar[type] = OrbitTransferResult
+    source_modules: ClassVar[tuple[str, ...]] = ("esail_ocp.spatial", "esail_ocp.orbits", "esail_ocp.collocation",
+                                                 "esail_ocp.dynamics")
+
+    def __call__(self, problem: OrbitTransfer, warm_start: Any = None) -> OrbitTransferResult:
+        guess = None
+        if isinstance(warm_start, OrbitTransferResult) and warm_start.success:
+            guess = warm_start.as_guess()
+            ratio = guess_flight_time(problem) / guess_flight_time(warm_start.problem)
+            if math.isfinite(ratio) and ratio > 0.0:
+                guess = SpatialGuess(guess.t * ratio, guess.states, guess.controls)
+        return solve_orbit_transfer(problem, self.options, guess)
+
+    def __str__(self) -> str:
+        return "esail_ocp.spatial.solve_orbit_transfer"

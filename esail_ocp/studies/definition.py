@@ -129,6 +129,11 @@ class Study(Validated):
         better of the two at twice the cost.
     options : Collocation, optional
         Numerical options handed to the solver (part of each case's key).
+    solver : type, optional
+        The case solver's class, built with ``options`` (``solver(options)(problem, warm_start)``):
+        :class:`~esail_ocp.studies.tasks.MinTimeSolver` (the planar Ipopt solver) by default,
+        :class:`~esail_ocp.spatial.solver.SpatialSolver` for a study of
+        :class:`~esail_ocp.spatial.problem.OrbitTransfer` problems.
     description : str
         One line for humans.
     refine : Refinement, optional
@@ -159,6 +164,7 @@ class Study(Validated):
     options: Any = None
     description: str = ""
     refine: Any = None
+    solver: Any = None
     _cases: tuple = field(default=(), init=False, repr=False, compare=False)
 
     FIELDS: ClassVar[dict[str, Spec]] = {  # the fields other than the problem and the axes
@@ -166,6 +172,7 @@ class Study(Validated):
         "chain_length": Int(1, 1_000_000), "compare_cold": Bool(),
         "options": Instance("esail_ocp.mintime.problem.Collocation", optional=True),
         "refine": Instance("esail_ocp.studies.refine.Refinement", optional=True),
+        "solver": Instance(type, optional=True),
     }
 
     def __post_init__(self) -> None:
@@ -284,6 +291,7 @@ class Study(Validated):
             "compare_cold": self.compare_cold,
             "options": _asdict(self.options),
             "refine": _asdict(self.refine),
+            **({"solver": f"{self.solver.__module__}.{self.solver.__qualname__}"} if self.solver is not None else {}),
             "cases": len(self._cases),
             "chains": len(self.chains()),
         }

@@ -95,7 +95,7 @@ def run_study(
         Study folder; ``results/studies/<study.name>`` by default.
     solve_case : callable, optional
         Picklable ``solve_case(problem, warm_start) -> result``; by default
-        :class:`MinTimeSolver` with ``study.options``.
+        ``study.solver`` (:class:`MinTimeSolver` unless the study names another) with ``study.options``.
     executor : optional
         ``None`` (a local process pool on all cores, or in-process if there is
         only one chain or ``workers=1``), ``"serial"``, ``"process"``, any
@@ -137,7 +137,7 @@ def run_study(
     RuntimeError
         If another run is writing to the same folder.
     """
-    solver = MinTimeSolver(study.options) if solve_case is None else solve_case
+    solver = (study.solver or MinTimeSolver)(study.options) if solve_case is None else solve_case
     directory = Path(out_dir) if out_dir is not None else Path("results") / "studies" / study.name
     store = ResultStore(directory, JSONWarmStart(getattr(solver, "result_type", None)))
     with store:
