@@ -1,4 +1,5 @@
-"""The circle-to-circle transfers of Quarta & Mengali, findable by name.
+"""The circle-to-circle transfers of Quarta & Mengali, findable by name (with the orbit transfers of
+:mod:`esail_ocp.problems.orbit_transfers`).
 
 References
 ----------
@@ -10,10 +11,14 @@ Electric Sail with Constant Thrust Angle": Mars at 1.524 AU, Venus at
 from __future__ import annotations
 
 import math
+from typing import Literal, overload
 
 from esail_ocp.constants import AU, MARS_RADIUS, MM_PER_S2, VENUS_RADIUS
 from esail_ocp.mintime.problem import Transfer
+from esail_ocp.spatial.problem import OrbitTransfer
 from esail_ocp.validation import lookup
+
+from .orbit_transfers import ORBIT_TRANSFERS
 
 __all__ = ["EARTH_MARS", "EARTH_VENUS", "EARTH_MARS_PHASED", "PROBLEMS", "get_problem"]
 
@@ -29,12 +34,34 @@ EARTH_VENUS = Transfer(name="earth-venus", initial_radius=AU, target_radius=VENU
 EARTH_MARS_PHASED = EARTH_MARS.with_overrides(name="earth-mars-phased", target_phase=math.radians(60.0))
 """Earth-Mars meeting Mars itself, Mars 60 deg ahead of the spacecraft at departure (illustrative)."""
 
-PROBLEMS: dict[str, Transfer] = {p.name: p for p in (EARTH_MARS, EARTH_VENUS, EARTH_MARS_PHASED)}
-"""All named transfers, by name."""
+PROBLEMS: dict[str, Transfer | OrbitTransfer] = {
+    **{p.name: p for p in (EARTH_MARS, EARTH_VENUS, EARTH_MARS_PHASED)}, **ORBIT_TRANSFERS}
+"""All named problems, by name: the planar transfers above and the three-dimensional orbit transfers
+(:class:`~esail_ocp.spatial.problem.OrbitTransfer`, names ending in ``-orbit``)."""
+
+PlanarName = Literal["earth-mars", "earth-venus", "earth-mars-phased"]
+"""The names of the planar transfers, for a type checker (tests check them against :data:`PROBLEMS`)."""
+OrbitName = Literal["earth-mercury-orbit", "earth-venus-orbit", "earth-mars-orbit", "earth-jupiter-orbit"]
+"""The names of the orbit transfers, for a type checker (tests check them against :data:`PROBLEMS`)."""
 
 
-def get_problem(name: str) -> Transfer:
-    """The named transfer (case-insensitive; ``_`` and ``-`` are interchangeable).
+@overload
+def get_problem(name: PlanarName) -> Transfer: ...
+
+
+@overload
+def get_problem(name: OrbitName) -> OrbitTransfer: ...
+
+
+@overload
+def get_problem(name: str) -> Transfer | OrbitTransfer: ...
+
+
+def get_problem(name: str) -> Transfer | OrbitTransfer:
+    """The named problem (case-insensitive; ``_`` and ``-`` are interchangeable).
+
+    A planar :class:`~esail_ocp.mintime.problem.Transfer` for the planar names, an
+    :class:`~esail_ocp.spatial.problem.OrbitTransfer` for the ``-orbit`` names.
 
     Raises
     ------

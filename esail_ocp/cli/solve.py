@@ -6,7 +6,8 @@ states and controls, switching function).  Exit code 0 only for a converged
 and verified optimum; 1 when Ipopt failed or the verification failed; 2 for
 bad input (checked before the solve: the problem, its size against
 :mod:`esail_ocp.mintime.budget`, the output folder, the warm start); 130 / 143
-when interrupted by SIGINT / SIGTERM, with nothing written.
+when interrupted by SIGINT / SIGTERM, with nothing written.  A three-dimensional orbit transfer
+(``earth-mars-orbit`` and the other ``-orbit`` names) is solved by :mod:`esail_ocp.cli.solve_orbit`.
 """
 
 from __future__ import annotations
@@ -16,6 +17,7 @@ import json
 import math
 import sys
 
+from esail_ocp.cli import solve_orbit
 from esail_ocp.cli.checks import check_output_dir, load_initial_guess
 from esail_ocp.constants import AU, MM_PER_S2
 from esail_ocp.interrupts import raise_if_interrupted
@@ -26,7 +28,8 @@ __all__ = ["add_arguments", "main"]
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     """Arguments of ``esail-ocp solve``."""
-    parser.add_argument("name", help="problem name, e.g. earth-mars, earth-venus, earth-mars-phased")
+    parser.add_argument("name", help="problem name, e.g. earth-mars, earth-venus, earth-mars-phased, or an orbit "
+                                     "transfer in 3-D, e.g. earth-mars-orbit")
     parser.add_argument("--ac", type=float, metavar="MM_PER_S2", help="characteristic acceleration [mm/s^2]")
     parser.add_argument("--alpha-max", type=float, metavar="DEG", help="largest pitch angle [deg]")
     parser.add_argument("--target-au", type=float, metavar="AU", help="target orbit radius [AU]")
@@ -45,6 +48,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--out", default="results/solve", help="output directory (default results/solve)")
     parser.add_argument("--no-plots", action="store_true", help="do not write figures")
     parser.add_argument("--verbose", action="store_true", help="print Ipopt's iterations")
+    solve_orbit.add_arguments(parser)
 
 
 def _build(args: argparse.Namespace):
@@ -82,6 +86,9 @@ def main(args: argparse.Namespace) -> int:
     from esail_ocp.mintime.record import constant_pitch_comparison
     from esail_ocp.mintime.solver import solve_min_time
 
+    routed = solve_orbit.route(args)  # an orbit transfer, or an orbit-transfer option given to a planar one
+    if routed is not None:
+        return routed
     try:
         problem, options = _build(args)
         check_budget(problem, options)

@@ -1,0 +1,227 @@
+"""Figures of a three-dimensional orbit transfer; they compute nothing and never call ``plt.show()``.
+
+Each function takes an :class:`~esail_ocp.spatial.result.OrbitTransferResult` and returns the
+:class:`matplotlib.figure.Figure` it drew on.  Figures are built without pyplot, as those of
+:mod:`esail_ocp.mintime.plot` (whose arc colours and line styles they share: thrust red solid, coast blue
+dashed, singular green dash-dot), so they work on any backend (Agg included) and are not kept alive by a
+global figure manager.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+from matplotlib.axes import Axes
+from matplotlib.figure import Figure
+
+from esail_ocp.constants import AU, DAY
+from esail_ocp.mintime.plot import _ARC_STYLE
+from esail_ocp.orbits import Orbit, mee_to_cartesian
+
+if TYPE_CHECKING:
+    from esail_ocp.spatial.result import OrbitTransferResult
+
+__all__ = ["plot_angles", "plot_trajectory_3d"]
+
+_ORBIT_STYLE = {"departure": ("0.45", ":"), "target": ("0.55", "-")}
+"""Colour and line style of the departure and target orbits (thin lines)."""
+_SAMPLES_PER_NODE = 8
+"""Points drawn per collocation node interval: the nodes lie degrees of longitude apart."""
+_MIN_Z_FRACTION = 0.25
+"""Smallest height of the 3-D box relative to its width: the out-of-plane axis keeps the same scale as the
+others (equal scaling), but shows at least this much room above and below the ecliptic."""
+
+
+def _positions_au(result: OrbitTransferResult, t: np.ndarray) -> np.ndarray:
+    """Positions [AU] at times ``t`` [s], the equinoctial elements interpolated linearly between the nodes.
+
+    A drawing aid only (the nodes' values are the solver's): straight chords between nodes several degrees
+    of longitude apart would draw a polygon, the interpolated elements draw the spiral.
+    """
+    mee = np.column_stack([np.interp(t, result.t, result.mee[:, j]) for j in range(6)])
+    mee[:, 0] /= AU
+    return mee_to_cartesian(mee, mu=1.0)[:, :3]
+
+
+def _arc_times(result: OrbitTransferResult, start: float, end: float) -> np.ndarray:
+    inside = result.t[(result.t > start) & (result.t < end)]
+    dense = np.linspace(start, end, max(2, _SAMPLES_PER_NODE * (inside.size + 1) + 1))
+    return np.union1d(dense, inside)
+
+
+def _orbit_points(orbit: Orbit) -> np.ndarray:
+    return orbit.state(np.linspace(0.0, 2.0 * math.pi, 361), mu=1.0, length_unit=AU)[:, :3]
+
+
+def _equal_scaling(ax, points: np.ndarray) -> None:
+    """The same scale on all three axes [AU]: a square in x-y, the box's height in proportion to its z range."""
+    lo, hi = points.min(axis=0), points.max(axis=0)
+    centre = (lo + hi) / 2.0
+    half = 0.52 * max(hi[0] - lo[0], hi[1] - lo[1], 1e-9)
+    half_z = max(0.52 * (hi[2] - lo[2]), _MIN_Z_FRACTION * half)
+    ax.set_xlim(centre[0] - half, centre[0] + half)
+    ax.set_ylim(centre[1] - half, centre[1] + half)
+    ax.set_zlim(centre[2] - half_z, centre[2] + half_z)
+    ax.set_box_aspect((1.0, 1.0, half_z / half))
+
+
+def plot_trajectory_3d(result: OrbitTransferResult, ax: Axes | None = None) -> Figure:
+    """Trajectory about the Sun in 3-D, the departure and target orbits as thin lines, the transfer by arc.
+
+    Thrust arcs are drawn solid red, coast arcs dashed blue, singular arcs dash-dot green (a result without an
+    arc structure, from a single-phase solve, solid black); departure and arrival are marked, the Sun is at the
+    origin, all three axes are in AU with the same scale, and the legend sits beside the axes.
+
+    Parameters
+    ----------
+    result : OrbitTransferResult
+    ax : matplotlib 3-D Axes, optional
+        Drawn into if given (``fig.add_subplot(projection="3d")``); a new figure otherwise.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure of ``ax``, or a new one with one 3-D axes.
+
+    Raises
+    ------
+    TypeError
+        If ``ax`` is not a 3-D axes.
+    """
+    own = ax is None
+    if ax is None:
+        fig = Figure(figsize=(9.0, 6.5), layout="constrained")
+        ax = fig.add_subplot(1, 1, 1, projection="3d")
+    elif getattr(ax, "name", None) != "3d":
+        raise TypeError(f"ax must be a 3-D axes (projection='3d'), got {type(ax).__name__}")
+    fig = ax.figure
+    p = result.problem
+    drawn = [np.zeros((1, 3))]  # the Sun
+    for which, orbit in (("departure", p.departure), ("target", p.target)):
+        xyz = _orbit_points(orbit)
+        color, style = _ORBIT_STYLE[which]
+        ax.plot(xyz[:, 0], xyz[:, 1], xyz[:, 2], color=color, ls=style, lw=0.8, label=f"{which} orbit ({orbit.name})")
+        drawn.append(xyz)
+    if result.t.size >= 2:
+        pieces = [(a.kind, a.start, a.end) for a in result.arcs] or [("transfer", result.t[0], result.t[-1])]
+        labelled = set()
+        for kind, start, end in pieces:
+            xyz = _positions_au(result, _arc_times(result, start, end))
+            color, style = _ARC_STYLE.get(kind, ("k", "-"))
+            ax.plot(xyz[:, 0], xyz[:, 1], xyz[:, 2], color=color, ls=style, lw=1.4,
+                    label=None if kind in labelled else (f"{kind} arc" if kind in _ARC_STYLE else kind))
+            labelled.add(kind)
+            drawn.append(xyz)
+        ends = _positions_au(result, result.t[[0, -1]])
+        ax.plot(*ends[0], "o", color="k", ms=4, ls="none", label="departure")
+        ax.plot(*ends[1], "s", color="k", ms=4, ls="none", label="arrival")
+    ax.plot([0.0], [0.0], [0.0], "*", color="orange", ms=10, ls="none", label="Sun")
+    _equal_scaling(ax, np.vstack(drawn))
+    ax.set_xlabel("x [AU]")
+    ax.set_ylabel("y [AU]")
+    ax.set_zlabel("z [AU]")
+    ax.set_title(_title(result))
+    if own:  # beside the axes, where the layout keeps room for it
+        fig.legend(*ax.get_legend_handles_labels(), loc="outside right upper", fontsize="small")
+    else:
+        ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), borderaxespad=0.0, fontsize="small")
+    return fig
+
+
+def plot_angles(result: OrbitTransferResult, axes: Sequence[Axes] | None = None) -> Figure:
+    """Pitch angle, clock angle [deg] and throttle against time [d], coast arcs shaded blue, singular green.
+
+    The pitch is the angle of the thrust from the Sun-spacecraft line (at most alpha_max, dotted), the clock
+    angle its direction about that line, from the transverse direction towards the orbit normal; both are
+    undefined (not drawn) where the thrust is off, the clock angle also where the pitch is zero.
+
+    Parameters
+    ----------
+    result : OrbitTransferResult
+    axes : sequence of three matplotlib Axes, optional
+        Drawn into if given; a new figure with three axes sharing the time axis otherwise.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure of ``axes``, or a new one with three axes.
+
+    Raises
+    ------
+    ValueError
+        If ``axes`` is not three axes.
+    """
+    if axes is None:
+        fig = Figure(figsize=(9.0, 7.0), layout="constrained")
+        axes = list(fig.subplots(3, 1, sharex=True))
+    else:
+        axes = list(axes)
+        if len(axes) != 3:
+            raise ValueError(f"axes must be three Axes (pitch, clock angle, throttle), got {len(axes)}")
+        fig = axes[0].figure
+    pitch, clock, throttle = result.angles()
+    alpha_max = math.degrees(result.problem.alpha_max)
+    for t_days, values in _arc_series(result, np.degrees(pitch)):
+        axes[0].plot(t_days, values, color="k", lw=1.0)
+    axes[0].axhline(alpha_max, color="0.6", lw=0.6, ls=":")
+    axes[0].set_ylim(-0.04 * alpha_max, 1.08 * alpha_max)
+    axes[0].set_ylabel("pitch angle [deg]")
+    for t_days, values in _arc_series(result, np.degrees(clock)):
+        axes[1].plot(*_broken_at_wraps(t_days, values), color="k", lw=1.0)
+    axes[1].set_ylim(-185.0, 185.0)
+    axes[1].set_yticks([-180, -90, 0, 90, 180])
+    axes[1].set_ylabel("clock angle [deg]")
+    for t_days, values in _arc_series(result, throttle):
+        axes[2].plot(t_days, values, color=_ARC_STYLE["thrust"][0], lw=1.2)
+    axes[2].set_ylim(-0.05, 1.05)
+    axes[2].set_ylabel("throttle")
+    axes[2].set_xlabel("time [days]")
+    for ax in axes:
+        for arc in result.arcs:
+            if arc.kind in ("coast", "singular"):
+                ax.axvspan(arc.start / DAY, arc.end / DAY, color=_ARC_STYLE[arc.kind][0], alpha=0.12, lw=0)
+    fig.suptitle(f"{_title(result)}\n(coast arcs shaded blue, singular arcs green)")
+    return fig
+
+
+def _arc_series(result: OrbitTransferResult, values: np.ndarray):
+    """``(t [d], values)`` of each arc, the arc's own nodes held constant back to its start.
+
+    The node arrays keep one node at each switch, with the control of the arc that ends there; the arc that
+    starts there is drawn from its first interior node, held back to the switch (a drawing aid: no line
+    across the switch, no ramp between a coast's zero throttle and the next arc's one).
+    """
+    if not result.arcs or result.t.size < 2:
+        yield result.t / DAY, values
+        return
+    eps = 1e-9 * max(abs(result.t[-1]), 1.0)
+    for k, arc in enumerate(result.arcs):
+        lower = arc.start - eps if k == 0 else arc.start + eps
+        mask = (result.t > lower) & (result.t <= arc.end + eps)
+        if not np.any(mask):
+            continue
+        t_days, v = result.t[mask] / DAY, values[mask]
+        if t_days[0] > arc.start / DAY:
+            t_days, v = np.insert(t_days, 0, arc.start / DAY), np.insert(v, 0, v[0])
+        yield t_days, v
+
+
+def _broken_at_wraps(t: np.ndarray, angle_deg: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """The series with a gap (NaN) where it wraps between +180 and -180 deg, so no vertical line is drawn."""
+    if angle_deg.size < 2:
+        return t, angle_deg
+    with np.errstate(invalid="ignore"):
+        wraps = np.flatnonzero(np.abs(np.diff(angle_deg)) > 180.0) + 1
+    return np.insert(t.astype(float), wraps, np.nan), np.insert(angle_deg, wraps, np.nan)
+
+
+def _title(result: OrbitTransferResult) -> str:
+    name = result.problem.name
+    if not result.t.size:
+        return f"{name}: no solution ({result.status})"
+    revolutions = (result.mee[-1, 5] - result.mee[0, 5]) / (2.0 * math.pi)
+    return (f"{name}: t_f = {result.flight_time_days:.2f} d, {revolutions:.2f} rev"
+            + ("" if result.verified else " (NOT verified)"))
