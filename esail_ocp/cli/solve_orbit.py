@@ -12,7 +12,7 @@ when interrupted.
 The options of the orbit transfers only (``--target-orbit``, ``--departure-longitude``, ``--coordinates``) are
 added to ``esail-ocp solve`` by :func:`add_arguments`; a planar transfer given one of them, or an orbit
 transfer given a planar-only option (``--target-au``, ``--target-phase``, ``--control-form``, a thrust model
-other than ``ideal``), is an input error naming the option.
+outside :data:`~esail_ocp.spatial.problem.SPATIAL_THRUST_LAWS`), is an input error naming the option.
 """
 
 from __future__ import annotations
@@ -141,6 +141,11 @@ def _build(args: argparse.Namespace):
         raise ValueError(f"--thrust-model {thrust_model}: the orbit transfers have the thrust law(s) "
                          f"{', '.join(SPATIAL_THRUST_LAWS)} only; {args.name} is an orbit transfer")
     problem = get_problem(args.name)
+    if thrust_model is not None:
+        try:
+            problem = problem.with_overrides(thrust_model=thrust_model)
+        except ValueError as exc:
+            raise ValueError(f"--thrust-model {thrust_model}: {exc}") from None
     changes = [("--ac", "ac", "characteristic_acceleration", lambda v: v * MM_PER_S2),
                ("--alpha-max", "alpha_max", "alpha_max", math.radians),
                ("--departure-longitude", "departure_longitude", "departure_longitude", math.radians)]
@@ -213,10 +218,11 @@ def _load_guess(path: str, option: str = "--initial-guess"):
 
 def _stem(args: argparse.Namespace, problem) -> str:
     """The problem's name, with the changed values when an option changed the problem (as the planar stems)."""
+    law = "" if problem.thrust_model == "ideal" else f"_{problem.thrust_model}"  # as the planar stems
     changed = [getattr(args, dest, None) is not None for dest in ("ac", "alpha_max", "target_orbit",
                                                                    "departure_longitude")]
     if not any(changed) and problem.coasting:
-        return problem.name
+        return problem.name + law
     parts = [problem.name, f"ac{problem.characteristic_acceleration_mm:g}",
              f"alpha{math.degrees(problem.alpha_max):g}"]
     if getattr(args, "target_orbit", None) is not None:
@@ -227,7 +233,7 @@ def _stem(args: argparse.Namespace, problem) -> str:
         parts.append(f"lon{math.degrees(problem.departure_longitude):g}")
     if not problem.coasting:
         parts.append("nocoast")
-    return "_".join(parts)
+    return "_".join(parts) + law
 
 
 def main(args: argparse.Namespace) -> int:

@@ -134,9 +134,11 @@ def plot_trajectory_3d(result: OrbitTransferResult, ax: Axes | None = None) -> F
 def plot_angles(result: OrbitTransferResult, axes: Sequence[Axes] | None = None) -> Figure:
     """Pitch angle, clock angle [deg] and throttle against time [d], coast arcs shaded blue, singular green.
 
-    The pitch is the angle of the thrust from the Sun-spacecraft line (at most alpha_max, dotted), the clock
-    angle its direction about that line, from the transverse direction towards the orbit normal; both are
-    undefined (not drawn) where the thrust is off, the clock angle also where the pitch is zero.
+    The pitch is the angle of the thrust from the Sun-spacecraft line (at most alpha_max, dotted, under the
+    ``"ideal"`` thrust law), the clock angle its direction about that line, from the transverse direction
+    towards the orbit normal; both are undefined (not drawn) where the thrust is off, the clock angle also where
+    the pitch is zero.  The throttle is the length of ``(u_r, u_t, u_n)``: under another thrust law the
+    thrust's magnitude in units of ``a_c r_E / r``.
 
     Parameters
     ----------
@@ -163,11 +165,13 @@ def plot_angles(result: OrbitTransferResult, axes: Sequence[Axes] | None = None)
             raise ValueError(f"axes must be three Axes (pitch, clock angle, throttle), got {len(axes)}")
         fig = axes[0].figure
     pitch, clock, throttle = result.angles()
-    alpha_max = math.degrees(result.problem.alpha_max)
+    cone = result.problem.thrust_model == "ideal"  # Eq. (1): a cone of half-angle alpha_max, |u| the throttle
+    top = math.degrees(result.problem.alpha_max) if cone else float(np.nanmax(np.degrees(pitch), initial=1.0))
     for t_days, values in _arc_series(result, np.degrees(pitch)):
         axes[0].plot(t_days, values, color="k", lw=1.0)
-    axes[0].axhline(alpha_max, color="0.6", lw=0.6, ls=":")
-    axes[0].set_ylim(-0.04 * alpha_max, 1.08 * alpha_max)
+    if cone:
+        axes[0].axhline(top, color="0.6", lw=0.6, ls=":")
+    axes[0].set_ylim(-0.04 * top, 1.08 * top)
     axes[0].set_ylabel("pitch angle [deg]")
     for t_days, values in _arc_series(result, np.degrees(clock)):
         axes[1].plot(*_broken_at_wraps(t_days, values), color="k", lw=1.0)
@@ -177,7 +181,7 @@ def plot_angles(result: OrbitTransferResult, axes: Sequence[Axes] | None = None)
     for t_days, values in _arc_series(result, throttle):
         axes[2].plot(t_days, values, color=_ARC_STYLE["thrust"][0], lw=1.2)
     axes[2].set_ylim(-0.05, 1.05)
-    axes[2].set_ylabel("throttle")
+    axes[2].set_ylabel("throttle" if cone else "throttle: |u| [a_c r_E / r]")
     axes[2].set_xlabel("time [days]")
     for ax in axes:
         for arc in result.arcs:

@@ -120,7 +120,7 @@ BAD = [
     (["--target-orbit", "0.001,0,0,0,0"], ["--target-orbit", "inside the Sun"]),
     (["--target-phase", "10"], ["--target-phase", "planar transfers only"]),
     (["--target-au", "2"], ["--target-au", "planar transfers only", "--target-orbit"]),
-    (["--thrust-model", "huo2018"], ["--thrust-model huo2018", "ideal"]),
+    (["--thrust-model", "no-such-law"], ["--thrust-model no-such-law", "ideal"]),
     (["--coordinates", "cartesian"], ["--coordinates cartesian", "--departure-longitude"]),
     (["--ac", "1e-4"], ["characteristic_acceleration", "MAX_FLIGHT_TIME"]),
     (["--alpha-max", "95"], ["--alpha-max 95", "alpha_max"]),
