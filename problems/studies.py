@@ -18,6 +18,9 @@ outputs go to ``results/studies/NAME/``.
   to 0.001 mm/s^2: the band table of where Eq. (5) fails.
 - ``eq5-map-radius``, ``eq5-map-alpha``: the 2-D maps, a_c against the target
   radius (Mercury to Jupiter) and against alpha_max (2080 cases together).
+- ``real-orbits``: three-dimensional transfers from Earth's orbit to Mercury's,
+  Venus's and Mars's real (eccentric, inclined) orbits, a_c against alpha_max;
+  ``circle-orbits``: their planar circle-to-circle counterparts.
 
 References
 ----------
@@ -34,15 +37,19 @@ import math
 import numpy as np
 
 from esail_ocp.constants import AU, MM_PER_S2
+from esail_ocp.orbits import planet
+from esail_ocp.spatial.solver import DEFAULT_SPATIAL_NUMERICS, SpatialSolver
 from esail_ocp.studies.definition import Study
 from esail_ocp.studies.refine import Refinement
 from esail_ocp.validation import lookup
 
+from .orbit_transfers import EARTH_MARS_ORBIT, EARTH_MERCURY_ORBIT, EARTH_VENUS_ORBIT
 from .transfers import EARTH_MARS, EARTH_MARS_PHASED, EARTH_VENUS
 
 __all__ = ["AC_SWEEP", "ALPHA_MAX_SWEEP", "EARTH_CIRCULAR", "EQ5_MAP_ALPHA", "EQ5_MAP_RADIUS", "MAP_RADII_AU",
            "PHASED_MARS", "THRUST_MODELS_STUDY", "EARTH_MARS_HUO2018",
-           "EARTH_VENUS_HUO2018", "STUDIES", "get_study"]
+           "EARTH_VENUS_HUO2018", "REAL_ORBITS", "CIRCLE_ORBITS", "REAL_ORBIT_AC", "REAL_ORBIT_ALPHA", "STUDIES",
+           "get_study"]
 
 
 def _ac_grid(low_mm_s2: float, high_mm_s2: float, n: int) -> tuple[float, ...]:
@@ -168,8 +175,43 @@ solve times, none shorter by more than 1e-3 d; budget: 1.5 times the 283 s of th
 workers).
 """
 
+REAL_ORBIT_AC: tuple[float, ...] = _ac_grid(0.1, 1.0, 8)
+"""a_c of the real-orbit studies: 8 log-spaced values over 0.1-1 mm/s^2 (39 % apart) [m/s^2]."""
+REAL_ORBIT_ALPHA: tuple[float, ...] = tuple(math.radians(d) for d in (15.0, 20.0, 25.0, 30.0, 35.0))
+"""alpha_max of the real-orbit studies: 15 to 35 deg in 5 deg steps [rad]."""
+
+REAL_ORBITS = Study(
+    name="real-orbits",
+    problem=(EARTH_MERCURY_ORBIT, EARTH_VENUS_ORBIT, EARTH_MARS_ORBIT),
+    axes={"characteristic_acceleration": REAL_ORBIT_AC, "alpha_max": REAL_ORBIT_ALPHA},
+    compare_cold=True,
+    options=DEFAULT_SPATIAL_NUMERICS,
+    solver=SpatialSolver,
+    description="three-dimensional Earth-orbit to Mercury-, Venus- and Mars-orbit transfers (J2000 mean elements), "
+                "a_c 0.1-1 mm/s^2 (8 values) x alpha_max 15-35 deg (5 values); warm and cold, the shorter kept",
+)
+"""Earth's J2000 orbit to Mercury's, Venus's and Mars's (eccentric, inclined), 8 a_c x 5 alpha_max.
+
+Every case is solved warm from its a_c neighbour (stretched in time by the a_c ratio) and cold from the lifted
+spiral, keeping the shorter verified optimum.  Jupiter is left out: at 1 mm/s^2 its optimum has a singular arc
+that the three-dimensional pipeline does not certify yet.
+"""
+
+CIRCLE_ORBITS = Study(
+    name="circle-orbits",
+    problem=tuple(EARTH_MARS.with_overrides(name=f"earth-{body}-circles",
+                                            initial_radius=planet("earth").semi_major_axis,
+                                            target_radius=planet(body).semi_major_axis)
+                  for body in ("mercury", "venus", "mars")),
+    axes={"characteristic_acceleration": REAL_ORBIT_AC, "alpha_max": REAL_ORBIT_ALPHA},
+    description="the planar circle-to-circle counterparts of real-orbits: Earth's semi-major axis to Mercury's, "
+                "Venus's and Mars's, the same a_c x alpha_max grid",
+)
+"""The coplanar circles of the planets' J2000 semi-major axes over the grid of ``real-orbits`` (planar solver)."""
+
 STUDIES: dict[str, Study] = {s.name: s for s in (AC_SWEEP, ALPHA_MAX_SWEEP, PHASED_MARS, THRUST_MODELS_STUDY,
-                                                 EQ5_BANDS, EQ5_MAP_RADIUS, EQ5_MAP_ALPHA)}
+                                                 EQ5_BANDS, EQ5_MAP_RADIUS, EQ5_MAP_ALPHA, REAL_ORBITS,
+                                                 CIRCLE_ORBITS)}
 """All shipped studies, by name."""
 
 

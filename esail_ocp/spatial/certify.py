@@ -51,10 +51,12 @@ class MultiStart:
 
     @property
     def verified(self) -> dict[str, OrbitTransferResult]:
+        """The verified results, by start."""
         return {k: r for k, r in self.results.items() if r.verified}
 
     @property
     def spread_days(self) -> float:
+        """Range of t_f [d] over the verified results (NaN with fewer than two)."""
         times = [r.flight_time_days for r in self.verified.values()]
         return max(times) - min(times) if len(times) > 1 else float("nan")
 

@@ -62,6 +62,12 @@ def _e_vector(mee: np.ndarray) -> np.ndarray:
     return f * f_hat + g * g_hat
 
 
+def _transverse(problem: OrbitTransfer) -> float:
+    """The largest transverse thrust at constant pitch, in units of a_c r_E / r: sin(alpha_max) under Eq. (1),
+    1/4 under Huo 2018 (sail pitch 45 deg)."""
+    return float(abs(problem.thrust.acceleration(problem.thrust.best_pitch)[1]))
+
+
 def guess_flight_time(problem: OrbitTransfer) -> float:
     """The guess's flight time (canonical): ``sqrt(dh^2 + (pi/2 h di)^2 + (pi/4 h de)^2) / (a_c sin(alpha_max))``.
 
@@ -73,7 +79,7 @@ def guess_flight_time(problem: OrbitTransfer) -> float:
     dh, di, de = orbit_change(problem)
     h_mean = 0.5 * (math.sqrt(problem.departure_mee()[0]) + math.sqrt(problem.target_mee()[0]))
     budget = math.sqrt(dh**2 + (0.5 * math.pi * h_mean * di) ** 2 + (0.25 * math.pi * h_mean * de) ** 2)
-    return budget / (a_c * math.sin(problem.alpha_max))
+    return budget / (a_c * _transverse(problem))
 
 
 def spiral_guess(problem: OrbitTransfer, scale: float = 1.0, start_longitude: float | None = None,
@@ -118,7 +124,7 @@ def spiral_guess(problem: OrbitTransfer, scale: float = 1.0, start_longitude: fl
         L = new
     states = np.column_stack([p, elems, L])
     sign = 1.0 if tgt[0] >= dep[0] else -1.0
-    s, c = math.sin(problem.alpha_max), math.cos(problem.alpha_max)
+    c, s = (float(abs(v)) for v in problem.thrust.acceleration(problem.thrust.best_pitch))
     # argument of latitude from the node line: L - Omega of the interpolated orbit
     raan = np.arctan2(elems[:, 3], elems[:, 2])
     normal_sign = np.sign(np.cos(L - raan))

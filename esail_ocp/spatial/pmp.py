@@ -2,10 +2,10 @@
 
 With the LGR costates ``lambda`` (:func:`esail_ocp.mintime.pmp.node_costates`) and the control matrix
 ``B = d f / d u`` of the model (linear in u), the primer vector is ``q = -B^T lambda`` in the
-radial-transverse-normal frame.  The Hamiltonian ``H = lambda . f`` is smallest for the control in the cone
-closest to ``q``: the direction at pitch ``alpha* = min(angle(q, i_r), alpha_max)`` in the clock direction of
-``q``'s perpendicular part, at full throttle where the switching function
-``S = q_r cos(alpha*) + |q_perp| sin(alpha*)`` is positive and zero throttle where it is negative.
+radial-transverse-normal frame.  The Hamiltonian ``H = lambda . f`` is smallest for the full-throttle control
+``u*`` that maximises ``q . u`` (:meth:`~esail_ocp.spatial.controls.SpatialLaw.best`; under Eq. (1) the
+direction at pitch ``min(angle(q, i_r), alpha_max)`` in the clock direction of ``q``'s perpendicular part),
+flown where the switching function ``S = q . u*`` is positive, with zero throttle where it is negative.
 On a minimum-time extremal ``H = -1``.
 """
 
@@ -18,7 +18,7 @@ import numpy as np
 
 from esail_ocp.collocation.nlp import Solution
 from esail_ocp.mintime.pmp import node_costates
-from esail_ocp.spatial.controls import COORDINATES, Cone, SpatialControlSet
+from esail_ocp.spatial.controls import COORDINATES, SPATIAL_LAWS, SpatialControlSet
 from esail_ocp.spatial.problem import OrbitTransfer
 
 __all__ = ["SpatialPMP", "primer_check"]
@@ -60,7 +60,8 @@ def primer_check(solution: Solution, sets: list[SpatialControlSet], problem: Orb
     f = COORDINATES[coordinates]()(x, u, a_c)
     control_matrix = ca.Function("B", [x, a_c], [ca.jacobian(f, u)])
     rhs = ca.Function("f", [x, u, a_c], [f])
-    a_c_value = Cone.parameters(problem)[0]
+    a_c_value = SpatialControlSet.parameters(problem)[0]
+    law = SPATIAL_LAWS[problem.thrust_model]
     states = np.vstack([ph.states for ph in solution.phases])
     controls = np.vstack([np.vstack([(cs.model_controls(ph.controls) if cs.n_controls
                                       else np.zeros((ph.controls.shape[0], 3))),
@@ -68,14 +69,12 @@ def primer_check(solution: Solution, sets: list[SpatialControlSet], problem: Orb
     n = states.shape[0]
     b = np.asarray(control_matrix.map(n)(states.T, a_c_value)).reshape(6, n, 3).transpose(1, 0, 2)
     q = -np.einsum("nij,ni->nj", b, lam)
-    q_perp = np.hypot(q[:, 1], q[:, 2])
-    alpha_star = np.clip(np.arctan2(q_perp, q[:, 0]), 0.0, problem.alpha_max)
-    s = q[:, 0] * np.cos(alpha_star) + q_perp * np.sin(alpha_star)
+    s = law.switching(q, problem)
     defined = ~np.isnan(controls[:, 0])
     filled = np.where(defined[:, None], controls, 0.0)
     fx = np.asarray(rhs.map(n)(states.T, filled.T, a_c_value)).T
     h = np.where(defined, np.sum(lam * fx, axis=1), np.nan)
-    throttle = np.linalg.norm(filled, axis=1)
+    throttle = law.throttle(filled)
     scale = max(float(np.max(np.abs(s))), 1e-300)
     thrusting = defined & (throttle > 0.5)
     coasting = defined & (throttle < 0.5)
@@ -83,12 +82,10 @@ def primer_check(solution: Solution, sets: list[SpatialControlSet], problem: Orb
     wrong = (thrusting & (s < -clear)) | (coasting & (s > clear))
     mismatches = int(np.sum(wrong))
     worst = float(np.max(np.abs(s[wrong])) / scale) if mismatches else 0.0
-    # the direction the primer asks for: alpha* in the clock direction of q_perp
-    with np.errstate(invalid="ignore", divide="ignore"):
-        clock = np.where(q_perp[:, None] > 0, q[:, 1:] / q_perp[:, None], 0.0)
-    wanted = np.column_stack([np.cos(alpha_star), np.sin(alpha_star)[:, None] * clock])
+    wanted = law.best(q, problem)  # the full-throttle control the primer asks for
     full = thrusting & (throttle > 1.0 - 1e-6)
-    cosines = np.sum(wanted[full] * filled[full], axis=1) / throttle[full]
+    cosines = np.sum(wanted[full] * filled[full], axis=1) / (
+        np.linalg.norm(wanted[full], axis=1) * np.linalg.norm(filled[full], axis=1))
     direction = float(np.max(np.arccos(np.clip(cosines, -1.0, 1.0)))) if np.any(full) else 0.0
     return SpatialPMP(s, h, float(np.nanmax(np.abs(h + 1.0))) if np.any(defined) else float("nan"), mismatches,
                       direction, worst)

@@ -20,6 +20,7 @@ from typing import ClassVar
 import numpy as np
 
 from esail_ocp.constants import ALPHA_MAX_DEFAULT, AU, MM_PER_S2
+from esail_ocp.mintime.controls import THRUST_LAWS, ThrustLaw
 from esail_ocp.mintime.controls.ideal import Ideal
 from esail_ocp.orbits import Orbit, planet
 from esail_ocp.validation import (
@@ -36,8 +37,9 @@ from esail_ocp.validation import (
 
 __all__ = ["OrbitTransfer", "SPATIAL_THRUST_LAWS"]
 
-SPATIAL_THRUST_LAWS = ("ideal",)
-"""Thrust laws of the three-dimensional solver: Eq. (1) with the cone of half-angle alpha_max."""
+SPATIAL_THRUST_LAWS = ("ideal", "huo2018")
+"""Thrust laws of the three-dimensional solver: Eq. (1) with the cone of half-angle alpha_max, and Huo, Mengali
+& Quarta (2018) with the sail normal free in three dimensions."""
 
 
 def _earth() -> Orbit:
@@ -66,7 +68,9 @@ class OrbitTransfer(Validated):
         True longitude L [rad] of the departure point on the departure orbit; None leaves it free (the
         optimiser chooses where on the departure orbit to start).
     thrust_model : str
-        ``"ideal"``: Eq. (1) with the cone (:data:`SPATIAL_THRUST_LAWS`).
+        ``"ideal"``: Eq. (1) with the cone; ``"huo2018"``: Huo, Mengali & Quarta (2018),
+        ``a = tau a_c (r_E / r) / 2 [i_r + (i_r . n) n]`` with the sail normal n (:data:`SPATIAL_THRUST_LAWS`);
+        ``alpha_max`` is a parameter of ``"ideal"`` only and must keep its default under ``"huo2018"``.
 
     Raises
     ------
@@ -95,6 +99,10 @@ class OrbitTransfer(Validated):
         if isinstance(self.target, dict):
             object.__setattr__(self, "target", Orbit(**self.target))
         super().__post_init__()
+        if self.thrust_model != "ideal" and self.alpha_max != ALPHA_MAX_DEFAULT:
+            raise ValueError(f"alpha_max is a parameter of the 'ideal' thrust model; thrust_model "
+                             f"{self.thrust_model!r} does not take it: leave alpha_max at its default, "
+                             f"got {self.alpha_max!r}")
         if np.allclose(self.departure_mee(), self.target_mee(), rtol=0.0, atol=1e-9):
             raise ValueError(f"target must differ from departure (both {self.target}): nothing to transfer")
 
@@ -121,10 +129,10 @@ class OrbitTransfer(Validated):
         return self.target.semi_major_axis > self.departure.semi_major_axis
 
     @functools.cached_property
-    def thrust(self) -> Ideal:
-        """Eq. (1) with this transfer's alpha_max: the planar law, for the circle-to-circle reference values
-        (Eq. 5 between the two semi-major axes)."""
-        return Ideal(self.alpha_max)
+    def thrust(self) -> ThrustLaw:
+        """The planar law of ``thrust_model`` (Eq. 1 with this alpha_max, or Huo 2018): its best constant pitch
+        seeds the guess, and its Eq. (5) time between the two semi-major axes is the circle-to-circle reference."""
+        return Ideal(self.alpha_max) if self.thrust_model == "ideal" else THRUST_LAWS[self.thrust_model]()
 
     def departure_mee(self) -> np.ndarray:
         """The departure orbit's ``(p [AU], f, g, h, k)``, canonical."""
@@ -143,8 +151,10 @@ class OrbitTransfer(Validated):
         """One line: the orbits, a_c and alpha_max."""
         start = ("free" if self.departure_longitude is None
                  else f"L0 = {math.degrees(self.departure_longitude):.4g} deg")
+        law = (f"alpha_max = {math.degrees(self.alpha_max):.4g} deg" if self.thrust_model == "ideal"
+               else f"thrust model {self.thrust_model}")
         return (f"{self.departure.name} -> {self.target.name}: a_c = {self.characteristic_acceleration_mm:.6g} mm/s^2, "
-                f"alpha_max = {math.degrees(self.alpha_max):.4g} deg, departure position {start}"
+                f"{law}, departure position {start}"
                 + ("" if self.coasting else ", no coasting"))
 
     def to_dict(self) -> dict:

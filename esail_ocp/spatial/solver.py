@@ -35,7 +35,7 @@ from esail_ocp.dynamics.spatial import cartesian_elements, controls_to_cone
 from esail_ocp.mintime.problem import Collocation
 from esail_ocp.mintime.structure import Arc
 from esail_ocp.orbits import cartesian_to_mee, mee_to_cartesian
-from esail_ocp.spatial.controls import COORDINATES, SPATIAL_SETS, Cone, SpatialControlSet
+from esail_ocp.spatial.controls import COORDINATES, SPATIAL_LAWS, SpatialControlSet, SpatialLaw
 from esail_ocp.spatial.guess import SpatialGuess, guess_flight_time, spiral_guess
 from esail_ocp.spatial.pmp import primer_check
 from esail_ocp.spatial.problem import OrbitTransfer
@@ -136,8 +136,8 @@ def _solve(problem: OrbitTransfer, numerics: Collocation, coordinates: str, sets
     phases = [cs.phase(problem, mesh, b) for cs, mesh, b in zip(sets, meshes, bounds)]
     lo, hi = _STATE_BOUNDS[coordinates]
     nlp = MultiPhaseCollocation(
-        phases, Cone.parameters(problem), x0, lo, hi, _final_function(coordinates), np.zeros(5), np.zeros(5),
-        _objective(), {"tol": numerics.ipopt_tol, "max_iter": numerics.max_iterations,
+        phases, SpatialControlSet.parameters(problem), x0, lo, hi, _final_function(coordinates), np.zeros(5),
+        np.zeros(5), _objective(), {"tol": numerics.ipopt_tol, "max_iter": numerics.max_iterations,
                        "linear_solver": numerics.linear_solver, "print_level": 5 if numerics.verbose else 0,
                        **(_WARM if warm else _FIRST), **(_MUMPS if numerics.linear_solver == "mumps" else {}),
                        **_EXTRA},
@@ -146,7 +146,7 @@ def _solve(problem: OrbitTransfer, numerics: Collocation, coordinates: str, sets
 
 
 def _errors(solution: Solution, sets: list[SpatialControlSet], problem: OrbitTransfer) -> list[np.ndarray]:
-    p = Cone.parameters(problem)
+    p = SpatialControlSet.parameters(problem)
     return [interval_errors(ph.mesh, ph.states, ph.controls, ph.duration, cs.rhs(p))
             for ph, cs in zip(solution.phases, sets)]
 
@@ -173,7 +173,7 @@ def _refined(solution: Solution, sets: list[SpatialControlSet], problem: OrbitTr
     return solution, max(float(np.max(e)) for e in _errors(solution, sets, problem))
 
 
-def _arcs_from_throttle(nodes: _Nodes, numerics: Collocation) -> list[tuple[str, float, float]]:
+def _arcs_from_throttle(nodes: _Nodes, numerics: Collocation, law: SpatialLaw) -> list[tuple[str, float, float]]:
     """Thrust, coast and singular arcs (canonical times) of a free-throttle solution's node throttles.
 
     A thrust run whose median throttle is below ``1 - singular_throttle_margin`` is a singular arc, and so is a
@@ -182,7 +182,7 @@ def _arcs_from_throttle(nodes: _Nodes, numerics: Collocation) -> list[tuple[str,
     ``chatter_arc_nodes`` nodes.
     """
     heur = numerics.heuristics
-    throttle = np.linalg.norm(nodes.controls, axis=1)
+    throttle = law.throttle(nodes.controls)
     on = throttle > heur.throttle_on
     cuts = np.flatnonzero(np.diff(on.astype(int))) + 1
     edges = np.concatenate([[0], cuts, [on.size]])
@@ -239,8 +239,9 @@ def _structure(solution: Solution, problem: OrbitTransfer, numerics: Collocation
     re-solved; the new structure is kept if it shortens t_f by ``min_gain`` of t_f.
     """
     heur = numerics.heuristics
-    nodes = _Nodes.of(solution, [Cone(coordinates)])
-    found = _arcs_from_throttle(nodes, numerics)
+    law = SPATIAL_LAWS[problem.thrust_model]
+    nodes = _Nodes.of(solution, [law.free(coordinates)])
+    found = _arcs_from_throttle(nodes, numerics, law)
     if len(found) > heur.max_arcs:
         log(f"  {len(found)} arcs: no multi-phase re-solve")
         return None
@@ -281,12 +282,19 @@ def _inserted(solution: Solution, sets: list[SpatialControlSet], switching: np.n
             arcs.append((cs.arc_kind, ph.start, ph.duration))
             continue
         changed = True
-        idx = np.flatnonzero(wrong)
-        a = t[idx[0]] if idx[0] == 0 else 0.5 * (t[idx[0] - 1] + t[idx[0]])
-        b = ph.t[-1] if idx[-1] == n - 2 else 0.5 * (t[idx[-1]] + t[idx[-1] + 1])
         other = "coast" if cs.arc_kind == "thrust" else "thrust"
-        pieces = [(cs.arc_kind, ph.start, a - ph.start), (other, a, b - a), (cs.arc_kind, b, ph.t[-1] - b)]
-        arcs.extend(p for p in pieces if p[2] > 0.0)
+        edges = [ph.start]  # the arc cut at every run of wrong-sign nodes, one inserted arc per run
+        kinds = []
+        idx = np.flatnonzero(wrong)
+        runs = np.split(idx, np.flatnonzero(np.diff(idx) > 1) + 1)
+        for run in runs:
+            a = t[run[0]] if run[0] == 0 else 0.5 * (t[run[0] - 1] + t[run[0]])
+            b = ph.t[-1] if run[-1] == n - 2 else 0.5 * (t[run[-1]] + t[run[-1] + 1])
+            edges += [a, b]
+            kinds += [cs.arc_kind, other]
+        edges.append(ph.t[-1])
+        kinds.append(cs.arc_kind)
+        arcs.extend((k, lo, hi - lo) for k, lo, hi in zip(kinds, edges[:-1], edges[1:]) if hi > lo)
     return _merged(arcs) if changed else None
 
 
@@ -305,7 +313,7 @@ def _resolve(arcs: list[tuple[str, float, float]], nodes: _Nodes, problem: Orbit
     recentres = collapses = retries = 0
     while True:
         longitudes = _longitudes(nodes.states, coordinates)
-        sets = [SPATIAL_SETS[kind](coordinates) for kind, _, _ in arcs]
+        sets = [SPATIAL_LAWS[problem.thrust_model].sets[kind](coordinates) for kind, _, _ in arcs]
         meshes = [_phase_mesh(abs(np.interp(s + d, nodes.t, longitudes) - np.interp(s, nodes.t, longitudes))
                               / (2.0 * math.pi), numerics) for _, s, d in arcs]
         bounds = [(max(0.0, d - heur.arc_freedom_relative * d - heur.arc_freedom_total * t_f),
@@ -320,7 +328,10 @@ def _resolve(arcs: list[tuple[str, float, float]], nodes: _Nodes, problem: Orbit
                 return current
             retries += 1
             shortest = min(range(len(arcs)), key=lambda i: arcs[i][2])
-            arcs = _merged([a for i, a in enumerate(arcs) if i != shortest])
+            remaining = _merged([a for i, a in enumerate(arcs) if i != shortest])
+            if not any(kind != "coast" for kind, _, _ in remaining):
+                return current
+            arcs = remaining
             continue
         vanished = [i for i, ph in enumerate(new.phases) if ph.duration < 1e-6 * t_f]
         nodes = _Nodes.of(new, sets)
@@ -383,7 +394,7 @@ def solve_orbit_transfer(problem: OrbitTransfer, numerics: Collocation | None = 
     mesh = Mesh.uniform(intervals, numerics.degree)
     initial = _initial(problem, coordinates, float(guess.states[0, 5]))
     nodes = _Nodes(guess.t, _to_coordinates(guess.states, coordinates), guess.controls)
-    cone = Cone(coordinates)
+    cone = SPATIAL_LAWS[problem.thrust_model].free(coordinates)
     bounds = [(1e-6 * t_g, numerics.heuristics.duration_bound_factor * t_g)]
     first = _solve(problem, numerics, coordinates, [cone], [mesh], bounds,
                    [_phase_guess(nodes, cone, problem, 0.0, t_g, mesh)], initial)
@@ -407,7 +418,8 @@ def solve_orbit_transfer(problem: OrbitTransfer, numerics: Collocation | None = 
 
 def _result(problem, numerics, coordinates, solution, sets, mesh_error, iterations, wall,
             insertion_rejected: bool) -> OrbitTransferResult:
-    a_c = Cone.parameters(problem)[0]
+    a_c = SpatialControlSet.parameters(problem)[0]
+    law = SPATIAL_LAWS[problem.thrust_model]
     if solution.phases:
         verification, _ = verify_solution(solution, sets, a_c, problem.target_mee(), coordinates,
                                           numerics.verify_tolerance)
@@ -426,7 +438,8 @@ def _result(problem, numerics, coordinates, solution, sets, mesh_error, iteratio
         if kind is None:
             continue
         u = cs.model_controls(ph.controls) if cs.n_controls else np.zeros((0, 3))
-        pitch, _, tau = controls_to_cone(u) if u.size else (np.array([np.nan]), None, np.array([0.0]))
+        pitch = controls_to_cone(u)[0] if u.size else np.array([np.nan])  # the thrust's cone angle
+        tau = law.throttle(u) if u.size else np.array([0.0])
         arcs.append(Arc(kind, ph.start * SUN_AU.time, (ph.start + max(ph.duration, 0.0)) * SUN_AU.time,
                         None if kind == "coast" else float(np.nanmean(pitch)),
                         None if kind == "coast" else float(np.nanmin(pitch)),

@@ -50,6 +50,7 @@ class SpatialVerification:
         return cls({}, {}, False, message, "", 0)
 
     def to_dict(self) -> dict:
+        """Plain dictionary of the fields (JSON-serialisable)."""
         return {"miss": self.miss, "tolerance": self.tolerance, "ok": self.ok, "message": self.message,
                 "coordinates": self.coordinates, "pieces": self.pieces}
 

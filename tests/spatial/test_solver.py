@@ -127,3 +127,34 @@ def test_orbit_transfer_validation():
         solve_orbit_transfer(OrbitTransfer("x", planet("earth"), planet("mars")), coordinates="cartesian")
     with pytest.raises(ValueError, match="coordinates"):
         solve_orbit_transfer(OrbitTransfer("x", planet("earth"), planet("mars")), coordinates="polar")
+
+
+def test_huo2018_in_three_dimensions_gives_the_planar_answer():
+    """The second law: the planar Huo sail circle to circle, and a real orbit certified under it."""
+    circles = OrbitTransfer("huo-circles", Orbit.circular(AU), Orbit.circular(1.524 * AU), 0.1 * MM_PER_S2,
+                            departure_longitude=0.0, thrust_model="huo2018")
+    result = solve_orbit_transfer(circles)
+    planar = solve_min_time(get_problem("earth-mars").with_overrides(thrust_model="huo2018"))
+    assert result.verified
+    assert abs(result.flight_time - planar.flight_time) < 1e-3 * 86400.0
+    assert [a.kind for a in result.arcs] == [a.kind for a in planar.arcs]
+    assert result.pmp["direction_error"] < math.radians(0.01)
+    with pytest.raises(ValueError, match="alpha_max is a parameter of the 'ideal'"):
+        OrbitTransfer("x", planet("earth"), planet("mars"), alpha_max=0.3, thrust_model="huo2018")
+
+
+def test_a_study_of_orbit_transfers_runs_through_the_studies_wing(tmp_path):
+    from esail_ocp.problems.studies import get_study
+    from esail_ocp.studies import run_study
+
+    study = get_study("real-orbits").with_overrides(
+        problem=get_study("real-orbits").base_problems[2:],
+        axes={"characteristic_acceleration": (1.0 * MM_PER_S2, 0.7197 * MM_PER_S2), "alpha_max": (math.radians(30),)})
+    result = run_study(study, tmp_path, executor="serial", progress=False)
+    rows = result.records
+    assert [r["status"] for r in rows] == ["ok", "ok"]
+    assert rows[0]["solver"] == "esail_ocp.spatial.solver.SpatialSolver"
+    direct = solve_orbit_transfer(study.cases()[0].problem)  # the study's case is the direct solve's optimum
+    assert rows[0]["t_f_days"] == pytest.approx(direct.flight_time_days, abs=1e-6)
+    warm = [r for r in rows if r["warm_start_from"]]
+    assert warm and warm[0]["start"] in ("warm", "cold")
