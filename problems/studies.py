@@ -19,7 +19,7 @@ outputs go to ``results/studies/NAME/``.
 - ``eq5-map-radius``, ``eq5-map-alpha``: the 2-D maps, a_c against the target
   radius (Mercury to Jupiter) and against alpha_max (2080 cases together).
 - ``real-orbits``: three-dimensional transfers from Earth's orbit to Mercury's,
-  Venus's and Mars's real (eccentric, inclined) orbits, a_c against alpha_max;
+  Venus's, Mars's and Jupiter's real (eccentric, inclined) orbits, a_c against alpha_max;
   ``circle-orbits``: their planar circle-to-circle counterparts.
 
 References
@@ -43,7 +43,7 @@ from esail_ocp.studies.definition import Study
 from esail_ocp.studies.refine import Refinement
 from esail_ocp.validation import lookup
 
-from .orbit_transfers import EARTH_MARS_ORBIT, EARTH_MERCURY_ORBIT, EARTH_VENUS_ORBIT
+from .orbit_transfers import EARTH_JUPITER_ORBIT, EARTH_MARS_ORBIT, EARTH_MERCURY_ORBIT, EARTH_VENUS_ORBIT
 from .transfers import EARTH_MARS, EARTH_MARS_PHASED, EARTH_VENUS
 
 __all__ = ["AC_SWEEP", "ALPHA_MAX_SWEEP", "EARTH_CIRCULAR", "EQ5_MAP_ALPHA", "EQ5_MAP_RADIUS", "MAP_RADII_AU",
@@ -182,19 +182,19 @@ REAL_ORBIT_ALPHA: tuple[float, ...] = tuple(math.radians(d) for d in (15.0, 20.0
 
 REAL_ORBITS = Study(
     name="real-orbits",
-    problem=(EARTH_MERCURY_ORBIT, EARTH_VENUS_ORBIT, EARTH_MARS_ORBIT),
+    problem=(EARTH_MERCURY_ORBIT, EARTH_VENUS_ORBIT, EARTH_MARS_ORBIT, EARTH_JUPITER_ORBIT),
     axes={"characteristic_acceleration": REAL_ORBIT_AC, "alpha_max": REAL_ORBIT_ALPHA},
     compare_cold=True,
     options=DEFAULT_SPATIAL_NUMERICS,
     solver=SpatialSolver,
-    description="three-dimensional Earth-orbit to Mercury-, Venus- and Mars-orbit transfers (J2000 mean elements), "
-                "a_c 0.1-1 mm/s^2 (8 values) x alpha_max 15-35 deg (5 values); warm and cold, the shorter kept",
+    description="three-dimensional transfers from Earth's orbit to Mercury's, Venus's, Mars's and Jupiter's (J2000 "
+                "mean elements), a_c 0.1-1 mm/s^2 (8 values) x alpha_max 15-35 deg (5 values); warm and cold, the "
+                "shorter kept",
 )
-"""Earth's J2000 orbit to Mercury's, Venus's and Mars's (eccentric, inclined), 8 a_c x 5 alpha_max.
+"""Earth's J2000 orbit to Mercury's, Venus's, Mars's and Jupiter's (eccentric, inclined), 8 a_c x 5 alpha_max.
 
 Every case is solved warm from its a_c neighbour (stretched in time by the a_c ratio) and cold from the lifted
-spiral, keeping the shorter verified optimum.  Jupiter is left out: at 1 mm/s^2 its optimum has a singular arc
-that the three-dimensional pipeline does not certify yet.
+spiral, keeping the shorter verified optimum.
 """
 
 CIRCLE_ORBITS = Study(
@@ -202,10 +202,10 @@ CIRCLE_ORBITS = Study(
     problem=tuple(EARTH_MARS.with_overrides(name=f"earth-{body}-circles",
                                             initial_radius=planet("earth").semi_major_axis,
                                             target_radius=planet(body).semi_major_axis)
-                  for body in ("mercury", "venus", "mars")),
+                  for body in ("mercury", "venus", "mars", "jupiter")),
     axes={"characteristic_acceleration": REAL_ORBIT_AC, "alpha_max": REAL_ORBIT_ALPHA},
     description="the planar circle-to-circle counterparts of real-orbits: Earth's semi-major axis to Mercury's, "
-                "Venus's and Mars's, the same a_c x alpha_max grid",
+                "Venus's, Mars's and Jupiter's, the same a_c x alpha_max grid",
 )
 """The coplanar circles of the planets' J2000 semi-major axes over the grid of ``real-orbits`` (planar solver)."""
 

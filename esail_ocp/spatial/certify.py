@@ -1,9 +1,9 @@
 """Trust in a three-dimensional optimum: several starts, and a finer mesh.
 
-A converged NLP is a local optimum.  :func:`solve_from_starts` solves one transfer from several guesses that
+A converged NLP is a local optimum.  :func:`solve_from_starts` solves one transfer from five guesses that
 differ in flight time, departure longitude and out-of-plane thrust and keeps the shortest verified optimum;
-:func:`mesh_convergence` re-solves an optimum on meshes twice as fine at a tenth of the mesh tolerance and
-reports how far t_f moved.
+:func:`mesh_convergence` re-solves an optimum's arc structure on meshes twice as fine at a tenth of the mesh
+tolerance and reports how far t_f moved.
 """
 
 from __future__ import annotations
@@ -18,32 +18,33 @@ from esail_ocp.mintime.problem import Collocation
 from esail_ocp.spatial.guess import SpatialGuess, spiral_guess
 from esail_ocp.spatial.problem import OrbitTransfer
 from esail_ocp.spatial.result import OrbitTransferResult
-from esail_ocp.spatial.solver import DEFAULT_SPATIAL_NUMERICS, solve_orbit_transfer
+from esail_ocp.spatial.solver import DEFAULT_SPATIAL_NUMERICS, resolve_structure, solve_orbit_transfer
 
 __all__ = ["default_starts", "MultiStart", "solve_from_starts", "mesh_convergence"]
 
 
 def default_starts(problem: OrbitTransfer) -> dict[str, SpatialGuess]:
-    """Three lifted spirals (:func:`~esail_ocp.spatial.guess.spiral_guess`) that differ in every free choice.
+    """Five lifted spirals (:func:`~esail_ocp.spatial.guess.spiral_guess`) that differ in every free choice.
 
-    ``"spiral"``: the guessed flight time, in-plane thrust; ``"long"``: 1.25 times it, half the perpendicular
-    thrust out of the plane, and (for a free departure position) a departure 120 deg further on; ``"short"``:
-    0.85 times it, 0.8 of the perpendicular thrust out of the plane, a departure 240 deg further on.
+    ``(scale, departure shift [deg], out-of-plane share)`` of the guessed flight time, of the departure longitude
+    (for a free departure position only) and of the perpendicular thrust given to the normal direction:
+    ``spiral`` (1, 0, 0), ``long`` (1.25, 120, 0.5), ``short`` (0.85, 240, 0.8), ``opposite`` (1, 180, 0.3) and
+    ``slow`` (1.5, 60, 0).
     """
-    l0 = problem.departure_longitude
-    shifted = (lambda d: None) if l0 is not None else (lambda d: math.radians(d))
-    return {
-        "spiral": spiral_guess(problem),
-        "long": spiral_guess(problem, scale=1.25, start_longitude=shifted(120.0), out_of_plane=0.5),
-        "short": spiral_guess(problem, scale=0.85, start_longitude=shifted(240.0), out_of_plane=0.8),
-    }
+    free = problem.departure_longitude is None
+    choices = {"spiral": (1.0, 0.0, 0.0), "long": (1.25, 120.0, 0.5), "short": (0.85, 240.0, 0.8),
+               "opposite": (1.0, 180.0, 0.3), "slow": (1.5, 60.0, 0.0)}
+    return {name: spiral_guess(problem, scale=scale, start_longitude=math.radians(shift) if free else None,
+                               out_of_plane=share)
+            for name, (scale, shift, share) in choices.items()}
 
 
 @dataclass(frozen=True)
 class MultiStart:
     """The results of one transfer from several starts; ``best`` is the shortest verified one (or the first).
 
-    ``spread_days`` is the range of t_f [d] over the verified results (NaN with fewer than two).
+    ``spread_days`` is the range of t_f [d] over the verified results (NaN with fewer than two);
+    :meth:`reaching` counts the verified results within a tolerance of the best.
     """
 
     best: OrbitTransferResult
@@ -53,6 +54,11 @@ class MultiStart:
     def verified(self) -> dict[str, OrbitTransferResult]:
         """The verified results, by start."""
         return {k: r for k, r in self.results.items() if r.verified}
+
+    def reaching(self, tolerance_days: float = 1e-3) -> int:
+        """Verified results whose t_f is within ``tolerance_days`` of the best's."""
+        return sum(abs(r.flight_time_days - self.best.flight_time_days) <= tolerance_days
+                   for r in self.verified.values())
 
     @property
     def spread_days(self) -> float:
@@ -75,15 +81,15 @@ def solve_from_starts(problem: OrbitTransfer, numerics: Collocation | None = Non
 
 
 def mesh_convergence(result: OrbitTransferResult) -> tuple[OrbitTransferResult, float]:
-    """Re-solve ``result`` from itself on twice the intervals per revolution at a tenth of its mesh tolerance.
+    """Re-solve ``result``'s arc structure (:func:`~esail_ocp.spatial.solver.resolve_structure`) on twice the
+    phase intervals per revolution at a tenth of its mesh tolerance.
 
     Returns the finer result and ``|t_f(fine) - t_f|`` [d].
     """
     numerics = result.numerics if result.numerics is not None else DEFAULT_SPATIAL_NUMERICS
     heur = numerics.heuristics
     finer = dataclasses.replace(
-        numerics, intervals=2 * numerics.intervals, mesh_tolerance=numerics.mesh_tolerance / 10.0,
-        heuristics=dataclasses.replace(heur, intervals_per_revolution=2 * heur.intervals_per_revolution,
-                                       phase_intervals_per_revolution=2 * heur.phase_intervals_per_revolution))
-    fine = solve_orbit_transfer(result.problem, finer, result, result.coordinates)
+        numerics, mesh_tolerance=numerics.mesh_tolerance / 10.0,
+        heuristics=dataclasses.replace(heur, phase_intervals_per_revolution=2 * heur.phase_intervals_per_revolution))
+    fine = resolve_structure(result, finer)
     return fine, abs(fine.flight_time - result.flight_time) / DAY

@@ -159,7 +159,12 @@ class ConeSingular(Cone):
 
     name = "cone-singular"
     arc_kind = "singular"
-    smoothing: ClassVar[float] = 1e-5
+    smoothing: ClassVar[float] = 1e-4
+    """Weight of the control smoothing (``Phase.control_smoothing``), canonical.  Ten times the planar
+    ``Heuristics.singular_smoothing``: measured on Earth's orbit to Jupiter's at 1 mm/s^2 (a 1567-day singular
+    arc), at 1e-5 the singular phase's throttle chatters between 0 and 1 from node to node and the re-integration
+    misses p by 2.7e7 m; at 1e-4 the throttle falls smoothly from 0.30 to 0.12 and the optimum verifies
+    (``results/spatial``)."""
 
     def phase(self, problem: OrbitTransfer, mesh: Mesh, bounds: tuple[float, float]) -> Phase:
         base = super().phase(problem, mesh, bounds)

@@ -42,6 +42,9 @@ class SpatialPMP:
         Largest angle [rad] between the thrust direction and the one the primer asks for, on full-throttle nodes.
     worst_sign : float
         The largest wrong-sign ``|S| / max|S|`` of a mismatched node (0 without one).
+    singular_switching, singular_hamiltonian : float
+        On the inner nodes of the singular arcs (0 without one): the largest ``|S| / max|S|`` (S vanishes on a
+        singular arc) and the largest ``|H + 1|``.
     """
 
     switching: np.ndarray
@@ -50,6 +53,8 @@ class SpatialPMP:
     sign_mismatches: int
     direction_error: float
     worst_sign: float = 0.0
+    singular_switching: float = 0.0
+    singular_hamiltonian: float = 0.0
 
 
 def primer_check(solution: Solution, sets: list[SpatialControlSet], problem: OrbitTransfer, coordinates: str,
@@ -75,9 +80,11 @@ def primer_check(solution: Solution, sets: list[SpatialControlSet], problem: Orb
     fx = np.asarray(rhs.map(n)(states.T, filled.T, a_c_value)).T
     h = np.where(defined, np.sum(lam * fx, axis=1), np.nan)
     throttle = law.throttle(filled)
+    singular = np.concatenate([np.r_[False, np.full(ph.mesh.n_nodes - 2, cs.arc_kind == "singular"), False]
+                               for ph, cs in zip(solution.phases, sets)])
     scale = max(float(np.max(np.abs(s))), 1e-300)
-    thrusting = defined & (throttle > 0.5)
-    coasting = defined & (throttle < 0.5)
+    thrusting = defined & (throttle > 0.5) & ~singular
+    coasting = defined & (throttle < 0.5) & ~singular
     clear = switching_clear * scale
     wrong = (thrusting & (s < -clear)) | (coasting & (s > clear))
     mismatches = int(np.sum(wrong))
@@ -87,5 +94,7 @@ def primer_check(solution: Solution, sets: list[SpatialControlSet], problem: Orb
     cosines = np.sum(wanted[full] * filled[full], axis=1) / (
         np.linalg.norm(wanted[full], axis=1) * np.linalg.norm(filled[full], axis=1))
     direction = float(np.max(np.arccos(np.clip(cosines, -1.0, 1.0)))) if np.any(full) else 0.0
+    inner = singular & defined
     return SpatialPMP(s, h, float(np.nanmax(np.abs(h + 1.0))) if np.any(defined) else float("nan"), mismatches,
-                      direction, worst)
+                      direction, worst, float(np.max(np.abs(s[inner])) / scale) if np.any(inner) else 0.0,
+                      float(np.max(np.abs(h[inner] + 1.0))) if np.any(inner) else 0.0)

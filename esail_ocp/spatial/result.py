@@ -102,6 +102,8 @@ class OrbitTransferResult:
         figures = {} if pmp is None else {"hamiltonian_error": pmp.hamiltonian_error,
                                           "sign_mismatches": pmp.sign_mismatches,
                                           "worst_sign": pmp.worst_sign, "direction_error": pmp.direction_error,
+                                          "singular_switching": pmp.singular_switching,
+                                          "singular_hamiltonian": pmp.singular_hamiltonian,
                                           "insertion_rejected": bool(insertion_rejected)}
         return cls(problem, numerics, coordinates, bool(solution.success), solution.status,
                    float(solution.objective * SUN_AU.time), nodes.t * SUN_AU.time, mee, nodes.controls, tuple(arcs),
@@ -223,6 +225,9 @@ class OrbitTransferResult:
                                      f"{self.pmp['worst_sign']:.1e} of max|S|)"
                                      + ("; the arc it asks for, inserted, did not shorten t_f"
                                         if self.pmp.get("insertion_rejected") else "")))
+                if self.singular_arcs:
+                    lines.append(f"  singular arcs: max|S|/max|S| = {self.pmp.get('singular_switching', 0.0):.1e}, "
+                                 f"|H + 1| <= {self.pmp.get('singular_hamiltonian', 0.0):.1e} on their inner nodes")
         lines.append(f"  {self.verification.message}")
         lines.append(f"  {'VERIFIED' if self.verified else 'NOT VERIFIED'}")
         return "\n".join(lines)

@@ -42,7 +42,7 @@ from esail_ocp.spatial.problem import OrbitTransfer
 from esail_ocp.spatial.result import OrbitTransferResult
 from esail_ocp.spatial.verify import SpatialVerification, verify_solution
 
-__all__ = ["solve_orbit_transfer", "DEFAULT_SPATIAL_NUMERICS", "SpatialSolver"]
+__all__ = ["solve_orbit_transfer", "resolve_structure", "DEFAULT_SPATIAL_NUMERICS", "SpatialSolver"]
 
 DEFAULT_SPATIAL_NUMERICS = Collocation(max_refinements=0, phase_refinements=4)
 """The numerics of the three-dimensional solver: the planar defaults with up to four refinements of the phases."""
@@ -416,6 +416,34 @@ def solve_orbit_transfer(problem: OrbitTransfer, numerics: Collocation | None = 
                    time.perf_counter() - tic, insertion_rejected)
 
 
+def resolve_structure(result: OrbitTransferResult, numerics: Collocation,
+                      log: Callable[[str], None] | None = None) -> OrbitTransferResult:
+    """Re-solve the arc structure of ``result`` (its arcs, from its trajectory) with ``numerics``: the mesh check.
+
+    Unlike a solve warm-started from ``result``, which reads the structure off a new single-phase solution and may
+    land on another local optimum, this keeps the arcs (their number and kinds; durations free as in the
+    pipeline), so that a change of t_f measures the mesh alone.  A result without arcs is solved again as it was
+    (a single phase).
+    """
+    problem, coordinates = result.problem, result.coordinates
+    log = log or (lambda line: None)
+    tic = time.perf_counter()
+    guess = result.as_guess()
+    initial = _initial(problem, coordinates, float(guess.states[0, 5]))
+    nodes = _Nodes(guess.t, _to_coordinates(guess.states, coordinates), guess.controls)
+    if not result.arcs:
+        return solve_orbit_transfer(problem, numerics, result, coordinates, log)
+    arcs = [(a.kind, a.start / SUN_AU.time, a.duration / SUN_AU.time) for a in result.arcs]
+    structured = _resolve(arcs, nodes, problem, numerics, coordinates, initial, log)
+    if structured is None:
+        failed = Solution(False, "the structure re-solve failed", 0, float("nan"), ())
+        return _result(problem, numerics, coordinates, failed, [], float("nan"), 0, time.perf_counter() - tic, False)
+    solution, sets = structured
+    mesh_error = max(float(np.max(e)) for e in _errors(solution, sets, problem))
+    return _result(problem, numerics, coordinates, solution, sets, mesh_error, solution.iterations,
+                   time.perf_counter() - tic, False)
+
+
 def _result(problem, numerics, coordinates, solution, sets, mesh_error, iterations, wall,
             insertion_rejected: bool) -> OrbitTransferResult:
     a_c = SpatialControlSet.parameters(problem)[0]
@@ -425,10 +453,17 @@ def _result(problem, numerics, coordinates, solution, sets, mesh_error, iteratio
                                           numerics.verify_tolerance)
         pmp = primer_check(solution, sets, problem, coordinates, numerics.heuristics.switching_clear) \
             if solution.success else None
+        heur = numerics.heuristics
         if pmp is not None and pmp.sign_mismatches and not insertion_rejected:  # the PMP verdict is part of it
             verification = dataclasses.replace(
                 verification, ok=False, message=f"{verification.message}; minimum principle violated: switching "
                                                 f"function of the wrong sign at {pmp.sign_mismatches} nodes")
+        if pmp is not None and (pmp.singular_switching > heur.singular_switching
+                                or pmp.singular_hamiltonian > heur.singular_hamiltonian):
+            verification = dataclasses.replace(
+                verification, ok=False, message=f"{verification.message}; singular arc fails the minimum principle: "
+                                                f"max|S|/max|S| = {pmp.singular_switching:.1e}, |H + 1| = "
+                                                f"{pmp.singular_hamiltonian:.1e}")
     else:
         verification, pmp = SpatialVerification.unverified(solution.status), None
     nodes = _Nodes.of(solution, sets) if solution.phases else None
@@ -466,8 +501,11 @@ class SpatialSolver:
 
     options: Any = None
     result_type: ClassVar[type] = OrbitTransferResult
-    source_modules: ClassVar[tuple[str, ...]] = ("esail_ocp.spatial", "esail_ocp.orbits", "esail_ocp.collocation",
-                                                 "esail_ocp.dynamics")
+    source_modules: ClassVar[tuple[str, ...]] = (
+        "esail_ocp.spatial.problem", "esail_ocp.spatial.controls", "esail_ocp.spatial.guess",
+        "esail_ocp.spatial.solver", "esail_ocp.spatial.pmp", "esail_ocp.spatial.verify", "esail_ocp.spatial.result",
+        "esail_ocp.orbits", "esail_ocp.collocation", "esail_ocp.dynamics", "esail_ocp.mintime")
+    """The code a case's optimum depends on (not the figures, nor the several-starts wrapper of certify.py)."""
 
     def __call__(self, problem: OrbitTransfer, warm_start: Any = None) -> OrbitTransferResult:
         guess = None

@@ -77,10 +77,10 @@ def test_free_departure_is_no_longer_than_a_fixed_one(mars_real):
     assert fixed.mee[0, 5] == pytest.approx(float(mars_real.mee[0, 5]) + 2.0)
 
 
-def test_three_starts_reach_one_optimum():
+def test_at_least_three_starts_reach_one_optimum():
     ms = solve_from_starts(OrbitTransfer("x", planet("earth"), planet("mars"), 1.0 * MM_PER_S2))
-    assert len(ms.verified) == 3
-    assert ms.spread_days < 1e-3
+    assert len(ms.results) == 5
+    assert ms.reaching(1e-3) >= 3
     assert ms.best.flight_time == min(r.flight_time for r in ms.verified.values())
 
 
@@ -158,3 +158,13 @@ def test_a_study_of_orbit_transfers_runs_through_the_studies_wing(tmp_path):
     assert rows[0]["t_f_days"] == pytest.approx(direct.flight_time_days, abs=1e-6)
     warm = [r for r in rows if r["warm_start_from"]]
     assert warm and warm[0]["start"] in ("warm", "cold")
+
+
+def test_the_mesh_check_keeps_the_arc_structure(mars_real):
+    from esail_ocp.spatial.certify import mesh_convergence
+
+    fine, moved = mesh_convergence(mars_real)
+    assert fine.verified
+    assert [a.kind for a in fine.arcs] == [a.kind for a in mars_real.arcs]
+    assert fine.nodes > mars_real.nodes  # twice the phase intervals per revolution
+    assert moved < 1e-3

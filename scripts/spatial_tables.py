@@ -1,0 +1,236 @@
+"""The tables and figures of the three-dimensional orbit transfers (results/spatial, and a block of README.md).
+
+Two parts, each writing only from data it has just computed or read:
+
+``certify``
+    Earth's J2000 orbit to Mars's, Venus's and Mercury's at a_c = 0.1, 0.3 and 1 mm/s^2 (alpha_max 30 deg):
+    each solved from the three starts of :func:`esail_ocp.spatial.certify.default_starts` (the shortest verified
+    optimum kept), the kept one re-solved on a mesh twice as fine (:func:`~esail_ocp.spatial.certify.mesh_convergence`),
+    and the planar circle-to-circle transfer between the two semi-major axes solved for comparison.  Writes
+    ``results/spatial/certified.json``.
+``render``
+    From ``results/spatial/certified.json`` and the summaries of the studies ``real-orbits`` and
+    ``circle-orbits`` (``results/studies/*/summary.csv``): ``results/spatial/README.md`` (the certified table, the
+    real-against-circle table along a_c, the alpha_max table), the README block between
+    ``<!-- spatial-table:begin -->`` and ``<!-- spatial-table:end -->``, and two figures.
+
+Usage::
+
+    python scripts/spatial_tables.py            # both
+    python scripts/spatial_tables.py render     # the tables and figures only
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import re
+import sys
+import time
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+OUT = REPO / "results" / "spatial"
+CERTIFIED = OUT / "certified.json"
+BEGIN, END = "<!-- spatial-table:begin -->", "<!-- spatial-table:end -->"
+BODIES = ("mars", "venus", "mercury")
+"""The certified table's targets (the issue's three); the studies' tables and figures add Jupiter."""
+STUDY_BODIES = ("mercury", "venus", "mars", "jupiter")
+ACCELERATIONS = (0.1, 0.3, 1.0)
+
+
+def certify() -> None:
+    from esail_ocp.constants import MM_PER_S2
+    from esail_ocp.mintime import solve_min_time
+    from esail_ocp.orbits import planet
+    from esail_ocp.problems import EARTH_MARS
+    from esail_ocp.spatial import OrbitTransfer
+    from esail_ocp.spatial.certify import mesh_convergence, solve_from_starts
+
+    rows = []
+    for body in BODIES:
+        for ac in ACCELERATIONS:
+            tic = time.perf_counter()
+            problem = OrbitTransfer(f"earth-{body}-orbit", planet("earth"), planet(body), ac * MM_PER_S2)
+            starts = solve_from_starts(problem)
+            best = starts.best
+            fine, moved = mesh_convergence(best)
+            circles = solve_min_time(EARTH_MARS.with_overrides(
+                name=f"earth-{body}-circles", initial_radius=planet("earth").semi_major_axis,
+                target_radius=planet(body).semi_major_axis, characteristic_acceleration=ac * MM_PER_S2))
+            kinds = [a.kind for a in best.arcs]
+            row = {
+                "target": body, "a_c_mm_s2": ac, "t_f_days": best.flight_time_days, "verified": best.verified,
+                "starts": {k: {"t_f_days": r.flight_time_days, "verified": r.verified}
+                           for k, r in starts.results.items()},
+                "starts_verified": len(starts.verified), "starts_reaching": starts.reaching(1e-3),
+                "spread_days": starts.spread_days,
+                "fine_t_f_days": fine.flight_time_days, "fine_verified": fine.verified, "mesh_moved_days": moved,
+                "thrust_arcs": kinds.count("thrust"), "coast_arcs": kinds.count("coast"),
+                "singular_arcs": kinds.count("singular"), "revolutions": best.revolutions,
+                "hamiltonian_error": best.pmp.get("hamiltonian_error"),
+                "miss_p_m": best.verification.miss.get("p"),
+                "circles_t_f_days": circles.flight_time / 86400.0, "circles_verified": bool(circles.verification.ok),
+                "wall_s": time.perf_counter() - tic,
+            }
+            rows.append(row)
+            each = ", ".join(f"{k} {v['t_f_days']:.4f}{'' if v['verified'] else '?'}" for k, v in row["starts"].items())
+            print(f"{body:8s} {ac:4.1f}: {row['t_f_days']:10.4f} d, {row['starts_verified']} starts verified, "
+                  f"{row['starts_reaching']} at the best, finer mesh {moved:.1e} d, circles "
+                  f"{row['circles_t_f_days']:.4f} d; {each}", flush=True)
+    OUT.mkdir(parents=True, exist_ok=True)
+    CERTIFIED.write_text(json.dumps({"rows": rows}, indent=1) + "\n")
+
+
+def _certified_table(rows: list[dict]) -> str:
+    lines = ["| target orbit | a_c [mm/s^2] | t_f [d] | arcs (thrust/coast/singular) | revolutions | starts verified "
+             "| starts at t_f (1e-3 d) | finer mesh [d] | circles t_f [d] | real - circles [d] |",
+             "|---|---:|---:|---|---:|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        mark = "" if r["verified"] and r["fine_verified"] else " (not verified)"
+        lines.append(
+            f"| {r['target'].capitalize()} | {r['a_c_mm_s2']:g} | {r['t_f_days']:.3f}{mark} | "
+            f"{r['thrust_arcs']}/{r['coast_arcs']}/{r['singular_arcs']} | {r['revolutions']:.2f} | "
+            f"{r['starts_verified']}/{len(r['starts'])} | {r['starts_reaching']} | {_small(r['mesh_moved_days'])} | "
+            f"{r['circles_t_f_days']:.3f} | {r['t_f_days'] - r['circles_t_f_days']:+.3f} |")
+    return "\n".join(lines)
+
+
+def _small(value) -> str:
+    return "-" if value is None or not math.isfinite(value) else f"{value:.1e}"
+
+
+def _study(name: str) -> list[dict]:
+    from esail_ocp.studies import read_summary
+
+    folder = REPO / "results" / "studies" / name
+    return read_summary(folder) if (folder / "summary.csv").exists() else []
+
+
+def _key(record: dict, with_alpha: bool = True) -> tuple:
+    body = record["problem"].split("-")[1]
+    return (body, float(record["a_c_mm_s2"])) + ((float(record["alpha_max_deg"]),) if with_alpha else ())
+
+
+def _gap_table(real: list[dict], circles: list[dict]) -> str:
+    by = {_key(r): r for r in circles}
+    lines = ["| target | a_c [mm/s^2] | real orbit t_f [d] | circles t_f [d] | real / circles |",
+             "|---|---:|---:|---:|---:|"]
+    for r in sorted((r for r in real if float(r["alpha_max_deg"]) == 30.0), key=lambda r: _key(r)):
+        c = by.get(_key(r))
+        if c is None:
+            continue
+        ok = r["status"] == "ok" and c["status"] == "ok"
+        ratio = float(r["t_f_days"]) / float(c["t_f_days"]) if ok else math.nan
+        lines.append(f"| {_key(r)[0].capitalize()} | {float(r['a_c_mm_s2']):.4g} | "
+                     f"{_days(r)} | {_days(c)} | {ratio:.4f} |")
+    return "\n".join(lines)
+
+
+def _days(record: dict) -> str:
+    return f"{float(record['t_f_days']):.2f}" if record["status"] == "ok" else f"({record['status']})"
+
+
+def _alpha_table(real: list[dict]) -> str:
+    alphas = sorted({float(r["alpha_max_deg"]) for r in real})
+    lines = ["| target | a_c [mm/s^2] | " + " | ".join(f"{a:g} deg" for a in alphas) + " |",
+             "|---|---:|" + "---:|" * len(alphas)]
+    by = {_key(r): r for r in real}
+    for body in STUDY_BODIES:
+        for ac in sorted({float(r["a_c_mm_s2"]) for r in real}):
+            cells = [by.get((body, ac, a)) for a in alphas]
+            if all(c is None for c in cells):
+                continue
+            lines.append(f"| {body.capitalize()} | {ac:.4g} | " + " | ".join(
+                "" if c is None else _days(c) for c in cells) + " |")
+    return "\n".join(lines)
+
+
+def _figures(real: list[dict], circles: list[dict]) -> list[Path]:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out = []
+    fig, ax = plt.subplots(figsize=(6.4, 4.2), constrained_layout=True)
+    for body, colour in zip(STUDY_BODIES, ("tab:gray", "tab:orange", "tab:red", "tab:brown")):
+        for records, style, label in ((real, "-o", "real orbit"), (circles, "--s", "circles")):
+            pts = sorted((float(r["a_c_mm_s2"]), float(r["t_f_days"])) for r in records
+                         if _key(r)[0] == body and float(r["alpha_max_deg"]) == 30.0 and r["status"] == "ok")
+            if pts:
+                ax.loglog(*zip(*pts), style, color=colour, ms=3.5, lw=1.0, label=f"{body.capitalize()}, {label}")
+    ax.set_xlabel(r"$a_c$ [mm/s$^2$]")
+    ax.set_ylabel(r"$t_f$ [days]")
+    ax.set_title(r"Minimum time from Earth's orbit, $\alpha_{max} = 30^\circ$: real orbits and circles")
+    ax.grid(True, which="both", lw=0.3, alpha=0.5)
+    ax.legend(fontsize=7, loc="upper right")
+    path = OUT / "tf_real_vs_circles.png"
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    out.append(path)
+
+    fig, axes = plt.subplots(1, len(STUDY_BODIES), figsize=(12.0, 3.4), constrained_layout=True, sharey=False)
+    for ax, body in zip(axes, STUDY_BODIES):
+        for ac in sorted({float(r["a_c_mm_s2"]) for r in real})[::2]:
+            pts = sorted((float(r["alpha_max_deg"]), float(r["t_f_days"])) for r in real
+                         if _key(r)[0] == body and float(r["a_c_mm_s2"]) == ac and r["status"] == "ok")
+            if pts:
+                ax.semilogy(*zip(*pts), "-o", ms=3, lw=1.0, label=f"{ac:.3g} mm/s$^2$")
+        ax.set_title(f"Earth to {body.capitalize()}'s orbit", fontsize=9)
+        ax.set_xlabel(r"$\alpha_{max}$ [deg]")
+        ax.grid(True, which="both", lw=0.3, alpha=0.5)
+    axes[0].set_ylabel(r"$t_f$ [days]")
+    axes[-1].legend(fontsize=7, title=r"$a_c$", title_fontsize=7)
+    path = OUT / "tf_alpha_max.png"
+    fig.savefig(path, dpi=130)
+    plt.close(fig)
+    out.append(path)
+    return out
+
+
+def render() -> None:
+    rows = json.loads(CERTIFIED.read_text())["rows"]
+    real, circles = _study("real-orbits"), _study("circle-orbits")
+    table = _certified_table(rows)
+    readme = REPO / "README.md"
+    text = readme.read_text()
+    if BEGIN in text:
+        readme.write_text(re.sub(re.escape(BEGIN) + ".*?" + re.escape(END), f"{BEGIN}\n{table}\n{END}", text,
+                                 flags=re.S))
+    parts = ["# Three-dimensional orbit transfers: results", "",
+             "Written by `python scripts/spatial_tables.py` from `certified.json` (its `certify` step) and the studies "
+             "`real-orbits` and `circle-orbits` (`esail-ocp study real-orbits`, `esail-ocp study circle-orbits`). "
+             "Earth's and the planets' orbits are Standish's J2000 mean elements; arrival anywhere on the target "
+             "orbit, departure anywhere on Earth's.", "",
+             "## Certified optima, alpha_max = 30 deg", "",
+             "Each from five starts (shortest verified kept; starts at t_f: how many verified starts reached it to "
+             "1e-3 d), re-solved on "
+             "a mesh twice as fine at a tenth of the mesh tolerance (finer mesh: how far t_f moved); circles: the "
+             "planar circle-to-circle transfer between the two semi-major axes.", "", table, ""]
+    if real and circles:
+        n_ok = sum(r["status"] == "ok" for r in real)
+        parts += ["## Real orbits against circles along a_c, alpha_max = 30 deg", "",
+                  f"From the studies (real-orbits: {n_ok} of {len(real)} cases ok).", "",
+                  _gap_table(real, circles), "", "![t_f against a_c](tf_real_vs_circles.png)", "",
+                  "## t_f [d] against alpha_max (real orbits)", "", _alpha_table(real), "",
+                  "![t_f against alpha_max](tf_alpha_max.png)", ""]
+        _figures(real, circles)
+    (OUT / "README.md").write_text("\n".join(parts))
+    print(f"wrote {OUT / 'README.md'}" + (" and the README block" if BEGIN in text else ""))
+
+
+def main(argv: list[str] | None = None) -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("step", nargs="?", choices=("certify", "render", "all"), default="all")
+    args = parser.parse_args(argv)
+    sys.path.insert(0, str(REPO))
+    if args.step in ("certify", "all"):
+        certify()
+    if args.step in ("render", "all"):
+        render()
+
+
+if __name__ == "__main__":
+    main()
