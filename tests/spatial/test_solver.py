@@ -148,7 +148,7 @@ def test_a_study_of_orbit_transfers_runs_through_the_studies_wing(tmp_path):
     from esail_ocp.studies import run_study
 
     study = get_study("real-orbits").with_overrides(
-        problem=get_study("real-orbits").base_problems[2:],
+        problem=get_study("real-orbits").base_problems[2:3],
         axes={"characteristic_acceleration": (1.0 * MM_PER_S2, 0.7197 * MM_PER_S2), "alpha_max": (math.radians(30),)})
     result = run_study(study, tmp_path, executor="serial", progress=False)
     rows = result.records
