@@ -187,6 +187,7 @@ REAL_ORBITS = Study(
     compare_cold=True,
     options=DEFAULT_SPATIAL_NUMERICS,
     solver=SpatialSolver,
+    refine=Refinement(indicators=(), cross_solve=False),
     description="three-dimensional transfers from Earth's orbit to Mercury's, Venus's, Mars's and Jupiter's (J2000 "
                 "mean elements), a_c 0.1-1 mm/s^2 (8 values) x alpha_max 15-35 deg (5 values); warm and cold, the "
                 "shorter kept",
@@ -194,7 +195,9 @@ REAL_ORBITS = Study(
 """Earth's J2000 orbit to Mercury's, Venus's, Mars's and Jupiter's (eccentric, inclined), 8 a_c x 5 alpha_max.
 
 Every case is solved warm from its a_c neighbour (stretched in time by the a_c ratio) and cold from the lifted
-spiral, keeping the shorter verified optimum.
+spiral, keeping the shorter verified optimum; then every case whose t_f grows with a_c or alpha_max, and every
+failed case, is re-solved from its neighbours (``Refinement(indicators=(), cross_solve=False)``: the repairs,
+no bisection).
 """
 
 CIRCLE_ORBITS = Study(
@@ -204,10 +207,12 @@ CIRCLE_ORBITS = Study(
                                             target_radius=planet(body).semi_major_axis)
                   for body in ("mercury", "venus", "mars", "jupiter")),
     axes={"characteristic_acceleration": REAL_ORBIT_AC, "alpha_max": REAL_ORBIT_ALPHA},
+    refine=Refinement(indicators=(), cross_solve=False),
     description="the planar circle-to-circle counterparts of real-orbits: Earth's semi-major axis to Mercury's, "
                 "Venus's, Mars's and Jupiter's, the same a_c x alpha_max grid",
 )
-"""The coplanar circles of the planets' J2000 semi-major axes over the grid of ``real-orbits`` (planar solver)."""
+"""The coplanar circles of the planets' J2000 semi-major axes over the grid of ``real-orbits`` (planar solver), with
+the same repairs."""
 
 STUDIES: dict[str, Study] = {s.name: s for s in (AC_SWEEP, ALPHA_MAX_SWEEP, PHASED_MARS, THRUST_MODELS_STUDY,
                                                  EQ5_BANDS, EQ5_MAP_RADIUS, EQ5_MAP_ALPHA, REAL_ORBITS,

@@ -231,13 +231,8 @@ def _merged(arcs: list[tuple[str, float, float]]) -> list[tuple[str, float, floa
 
 def _structure(solution: Solution, problem: OrbitTransfer, numerics: Collocation, coordinates: str,
                initial: tuple, log: Callable[[str], None]) -> tuple[Solution, list[SpatialControlSet], bool] | None:
-    """The multi-phase re-solve of the arc structure of a single-phase ``solution``, and whether an insertion the
-    switching function asked for was tried and did not shorten t_f; None if it fails.
-
-    Then, at most ``max_insertions`` times, where the switching function has the wrong sign for its arc
-    (:func:`~esail_ocp.spatial.pmp.primer_check`) the arc it asks for is inserted there and the structure
-    re-solved; the new structure is kept if it shortens t_f by ``min_gain`` of t_f.
-    """
+    """The multi-phase re-solve of the arc structure of a single-phase ``solution``, then the insertions
+    (:func:`_with_insertions`); None if it fails."""
     heur = numerics.heuristics
     law = SPATIAL_LAWS[problem.thrust_model]
     nodes = _Nodes.of(solution, [law.free(coordinates)])
@@ -246,6 +241,20 @@ def _structure(solution: Solution, problem: OrbitTransfer, numerics: Collocation
         log(f"  {len(found)} arcs: no multi-phase re-solve")
         return None
     arcs = _merged([(kind, start, end - start) for kind, start, end in found])
+    return _with_insertions(arcs, nodes, problem, numerics, coordinates, initial, log)
+
+
+def _with_insertions(arcs: list[tuple[str, float, float]], nodes: _Nodes, problem: OrbitTransfer,
+                     numerics: Collocation, coordinates: str, initial: tuple,
+                     log: Callable[[str], None]) -> tuple[Solution, list[SpatialControlSet], bool] | None:
+    """Solve the structure ``arcs`` (:func:`_resolve`), and whether an insertion the switching function asked for
+    was tried and did not shorten t_f; None if it fails.
+
+    At most ``max_insertions`` times, where the switching function has the wrong sign for its arc
+    (:func:`~esail_ocp.spatial.pmp.primer_check`) the arc it asks for is inserted there and the structure
+    re-solved; the new structure is kept if it shortens t_f by ``min_gain`` of t_f.
+    """
+    heur = numerics.heuristics
     current = _resolve(arcs, nodes, problem, numerics, coordinates, initial, log)
     rejected = False
     for _ in range(heur.max_insertions if current is not None else 0):
@@ -421,8 +430,9 @@ def resolve_structure(result: OrbitTransferResult, numerics: Collocation,
     """Re-solve the arc structure of ``result`` (its arcs, from its trajectory) with ``numerics``: the mesh check.
 
     Unlike a solve warm-started from ``result``, which reads the structure off a new single-phase solution and may
-    land on another local optimum, this keeps the arcs (their number and kinds; durations free as in the
-    pipeline), so that a change of t_f measures the mesh alone.  A result without arcs is solved again as it was
+    land on another local optimum, this starts from the arcs (their number and kinds; durations free as in the
+    pipeline, and the insertions the switching function asks for, as in the pipeline), so that a change of t_f
+    measures the mesh alone.  A result without arcs is solved again as it was
     (a single phase).
     """
     problem, coordinates = result.problem, result.coordinates
@@ -434,14 +444,14 @@ def resolve_structure(result: OrbitTransferResult, numerics: Collocation,
     if not result.arcs:
         return solve_orbit_transfer(problem, numerics, result, coordinates, log)
     arcs = [(a.kind, a.start / SUN_AU.time, a.duration / SUN_AU.time) for a in result.arcs]
-    structured = _resolve(arcs, nodes, problem, numerics, coordinates, initial, log)
+    structured = _with_insertions(arcs, nodes, problem, numerics, coordinates, initial, log)
     if structured is None:
         failed = Solution(False, "the structure re-solve failed", 0, float("nan"), ())
         return _result(problem, numerics, coordinates, failed, [], float("nan"), 0, time.perf_counter() - tic, False)
-    solution, sets = structured
+    solution, sets, rejected = structured
     mesh_error = max(float(np.max(e)) for e in _errors(solution, sets, problem))
     return _result(problem, numerics, coordinates, solution, sets, mesh_error, solution.iterations,
-                   time.perf_counter() - tic, False)
+                   time.perf_counter() - tic, rejected)
 
 
 def _result(problem, numerics, coordinates, solution, sets, mesh_error, iterations, wall,

@@ -168,3 +168,14 @@ def test_the_mesh_check_keeps_the_arc_structure(mars_real):
     assert [a.kind for a in fine.arcs] == [a.kind for a in mars_real.arcs]
     assert fine.nodes > mars_real.nodes  # twice the phase intervals per revolution
     assert moved < 1e-3
+
+
+@pytest.mark.slow
+def test_a_singular_arc_in_three_dimensions_is_certified():
+    """Earth's orbit to Jupiter's at 1 mm/s^2: a 1500-day singular arc, smoothed and checked (about 50 s)."""
+    result = solve_orbit_transfer(OrbitTransfer("j", planet("earth"), planet("jupiter"), 1.0 * MM_PER_S2))
+    assert result.verified, result.summary()
+    assert result.singular_arcs == 1
+    singular = next(a for a in result.arcs if a.kind == "singular")
+    assert singular.duration > 1000 * 86400.0 and singular.throttle_max < 0.95  # an intermediate throttle
+    assert result.pmp["singular_switching"] <= 1e-3 and result.pmp["singular_hamiltonian"] <= 1e-3
