@@ -190,6 +190,40 @@ def _figures(real: list[dict], circles: list[dict]) -> list[Path]:
     return out
 
 
+BENCH = REPO / "results" / "benchmarks" / "spatial.json"
+
+
+def _bench_tables() -> list[str]:
+    """The coordinate comparison, the cold time and the cost per revolution, from ``benchmarks/bench_spatial.py``."""
+    if not BENCH.exists():
+        return []
+    data = json.loads(BENCH.read_text())
+    lines = ["| target orbit | a_c [mm/s^2] | MEE t_f [d] | MEE verified | MEE iterations | MEE wall [s] "
+             "| Cartesian t_f [d] | Cartesian verified | Cartesian iterations | Cartesian wall [s] |",
+             "|---|---:|---:|---|---:|---:|---:|---|---:|---:|"]
+    for r in data["coordinates"]:
+        m, c = r["mee"], r["cartesian"]
+        lines.append(f"| {r['target'].capitalize()} | {r['a_c_mm_s2']:g} | {m['t_f_days']:.4f} | "
+                     f"{'yes' if m['verified'] else 'no'} | {m['first_iterations']} | {m['wall_s']:.2f} | "
+                     f"{c['t_f_days']:.4f} | {'yes' if c['verified'] else 'no'} | {c['first_iterations']} | "
+                     f"{c['wall_s']:.2f} |")
+    cold = ", ".join(f"{r['wall_s']:.2f}" for r in data["cold_earth_mars"])
+    revs = ["| case | planar [s] | planar revolutions | 3-D [s] | 3-D revolutions | 3-D / planar per revolution |",
+            "|---|---:|---:|---:|---:|---:|"]
+    for r in data["per_revolution"]:
+        revs.append(f"| {r['case']} | {r['planar_wall_s']:.2f} | {r['planar_revolutions']:.2f} | "
+                    f"{r['spatial_wall_s']:.2f} | {r['spatial_revolutions']:.2f} | {r['ratio']:.1f} |")
+    return ["## Speed and the two coordinate sets", "",
+            "From `python benchmarks/bench_spatial.py --record results/benchmarks/spatial.json`. Equinoctial "
+            "elements (MEE) against Cartesian states on the nine transfers with the departure fixed at a true "
+            "longitude of 1 rad (a Cartesian NLP needs a fixed departure; iterations: Ipopt's on the first mesh):",
+            "", "\n".join(lines), "",
+            f"Cold Earth's orbit to Mars's at 0.1 mm/s^2, departure free, in a fresh process [s]: {cold} "
+            f"(median {data['cold_median_s']:.2f}).", "",
+            "Cost per revolution against the planar solver, each solve warm (its NLPs built before):", "",
+            "\n".join(revs), ""]
+
+
 def render() -> None:
     rows = json.loads(CERTIFIED.read_text())["rows"]
     real, circles = _study("real-orbits"), _study("circle-orbits")
@@ -217,6 +251,7 @@ def render() -> None:
                   "## t_f [d] against alpha_max (real orbits)", "", _alpha_table(real), "",
                   "![t_f against alpha_max](tf_alpha_max.png)", ""]
         _figures(real, circles)
+    parts += _bench_tables()
     (OUT / "README.md").write_text("\n".join(parts))
     print(f"wrote {OUT / 'README.md'}" + (" and the README block" if BEGIN in text else ""))
 
