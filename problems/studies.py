@@ -21,6 +21,8 @@ outputs go to ``results/studies/NAME/``.
 - ``real-orbits``: three-dimensional transfers from Earth's orbit to Mercury's,
   Venus's, Mars's and Jupiter's real (eccentric, inclined) orbits, a_c against alpha_max;
   ``circle-orbits``: their planar circle-to-circle counterparts.
+- ``launch-window-mars``, ``launch-window-venus``: rendezvous with the planet itself (ERFA), 32 departure dates
+  2028-2034 against a_c = 0.1 and 1 mm/s^2.
 
 References
 ----------
@@ -37,18 +39,22 @@ import math
 import numpy as np
 
 from esail_ocp.constants import AU, MM_PER_S2
+from esail_ocp.ephemeris import iso_date, parse_date
 from esail_ocp.orbits import planet
+from esail_ocp.rendezvous.solver import RendezvousSolver
 from esail_ocp.spatial.solver import DEFAULT_SPATIAL_NUMERICS, SpatialSolver
 from esail_ocp.studies.definition import Study
 from esail_ocp.studies.refine import Refinement
 from esail_ocp.validation import lookup
 
 from .orbit_transfers import EARTH_JUPITER_ORBIT, EARTH_MARS_ORBIT, EARTH_MERCURY_ORBIT, EARTH_VENUS_ORBIT
+from .rendezvous import EARTH_MARS_RENDEZVOUS, EARTH_VENUS_RENDEZVOUS
 from .transfers import EARTH_MARS, EARTH_MARS_PHASED, EARTH_VENUS
 
 __all__ = ["AC_SWEEP", "ALPHA_MAX_SWEEP", "EARTH_CIRCULAR", "EQ5_MAP_ALPHA", "EQ5_MAP_RADIUS", "MAP_RADII_AU",
            "PHASED_MARS", "THRUST_MODELS_STUDY", "EARTH_MARS_HUO2018",
            "EARTH_VENUS_HUO2018", "REAL_ORBITS", "CIRCLE_ORBITS", "REAL_ORBIT_AC", "REAL_ORBIT_ALPHA", "STUDIES",
+           "LAUNCH_WINDOW_MARS", "LAUNCH_WINDOW_VENUS", "WINDOW_DATES", "WINDOW_AC",
            "get_study"]
 
 
@@ -214,9 +220,31 @@ CIRCLE_ORBITS = Study(
 """The coplanar circles of the planets' J2000 semi-major axes over the grid of ``real-orbits`` (planar solver), with
 the same repairs."""
 
+WINDOW_DATES: tuple[str, ...] = tuple(iso_date(parse_date("2028-01-01") + 70.0 * k) for k in range(32))
+"""Departure dates of the launch-window studies: every 70 days from 2028-01-01 to 2034-01-20 (32 dates, TDB)."""
+WINDOW_AC: tuple[float, ...] = (0.1 * MM_PER_S2, 1.0 * MM_PER_S2)
+"""a_c of the launch-window studies [m/s^2]: the paper's 0.1 mm/s^2 and ten times it."""
+
+
+def _launch_window(name: str, base) -> Study:
+    return Study(
+        name=name, problem=base, axes={"characteristic_acceleration": WINDOW_AC, "departure_date": WINDOW_DATES},
+        continuation_axis="departure_date", descending=False, chain_length=8, compare_cold=True,
+        options=DEFAULT_SPATIAL_NUMERICS, solver=RendezvousSolver,
+        refine=Refinement(indicators=(), cross_solve=False, relax=True),
+        description=f"rendezvous with {base.target_body.title()} itself (ERFA ephemeris), leaving Earth on 32 dates "
+                    "2028-2034 (every 70 d), a_c 0.1 and 1 mm/s^2; warm from the previous date and cold, the "
+                    "shorter kept, then relaxed from the neighbouring dates")
+
+
+LAUNCH_WINDOW_MARS = _launch_window("launch-window-mars", EARTH_MARS_RENDEZVOUS)
+"""Earth-Mars launch windows: t_f against the departure date, 2028-2034, a_c = 0.1 and 1 mm/s^2."""
+LAUNCH_WINDOW_VENUS = _launch_window("launch-window-venus", EARTH_VENUS_RENDEZVOUS)
+"""Earth-Venus launch windows: t_f against the departure date, 2028-2034, a_c = 0.1 and 1 mm/s^2."""
+
 STUDIES: dict[str, Study] = {s.name: s for s in (AC_SWEEP, ALPHA_MAX_SWEEP, PHASED_MARS, THRUST_MODELS_STUDY,
                                                  EQ5_BANDS, EQ5_MAP_RADIUS, EQ5_MAP_ALPHA, REAL_ORBITS,
-                                                 CIRCLE_ORBITS)}
+                                                 CIRCLE_ORBITS, LAUNCH_WINDOW_MARS, LAUNCH_WINDOW_VENUS)}
 """All shipped studies, by name."""
 
 

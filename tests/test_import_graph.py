@@ -18,9 +18,11 @@ WINGS = [  # lowest first; a module belongs to the longest prefix that names it
     ("esail_ocp.constants", 0), ("esail_ocp.validation", 0), ("esail_ocp.interrupts", 0),
     ("esail_ocp.dynamics", 1),
     ("esail_ocp.orbits", 1),
+    ("esail_ocp.ephemeris", 2),  # dates and where the bodies are: on orbits (Kepler) or from ERFA
     ("esail_ocp.collocation", 2),
     ("esail_ocp.mintime", 3),
     ("esail_ocp.spatial", 3),  # the three-dimensional orbit transfers, beside the planar solver
+    ("esail_ocp.rendezvous", 3),  # the rendezvous with a body at a date: the spatial pipeline, other ends
     ("esail_ocp.problems", 4),  # the named transfers: a study may name its transfer
     ("esail_ocp.studies", 5),
     ("esail_ocp.problems.studies", 6),  # the named studies

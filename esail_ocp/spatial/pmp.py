@@ -35,7 +35,7 @@ class SpatialPMP:
     hamiltonian : ndarray (n,)
         H at every node (NaN at a phase's end node, where the control is not defined).
     hamiltonian_error : float
-        ``max |H + 1|``.
+        ``max |H - H*|``, H* = ``hamiltonian_value``.
     sign_mismatches : int
         Nodes where the throttle and the sign of S disagree by more than ``switching_clear`` of ``max|S|``.
     direction_error : float
@@ -44,7 +44,10 @@ class SpatialPMP:
         The largest wrong-sign ``|S| / max|S|`` of a mismatched node (0 without one).
     singular_switching, singular_hamiltonian : float
         On the inner nodes of the singular arcs (0 without one): the largest ``|S| / max|S|`` (S vanishes on a
-        singular arc) and the largest ``|H + 1|``.
+        singular arc) and the largest ``|H - H*|``.
+    hamiltonian_value : float
+        H*, the value H holds on an optimal solution: -1 for a fixed target; ``-1 - nu_f . dg/dt_f`` for a moving
+        one (:meth:`esail_ocp.spatial.solver.Ends.hamiltonian`).
     """
 
     switching: np.ndarray
@@ -55,11 +58,14 @@ class SpatialPMP:
     worst_sign: float = 0.0
     singular_switching: float = 0.0
     singular_hamiltonian: float = 0.0
+    hamiltonian_value: float = -1.0
 
 
 def primer_check(solution: Solution, sets: list[SpatialControlSet], problem: OrbitTransfer, coordinates: str,
-                 switching_clear: float) -> SpatialPMP:
-    """The :class:`SpatialPMP` of ``solution`` (canonical, its phases flown by ``sets``)."""
+                 switching_clear: float, hamiltonian: float = -1.0) -> SpatialPMP:
+    """The :class:`SpatialPMP` of ``solution`` (canonical, its phases flown by ``sets``); ``hamiltonian`` is the
+    value H must hold (-1 for a fixed target; a moving target's transversality shifts it:
+    :meth:`esail_ocp.spatial.solver.Ends.hamiltonian`)."""
     lam = node_costates(solution)
     x, u, a_c = ca.SX.sym("x", 6), ca.SX.sym("u", 3), ca.SX.sym("a_c")
     f = COORDINATES[coordinates]()(x, u, a_c)
@@ -95,6 +101,6 @@ def primer_check(solution: Solution, sets: list[SpatialControlSet], problem: Orb
         np.linalg.norm(wanted[full], axis=1) * np.linalg.norm(filled[full], axis=1))
     direction = float(np.max(np.arccos(np.clip(cosines, -1.0, 1.0)))) if np.any(full) else 0.0
     inner = singular & defined
-    return SpatialPMP(s, h, float(np.nanmax(np.abs(h + 1.0))) if np.any(defined) else float("nan"), mismatches,
-                      direction, worst, float(np.max(np.abs(s[inner])) / scale) if np.any(inner) else 0.0,
-                      float(np.max(np.abs(h[inner] + 1.0))) if np.any(inner) else 0.0)
+    return SpatialPMP(s, h, float(np.nanmax(np.abs(h - hamiltonian))) if np.any(defined) else float("nan"),
+                      mismatches, direction, worst, float(np.max(np.abs(s[inner])) / scale) if np.any(inner) else 0.0,
+                      float(np.max(np.abs(h[inner] - hamiltonian))) if np.any(inner) else 0.0, float(hamiltonian))

@@ -12,6 +12,7 @@ import os
 import tempfile
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any, ClassVar
 
 import numpy as np
 
@@ -85,6 +86,11 @@ class OrbitTransferResult:
     pmp: dict = field(default_factory=dict)
     notes: tuple[str, ...] = field(default_factory=tuple)
 
+    FORMAT: ClassVar[str] = FORMAT
+    """The ``format`` string of the saved file."""
+    PROBLEM: ClassVar[Any] = OrbitTransfer
+    """The problem's class, which ``load`` builds from the saved dictionary."""
+
     @classmethod
     def from_solution(cls, problem, numerics, coordinates, solution, nodes, arcs, verification, pmp, mesh_error,
                       iterations, wall, insertion_rejected: bool = False) -> OrbitTransferResult:
@@ -104,6 +110,7 @@ class OrbitTransferResult:
                                           "worst_sign": pmp.worst_sign, "direction_error": pmp.direction_error,
                                           "singular_switching": pmp.singular_switching,
                                           "singular_hamiltonian": pmp.singular_hamiltonian,
+                                          "hamiltonian_value": pmp.hamiltonian_value,
                                           "insertion_rejected": bool(insertion_rejected)}
         return cls(problem, numerics, coordinates, bool(solution.success), solution.status,
                    float(solution.objective * SUN_AU.time), nodes.t * SUN_AU.time, mee, nodes.controls, tuple(arcs),
@@ -218,7 +225,9 @@ class OrbitTransferResult:
                              f"{kinds.count('singular')} singular)")
             if self.pmp:
                 mism = self.pmp["sign_mismatches"]
-                lines.append(f"  PMP: max|H + 1| = {self.pmp['hamiltonian_error']:.2e}, thrust direction within "
+                h_star = self.pmp.get("hamiltonian_value", -1.0)
+                h_label = "|H + 1|" if h_star == -1.0 else f"|H - H*| (H* = {h_star:.6g})"
+                lines.append(f"  PMP: max{h_label} = {self.pmp['hamiltonian_error']:.2e}, thrust direction within "
                              f"{math.degrees(self.pmp['direction_error']):.2e} deg of the primer's, "
                              + ("sign of the switching function matches the throttle" if mism == 0
                                 else f"switching function of the wrong sign at {mism} nodes (down to "
@@ -227,13 +236,13 @@ class OrbitTransferResult:
                                         if self.pmp.get("insertion_rejected") else "")))
                 if self.singular_arcs:
                     lines.append(f"  singular arcs: max|S|/max|S| = {self.pmp.get('singular_switching', 0.0):.1e}, "
-                                 f"|H + 1| <= {self.pmp.get('singular_hamiltonian', 0.0):.1e} on their inner nodes")
+                                 f"{h_label} <= {self.pmp.get('singular_hamiltonian', 0.0):.1e} on their inner nodes")
         lines.append(f"  {self.verification.message}")
         lines.append(f"  {'VERIFIED' if self.verified else 'NOT VERIFIED'}")
         return "\n".join(lines)
 
     def __repr__(self) -> str:
-        return (f"OrbitTransferResult({self.problem.name!r}, t_f = {self.flight_time_days:.6g} d, "
+        return (f"{type(self).__name__}({self.problem.name!r}, t_f = {self.flight_time_days:.6g} d, "
                 f"{'verified' if self.verified else 'not verified'})")
 
     # ---- persistence ----------------------------------------------------------------------------------------
@@ -241,7 +250,7 @@ class OrbitTransferResult:
     def to_dict(self) -> dict:
         """JSON-serialisable dictionary (``load`` reads it back)."""
         return {
-            "format": FORMAT, "problem": self.problem.to_dict(), "numerics": self.numerics.to_dict(),
+            "format": self.FORMAT, "problem": self.problem.to_dict(), "numerics": self.numerics.to_dict(),
             "coordinates": self.coordinates, "success": self.success, "status": self.status,
             "flight_time": self.flight_time, "t": self.t.tolist(), "mee": self.mee.tolist(),
             "controls": self.controls.tolist(), "arcs": [a.__dict__ for a in self.arcs],
@@ -271,12 +280,13 @@ class OrbitTransferResult:
     def load(cls, path: str | os.PathLike) -> OrbitTransferResult:
         """Read a result written by :meth:`save`; ValueError naming the file for anything else."""
         path = Path(path)
+        kind = cls.__name__
         try:
             data = json.loads(path.read_text())
         except (OSError, json.JSONDecodeError) as exc:
-            raise ValueError(f"{path}: not a readable OrbitTransferResult JSON file ({exc})") from None
-        if not isinstance(data, dict) or data.get("format") != FORMAT:
-            raise ValueError(f"{path}: not an OrbitTransferResult (format must be {FORMAT!r})")
+            raise ValueError(f"{path}: not a readable {kind} JSON file ({exc})") from None
+        if not isinstance(data, dict) or data.get("format") != cls.FORMAT:
+            raise ValueError(f"{path}: not an {kind} (format must be {cls.FORMAT!r})")
         try:
             t = np.asarray(data["t"], dtype=float)
             mee = np.asarray(data["mee"], dtype=float).reshape(-1, 6)
@@ -289,7 +299,7 @@ class OrbitTransferResult:
                 raise ValueError("a converged result needs a finite positive flight_time and finite states")
             ver = data["verification"]
             return cls(
-                OrbitTransfer(**data["problem"]), Collocation(**data["numerics"]), str(data["coordinates"]),
+                cls.PROBLEM(**data["problem"]), Collocation(**data["numerics"]), str(data["coordinates"]),
                 bool(data["success"]), str(data["status"]), flight_time, t, mee, controls,
                 tuple(Arc(**a) for a in data["arcs"]),
                 SpatialVerification(ver["miss"], ver["tolerance"], bool(ver["ok"]), ver["message"],
@@ -300,7 +310,7 @@ class OrbitTransferResult:
                 float(data["mesh_error"]), int(data["iterations"]), float(data["wall_time"]), int(data["nodes"]),
                 dict(data.get("pmp", {})), tuple(data.get("notes", ())))
         except (KeyError, TypeError, ValueError) as exc:
-            raise ValueError(f"{path}: malformed OrbitTransferResult: {exc!r}") from None
+            raise ValueError(f"{path}: malformed {kind}: {exc!r}") from None
 
 
 def _unwrapped_mee(cartesian: np.ndarray) -> np.ndarray:

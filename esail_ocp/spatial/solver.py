@@ -42,7 +42,8 @@ from esail_ocp.spatial.problem import OrbitTransfer
 from esail_ocp.spatial.result import OrbitTransferResult
 from esail_ocp.spatial.verify import SpatialVerification, verify_solution
 
-__all__ = ["solve_orbit_transfer", "resolve_structure", "DEFAULT_SPATIAL_NUMERICS", "SpatialSolver"]
+__all__ = ["solve_orbit_transfer", "resolve_structure", "pipeline", "structure_pipeline", "Ends", "Found",
+           "DEFAULT_SPATIAL_NUMERICS", "SpatialSolver"]
 
 DEFAULT_SPATIAL_NUMERICS = Collocation(max_refinements=0, phase_refinements=4)
 """The numerics of the three-dimensional solver: the planar defaults with up to four refinements of the phases."""
@@ -70,23 +71,52 @@ def _final_function(coordinates: str) -> ca.Function:
 
 
 def _objective() -> ca.Function:
-    xf, tf, q = ca.SX.sym("xf", 6), ca.SX.sym("tf"), ca.SX.sym("q", 5)
-    return ca.Function("min_time", [xf, tf, q], [tf])
+    xf, tf = ca.SX.sym("xf", 6), ca.SX.sym("tf")
+    return ca.Function("min_time", [xf, tf], [tf])
 
 
-def _initial(problem: OrbitTransfer, coordinates: str, longitude: float):
-    """``(x0, lower, upper)`` of the departure state, canonical."""
+@dataclass(frozen=True)
+class Ends:
+    """The two ends of a transfer as the NLP sees them: the departure state's box and the final constraint.
+
+    ``final(x_f, t_f, q) = 0`` with ``q = final_parameters``; ``hamiltonian(solution)`` is the value the
+    Hamiltonian must hold along an optimal solution: -1 when ``final`` does not depend on t_f (an orbit
+    transfer), ``-1 - nu_f . dg/dt_f`` from the final multipliers otherwise (a moving target).
+    """
+
+    x0: np.ndarray
+    lower: np.ndarray
+    upper: np.ndarray
+    final: ca.Function
+    final_parameters: np.ndarray
+    time_dependent: bool = False
+
+    def hamiltonian(self, solution: Solution) -> float:
+        """The Hamiltonian's optimal value for ``solution`` (transversality in t_f)."""
+        if not self.time_dependent or not solution.phases:
+            return -1.0
+        xf = solution.phases[-1].states[-1]
+        tf = sum(ph.duration for ph in solution.phases)
+        x, t = ca.SX.sym("x", 6), ca.SX.sym("t")
+        dg_dt = ca.Function("dg_dt", [x, t], [ca.jacobian(self.final(x, t, self.final_parameters), t)])
+        return -1.0 - float(np.dot(np.asarray(dg_dt(xf, tf)).ravel(), solution.final_multipliers))
+
+
+def _initial(problem: OrbitTransfer, coordinates: str, longitude: float) -> Ends:
+    """The :class:`Ends` of an orbit transfer: the departure orbit's elements (the longitude fixed or free),
+    the target orbit's five elements at the end (canonical)."""
     mee0 = np.append(problem.departure_mee(), longitude)
+    final = _final_function(coordinates)
     if coordinates == "cartesian":
         if problem.departure_longitude is None:
             raise ValueError("coordinates='cartesian' needs a fixed departure position: set "
                              "OrbitTransfer.departure_longitude (a free one is a box only in equinoctial elements)")
         x0 = mee_to_cartesian(mee0, mu=1.0)
-        return x0, x0, x0
+        return Ends(x0, x0, x0, final, problem.target_mee())
     lower, upper = mee0.copy(), mee0.copy()
     if problem.departure_longitude is None:
         lower[5], upper[5] = longitude - _FREE_LONGITUDE, longitude + _FREE_LONGITUDE
-    return mee0, lower, upper
+    return Ends(mee0, lower, upper, final, problem.target_mee())
 
 
 def _to_coordinates(mee_states: np.ndarray, coordinates: str) -> np.ndarray:
@@ -131,17 +161,16 @@ def _phase_guess(nodes: _Nodes, cs: SpatialControlSet, problem: OrbitTransfer, s
 
 def _solve(problem: OrbitTransfer, numerics: Collocation, coordinates: str, sets: list[SpatialControlSet],
            meshes: list[Mesh], bounds: list[tuple[float, float]], guesses: list[PhaseGuess],
-           initial: tuple, warm: bool = False) -> Solution:
-    x0, lower, upper = initial
+           initial: Ends, warm: bool = False) -> Solution:
     phases = [cs.phase(problem, mesh, b) for cs, mesh, b in zip(sets, meshes, bounds)]
     lo, hi = _STATE_BOUNDS[coordinates]
     nlp = MultiPhaseCollocation(
-        phases, SpatialControlSet.parameters(problem), x0, lo, hi, _final_function(coordinates), np.zeros(5),
-        np.zeros(5), _objective(), {"tol": numerics.ipopt_tol, "max_iter": numerics.max_iterations,
-                       "linear_solver": numerics.linear_solver, "print_level": 5 if numerics.verbose else 0,
-                       **(_WARM if warm else _FIRST), **(_MUMPS if numerics.linear_solver == "mumps" else {}),
-                       **_EXTRA},
-        final_parameters=problem.target_mee(), initial_lower=lower, initial_upper=upper)
+        phases, SpatialControlSet.parameters(problem), initial.x0, lo, hi, initial.final,
+        np.zeros(initial.final.size1_out(0)), np.zeros(initial.final.size1_out(0)), _objective(),
+        {"tol": numerics.ipopt_tol, "max_iter": numerics.max_iterations, "linear_solver": numerics.linear_solver,
+         "print_level": 5 if numerics.verbose else 0, **(_WARM if warm else _FIRST),
+         **(_MUMPS if numerics.linear_solver == "mumps" else {}), **_EXTRA},
+        final_parameters=initial.final_parameters, initial_lower=initial.lower, initial_upper=initial.upper)
     return nlp.solve(guesses)
 
 
@@ -152,7 +181,7 @@ def _errors(solution: Solution, sets: list[SpatialControlSet], problem: OrbitTra
 
 
 def _refined(solution: Solution, sets: list[SpatialControlSet], problem: OrbitTransfer, numerics: Collocation,
-             coordinates: str, bounds: list[tuple[float, float]], initial: tuple, passes: int,
+             coordinates: str, bounds: list[tuple[float, float]], initial: Ends, passes: int,
              log: Callable[[str], None]) -> tuple[Solution, float]:
     """Refine the meshes of a converged solve until the error estimate is below tolerance (``passes`` at most)."""
     for _ in range(passes):
@@ -230,7 +259,7 @@ def _merged(arcs: list[tuple[str, float, float]]) -> list[tuple[str, float, floa
 
 
 def _structure(solution: Solution, problem: OrbitTransfer, numerics: Collocation, coordinates: str,
-               initial: tuple, log: Callable[[str], None]) -> tuple[Solution, list[SpatialControlSet], bool] | None:
+               initial: Ends, log: Callable[[str], None]) -> tuple[Solution, list[SpatialControlSet], bool] | None:
     """The multi-phase re-solve of the arc structure of a single-phase ``solution``, then the insertions
     (:func:`_with_insertions`); None if it fails."""
     heur = numerics.heuristics
@@ -245,7 +274,7 @@ def _structure(solution: Solution, problem: OrbitTransfer, numerics: Collocation
 
 
 def _with_insertions(arcs: list[tuple[str, float, float]], nodes: _Nodes, problem: OrbitTransfer,
-                     numerics: Collocation, coordinates: str, initial: tuple,
+                     numerics: Collocation, coordinates: str, initial: Ends,
                      log: Callable[[str], None]) -> tuple[Solution, list[SpatialControlSet], bool] | None:
     """Solve the structure ``arcs`` (:func:`_resolve`), and whether an insertion the switching function asked for
     was tried and did not shorten t_f; None if it fails.
@@ -259,7 +288,7 @@ def _with_insertions(arcs: list[tuple[str, float, float]], nodes: _Nodes, proble
     rejected = False
     for _ in range(heur.max_insertions if current is not None else 0):
         sol, sets = current
-        pmp = primer_check(sol, sets, problem, coordinates, heur.switching_clear)
+        pmp = primer_check(sol, sets, problem, coordinates, heur.switching_clear, initial.hamiltonian(sol))
         inserted = _inserted(sol, sets, pmp.switching, heur.insertion_threshold) if pmp.sign_mismatches else None
         if inserted is None:
             break
@@ -308,7 +337,7 @@ def _inserted(solution: Solution, sets: list[SpatialControlSet], switching: np.n
 
 
 def _resolve(arcs: list[tuple[str, float, float]], nodes: _Nodes, problem: OrbitTransfer, numerics: Collocation,
-             coordinates: str, initial: tuple,
+             coordinates: str, initial: Ends,
              log: Callable[[str], None]) -> tuple[Solution, list[SpatialControlSet]] | None:
     """Solve the structure ``arcs`` from ``nodes``, refine its meshes; None if it fails.
 
@@ -390,24 +419,49 @@ def solve_orbit_transfer(problem: OrbitTransfer, numerics: Collocation | None = 
     numerics = DEFAULT_SPATIAL_NUMERICS if numerics is None else numerics
     if coordinates not in COORDINATES:
         raise ValueError(f"coordinates must be one of {tuple(COORDINATES)}, got {coordinates!r}")
-    log = log or (lambda line: None)
     tic = time.perf_counter()
     if guess is None:
         guess = spiral_guess(problem)
     elif isinstance(guess, OrbitTransferResult):
         guess = guess.as_guess()
+    initial = _initial(problem, coordinates, float(guess.states[0, 5]))
+    found = pipeline(problem, numerics, coordinates, guess, initial, log)
+    return _result(problem, numerics, coordinates, *found, time.perf_counter() - tic, initial)
+
+
+@dataclass(frozen=True)
+class Found:
+    """What :func:`pipeline` found: the last solution, the control sets of its phases, its mesh error estimate,
+    the first solve's iterations, and whether an insertion the switching function asked for was rejected."""
+
+    solution: Solution
+    sets: list[SpatialControlSet]
+    mesh_error: float
+    iterations: int
+    insertion_rejected: bool
+
+    def __iter__(self):
+        return iter((self.solution, self.sets, self.mesh_error, self.iterations, self.insertion_rejected))
+
+
+def pipeline(problem: OrbitTransfer, numerics: Collocation, coordinates: str, guess: SpatialGuess, initial: Ends,
+             log: Callable[[str], None] | None = None) -> Found:
+    """The solve of the module docstring's steps 1-2 from ``guess`` between the ends ``initial``.
+
+    ``problem`` gives the thrust law, a_c, alpha_max and coasting (and, for the guess, the two orbits); the ends
+    may be another problem's (:mod:`esail_ocp.rendezvous` meets a moving body).
+    """
+    log = log or (lambda line: None)
     t_g = guess.flight_time
     l_span = abs(guess.states[-1, 5] - guess.states[0, 5])
     per_revolution = numerics.heuristics.intervals_per_revolution
     intervals = max(numerics.intervals, math.ceil(per_revolution * l_span / (2 * math.pi)))
     mesh = Mesh.uniform(intervals, numerics.degree)
-    initial = _initial(problem, coordinates, float(guess.states[0, 5]))
     nodes = _Nodes(guess.t, _to_coordinates(guess.states, coordinates), guess.controls)
     cone = SPATIAL_LAWS[problem.thrust_model].free(coordinates)
     bounds = [(1e-6 * t_g, numerics.heuristics.duration_bound_factor * t_g)]
     first = _solve(problem, numerics, coordinates, [cone], [mesh], bounds,
                    [_phase_guess(nodes, cone, problem, 0.0, t_g, mesh)], initial)
-    iterations = first.iterations
     log(f"single phase, {mesh.n_nodes} nodes: {first.status}, {first.iterations} it, "
         f"t_f = {first.objective * SUN_AU.time / 86400.0:.6f} d")
     solution, sets = first, [cone]
@@ -421,8 +475,7 @@ def solve_orbit_transfer(problem: OrbitTransfer, numerics: Collocation | None = 
             if structured is not None:
                 solution, sets, insertion_rejected = structured
                 mesh_error = max(float(np.max(e)) for e in _errors(solution, sets, problem))
-    return _result(problem, numerics, coordinates, solution, sets, mesh_error, iterations,
-                   time.perf_counter() - tic, insertion_rejected)
+    return Found(solution, sets, mesh_error, first.iterations, insertion_rejected)
 
 
 def resolve_structure(result: OrbitTransferResult, numerics: Collocation,
@@ -436,33 +489,47 @@ def resolve_structure(result: OrbitTransferResult, numerics: Collocation,
     (a single phase).
     """
     problem, coordinates = result.problem, result.coordinates
-    log = log or (lambda line: None)
     tic = time.perf_counter()
     guess = result.as_guess()
     initial = _initial(problem, coordinates, float(guess.states[0, 5]))
-    nodes = _Nodes(guess.t, _to_coordinates(guess.states, coordinates), guess.controls)
     if not result.arcs:
         return solve_orbit_transfer(problem, numerics, result, coordinates, log)
+    found = structure_pipeline(result, numerics, initial, log)
+    return _result(problem, numerics, coordinates, *found, time.perf_counter() - tic, initial)
+
+
+def structure_pipeline(result: OrbitTransferResult, numerics: Collocation, initial: Ends,
+                       log: Callable[[str], None] | None = None) -> Found:
+    """The re-solve of :func:`resolve_structure` between the ends ``initial``."""
+    log = log or (lambda line: None)
+    problem, coordinates = result.problem, result.coordinates
+    guess = result.as_guess()
+    nodes = _Nodes(guess.t, _to_coordinates(guess.states, coordinates), guess.controls)
     arcs = [(a.kind, a.start / SUN_AU.time, a.duration / SUN_AU.time) for a in result.arcs]
     structured = _with_insertions(arcs, nodes, problem, numerics, coordinates, initial, log)
     if structured is None:
-        failed = Solution(False, "the structure re-solve failed", 0, float("nan"), ())
-        return _result(problem, numerics, coordinates, failed, [], float("nan"), 0, time.perf_counter() - tic, False)
+        return Found(Solution(False, "the structure re-solve failed", 0, float("nan"), ()), [], float("nan"), 0,
+                     False)
     solution, sets, rejected = structured
     mesh_error = max(float(np.max(e)) for e in _errors(solution, sets, problem))
-    return _result(problem, numerics, coordinates, solution, sets, mesh_error, solution.iterations,
-                   time.perf_counter() - tic, rejected)
+    return Found(solution, sets, mesh_error, solution.iterations, rejected)
 
 
-def _result(problem, numerics, coordinates, solution, sets, mesh_error, iterations, wall,
-            insertion_rejected: bool) -> OrbitTransferResult:
+def _result(problem, numerics, coordinates, solution, sets, mesh_error, iterations, insertion_rejected: bool,
+            wall: float, initial: Ends, verify: Callable | None = None, result_type: type = OrbitTransferResult):
+    """The result of a pipeline's solution: re-integrated (by ``verify(solution, sets, a_c, coordinates,
+    tolerance)``, the orbit transfer's :func:`~esail_ocp.spatial.verify.verify_solution` by default), checked
+    against the minimum principle, as ``result_type``."""
     a_c = SpatialControlSet.parameters(problem)[0]
     law = SPATIAL_LAWS[problem.thrust_model]
     if solution.phases:
-        verification, _ = verify_solution(solution, sets, a_c, problem.target_mee(), coordinates,
-                                          numerics.verify_tolerance)
-        pmp = primer_check(solution, sets, problem, coordinates, numerics.heuristics.switching_clear) \
-            if solution.success else None
+        if verify is None:
+            verification, _ = verify_solution(solution, sets, a_c, problem.target_mee(), coordinates,
+                                              numerics.verify_tolerance)
+        else:
+            verification = verify(solution, sets, a_c, coordinates, numerics.verify_tolerance)
+        pmp = primer_check(solution, sets, problem, coordinates, numerics.heuristics.switching_clear,
+                           initial.hamiltonian(solution)) if solution.success else None
         heur = numerics.heuristics
         if pmp is not None and pmp.sign_mismatches and not insertion_rejected:  # the PMP verdict is part of it
             verification = dataclasses.replace(
@@ -491,8 +558,8 @@ def _result(problem, numerics, coordinates, solution, sets, mesh_error, iteratio
                         None if kind == "coast" else float(np.nanmax(pitch)),
                         None if kind == "coast" else float(np.min(tau)),
                         float(np.max(tau)) if kind == "singular" else None))
-    return OrbitTransferResult.from_solution(problem, numerics, coordinates, solution, nodes, arcs, verification,
-                                             pmp, mesh_error, iterations, wall, insertion_rejected)
+    return result_type.from_solution(problem, numerics, coordinates, solution, nodes, arcs, verification, pmp,
+                                     mesh_error, iterations, wall, insertion_rejected)
 
 
 @dataclass(frozen=True)

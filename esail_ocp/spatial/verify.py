@@ -23,7 +23,7 @@ from esail_ocp.interrupts import interrupts_reraised
 from esail_ocp.orbits import cartesian_to_mee, mee_to_cartesian
 from esail_ocp.spatial.controls import COORDINATES, SpatialControlSet
 
-__all__ = ["SpatialVerification", "verify_solution", "OTHER_COORDINATES"]
+__all__ = ["SpatialVerification", "verify_solution", "reintegrate", "OTHER_COORDINATES"]
 
 OTHER_COORDINATES = {"mee": "cartesian", "cartesian": "mee"}
 ELEMENT_NAMES = ("p", "f", "g", "h", "k")
@@ -83,12 +83,10 @@ def _convert(state: np.ndarray, to: str) -> np.ndarray:
     return mee_to_cartesian(state, mu=1.0) if to == "cartesian" else cartesian_to_mee(state, mu=1.0)
 
 
-def verify_solution(solution: Solution, sets: list[SpatialControlSet], a_c: float, target_mee: np.ndarray,
-                    coordinates: str, tolerance: float) -> tuple[SpatialVerification, np.ndarray]:
-    """Re-integrate ``solution`` (canonical, its phases flown by ``sets``) in the other coordinate set.
-
-    Returns the verification and the final state in the solution's own coordinates (canonical).
-    """
+def reintegrate(solution: Solution, sets: list[SpatialControlSet], a_c: float,
+                coordinates: str) -> tuple[np.ndarray, int]:
+    """The final state of ``solution`` (canonical, its phases flown by ``sets``) re-integrated in the other
+    coordinate set from its first node, in that other set, and the number of pieces integrated."""
     other = OTHER_COORDINATES[coordinates]
     x = _convert(np.asarray(solution.phases[0].states[0], dtype=float), other)
     pieces = 0
@@ -103,6 +101,17 @@ def verify_solution(solution: Solution, sets: list[SpatialControlSet], a_c: floa
                 F = _interval_integrator(other, type(cs), deg if cs.n_controls else 1)
                 x = np.asarray(F(x0=x, p=np.concatenate([[a_c, dt], v]))["xf"]).ravel()
                 pieces += 1
+    return x, pieces
+
+
+def verify_solution(solution: Solution, sets: list[SpatialControlSet], a_c: float, target_mee: np.ndarray,
+                    coordinates: str, tolerance: float) -> tuple[SpatialVerification, np.ndarray]:
+    """Re-integrate ``solution`` (canonical, its phases flown by ``sets``) in the other coordinate set.
+
+    Returns the verification and the final state in the solution's own coordinates (canonical).
+    """
+    other = OTHER_COORDINATES[coordinates]
+    x, pieces = reintegrate(solution, sets, a_c, coordinates)
     final_own = _convert(x, coordinates)
     elements = x[:5] if other == "mee" else final_own[:5]
     miss_values = np.abs(np.asarray(elements) - np.asarray(target_mee))

@@ -22,7 +22,8 @@ from esail_ocp.mintime.record import RESULT_COLUMNS, constant_pitch_comparison, 
 __all__ = ["CASE_COLUMNS", "PHYSICS_COLUMNS", "RECORD_COLUMNS", "TIMING_COLUMNS", "StudyResult", "case_record",
            "csv_cell", "is_finite", "read_summary", "summary_csv"]
 
-PHYSICS_COLUMNS: tuple[str, ...] = ("problem", "a_c_mm_s2", "target_radius_au", "alpha_max_deg", "target_phase_deg")
+PHYSICS_COLUMNS: tuple[str, ...] = ("problem", "a_c_mm_s2", "target_radius_au", "alpha_max_deg", "target_phase_deg",
+                                    "departure_date")
 """The summary columns that name a case's physics: two runs of a study are matched case by case on them, not on
 ``case_id``, which also hashes the numerical options (a new Heuristics field gives every case a new id)."""
 
@@ -49,6 +50,9 @@ CASE_COLUMNS: dict[str, str] = {
                     "case; the record's numbers are the shortest's, the record's 'optima' lists them all "
                     "(esail_ocp.studies.optima)",
     "eq5_optima_disagree": "true where the known optima of the case disagree on whether Eq. (5) holds",
+    "departure_date": "a rendezvous's departure date, ISO (TDB); empty for a transfer between orbits",
+    "departure_jd": "the same as a Julian date (TDB), the column a study's date axis is read from",
+    "arrival_date": "a rendezvous's arrival date, ISO (TDB, to the minute); empty without a solution",
 }
 """The study's columns of a case record, with a one-line description each."""
 
@@ -75,6 +79,8 @@ RECORD_COLUMNS: tuple[str, ...] = (
     "refinement_round", "t_f_before_repair_days", "status_before_repair",
     # the distinct local optima found (esail_ocp.studies.optima)
     "optima_found", "eq5_optima_disagree",
+    # the dates of a rendezvous (esail_ocp.rendezvous)
+    "departure_date", "departure_jd", "arrival_date",
 )
 """Columns of the summary table, in order; also the keys of every case record.
 
@@ -93,6 +99,7 @@ TIMING_COLUMNS: tuple[str, ...] = ("wall_time_s",)
 _TEXT_COLUMNS = frozenset({
     "study", "case_id", "problem", "warm_start_from", "start", "status", "reason", "solver_status",
     "constant_pitch_note", "solver", "package_version", "solver_source_hash", "status_before_repair",
+    "departure_date", "arrival_date",
 })
 """Read back as text even where they look like numbers (a version "1.0", an all-digit hash)."""
 
@@ -140,6 +147,9 @@ def case_record(study_name: str, case: Any, result: Any, error: str | None, wall
         chain_position=case.chain_position, warm_start_from=warm_start_from, solver=solver_id,
         refinement_round=getattr(case, "refinement_round", 0),
         package_version=_package_version(), solver_source_hash=solver_source_hash,
+        departure_date=getattr(case.problem, "departure_date", None),
+        departure_jd=getattr(case.problem, "departure_jd", None),
+        arrival_date=getattr(result, "arrival_date", None) if getattr(result, "success", False) else None,
     )
     return record
 

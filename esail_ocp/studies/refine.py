@@ -46,6 +46,7 @@ AXIS_COLUMNS: dict[str, tuple[str, float]] = {
     "target_radius": ("target_radius_au", AU),
     "alpha_max": ("alpha_max_deg", math.radians(1.0)),
     "target_phase": ("target_phase_deg", math.radians(1.0)),
+    "departure_date": ("departure_jd", 1.0),  # a rendezvous's (esail_ocp.rendezvous); the axis holds ISO dates
 }
 """Study axis -> (record column, SI value of one unit of that column)."""
 

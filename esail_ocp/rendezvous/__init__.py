@@ -1,0 +1,8 @@
+"""The minimum-time rendezvous of an E-sail with a body at a date (a planet from its ephemeris, or a body on a
+Kepler orbit): the three-dimensional pipeline of :mod:`esail_ocp.spatial` between moving ends."""
+
+from esail_ocp.rendezvous.problem import Rendezvous
+from esail_ocp.rendezvous.result import RendezvousResult
+from esail_ocp.rendezvous.solver import RendezvousSolver, phase_matched_guesses, solve_rendezvous
+
+__all__ = ["Rendezvous", "RendezvousResult", "RendezvousSolver", "phase_matched_guesses", "solve_rendezvous"]
