@@ -7,7 +7,9 @@ and verified optimum; 1 when Ipopt failed or the verification failed; 2 for
 bad input (checked before the solve: the problem, its size against
 :mod:`esail_ocp.mintime.budget`, the output folder, the warm start); 130 / 143
 when interrupted by SIGINT / SIGTERM, with nothing written.  A three-dimensional orbit transfer
-(``earth-mars-orbit`` and the other ``-orbit`` names) is solved by :mod:`esail_ocp.cli.solve_orbit`.
+(``earth-mars-orbit`` and the other ``-orbit`` names) is solved by :mod:`esail_ocp.cli.solve_orbit`, a
+rendezvous with the planet itself at a date (``earth-mars --depart 2030-01-01``) by
+:mod:`esail_ocp.cli.solve_rendezvous`.
 """
 
 from __future__ import annotations
@@ -17,7 +19,7 @@ import json
 import math
 import sys
 
-from esail_ocp.cli import solve_orbit
+from esail_ocp.cli import solve_orbit, solve_rendezvous
 from esail_ocp.cli.checks import check_output_dir, load_initial_guess
 from esail_ocp.constants import AU, MM_PER_S2
 from esail_ocp.interrupts import raise_if_interrupted
@@ -49,6 +51,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--no-plots", action="store_true", help="do not write figures")
     parser.add_argument("--verbose", action="store_true", help="print Ipopt's iterations")
     solve_orbit.add_arguments(parser)
+    solve_rendezvous.add_arguments(parser)
 
 
 def _build(args: argparse.Namespace):
@@ -86,9 +89,10 @@ def main(args: argparse.Namespace) -> int:
     from esail_ocp.mintime.record import constant_pitch_comparison
     from esail_ocp.mintime.solver import solve_min_time
 
-    routed = solve_orbit.route(args)  # an orbit transfer, or an orbit-transfer option given to a planar one
-    if routed is not None:
-        return routed
+    for route in (solve_rendezvous.route, solve_orbit.route):  # a rendezvous at a date (--depart), an orbit
+        routed = route(args)  # transfer, or an option of theirs given to another kind: an input error
+        if routed is not None:
+            return routed
     try:
         problem, options = _build(args)
         check_budget(problem, options)

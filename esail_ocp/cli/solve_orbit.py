@@ -24,7 +24,7 @@ from pathlib import Path
 
 from esail_ocp.constants import AU, MM_PER_S2
 
-__all__ = ["COORDINATE_CHOICES", "add_arguments", "main", "parse_target_orbit", "route"]
+__all__ = ["COORDINATE_CHOICES", "add_arguments", "main", "numerics_from_args", "parse_target_orbit", "route"]
 
 COORDINATE_CHOICES = ("mee", "cartesian")
 """``--coordinates``: the NLP's state (those of :data:`esail_ocp.spatial.controls.COORDINATES`, named here so
@@ -130,7 +130,6 @@ def _build(args: argparse.Namespace):
     """``(problem, numerics, coordinates)`` from the command line; ValueError naming the option."""
     from esail_ocp.problems import get_problem
     from esail_ocp.spatial.problem import SPATIAL_THRUST_LAWS
-    from esail_ocp.spatial.solver import DEFAULT_SPATIAL_NUMERICS
 
     for dest, (option, why) in _PLANAR_ONLY.items():
         if getattr(args, dest, None) is not None:
@@ -168,12 +167,20 @@ def _build(args: argparse.Namespace):
     if coordinates == "cartesian" and problem.departure_longitude is None:
         raise ValueError("--coordinates cartesian needs a fixed departure point: give --departure-longitude DEG "
                          "(a free one is a box only in equinoctial elements)")
+    return problem, numerics_from_args(args), coordinates
+
+
+def numerics_from_args(args: argparse.Namespace):
+    """:data:`~esail_ocp.spatial.solver.DEFAULT_SPATIAL_NUMERICS` with ``--intervals``, ``--degree``,
+    ``--phase-intervals``, ``--no-structure`` and ``--verbose`` applied (the orbit transfers' and the
+    rendezvous')."""
+    from esail_ocp.spatial.solver import DEFAULT_SPATIAL_NUMERICS
+
     overrides = {"intervals": getattr(args, "intervals", None), "degree": getattr(args, "degree", None),
                  "phase_intervals": getattr(args, "phase_intervals", None)}
-    numerics = DEFAULT_SPATIAL_NUMERICS.with_overrides(
+    return DEFAULT_SPATIAL_NUMERICS.with_overrides(
         **{k: v for k, v in overrides.items() if v is not None},
         refine_structure=not getattr(args, "no_structure", False), verbose=bool(getattr(args, "verbose", False)))
-    return problem, numerics, coordinates
 
 
 def _check_size(problem, numerics) -> None:

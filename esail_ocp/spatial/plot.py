@@ -73,11 +73,15 @@ def plot_trajectory_3d(result: OrbitTransferResult, ax: Axes | None = None) -> F
 
     Thrust arcs are drawn solid red, coast arcs dashed blue, singular arcs dash-dot green (a result without an
     arc structure, from a single-phase solve, solid black); departure and arrival are marked, the Sun is at the
-    origin, all three axes are in AU with the same scale, and the legend sits beside the axes.
+    origin, all three axes are in AU with the same scale, and the legend sits beside the axes.  For a
+    rendezvous (:class:`~esail_ocp.rendezvous.result.RendezvousResult`) the orbits are the two bodies'
+    osculating ones at the departure date, and the target body is marked where its ephemeris puts it at the
+    arrival date (a ring about the arrival when the rendezvous is met).
 
     Parameters
     ----------
     result : OrbitTransferResult
+        Or a :class:`~esail_ocp.rendezvous.result.RendezvousResult`.
     ax : matplotlib 3-D Axes, optional
         Drawn into if given (``fig.add_subplot(projection="3d")``); a new figure otherwise.
 
@@ -99,8 +103,9 @@ def plot_trajectory_3d(result: OrbitTransferResult, ax: Axes | None = None) -> F
         raise TypeError(f"ax must be a 3-D axes (projection='3d'), got {type(ax).__name__}")
     fig = ax.figure
     p = result.problem
+    orbits = getattr(p, "transfer", p)  # a rendezvous: the bodies' osculating orbits at the departure date
     drawn = [np.zeros((1, 3))]  # the Sun
-    for which, orbit in (("departure", p.departure), ("target", p.target)):
+    for which, orbit in (("departure", orbits.departure), ("target", orbits.target)):
         xyz = _orbit_points(orbit)
         color, style = _ORBIT_STYLE[which]
         ax.plot(xyz[:, 0], xyz[:, 1], xyz[:, 2], color=color, ls=style, lw=0.8, label=f"{which} orbit ({orbit.name})")
@@ -118,6 +123,12 @@ def plot_trajectory_3d(result: OrbitTransferResult, ax: Axes | None = None) -> F
         ends = _positions_au(result, result.t[[0, -1]])
         ax.plot(*ends[0], "o", color="k", ms=4, ls="none", label="departure")
         ax.plot(*ends[1], "s", color="k", ms=4, ls="none", label="arrival")
+        arrival_jd = getattr(result, "arrival_jd", None)  # a rendezvous: where the target body is then
+        if arrival_jd is not None and math.isfinite(arrival_jd):
+            xyz = np.asarray(p.target.state(arrival_jd), dtype=float)[:3] / AU
+            ax.plot(*xyz, "o", mfc="none", mec="tab:purple", ms=9, ls="none",
+                    label=f"{p.target.name} at arrival ({result.arrival_date[:10]})")
+            drawn.append(xyz[None, :])
     ax.plot([0.0], [0.0], [0.0], "*", color="orange", ms=10, ls="none", label="Sun")
     _equal_scaling(ax, np.vstack(drawn))
     ax.set_xlabel("x [AU]")
@@ -224,6 +235,8 @@ def _broken_at_wraps(t: np.ndarray, angle_deg: np.ndarray) -> tuple[np.ndarray, 
 
 def _title(result: OrbitTransferResult) -> str:
     name = result.problem.name
+    if getattr(result, "departure_date", None) is not None:  # a rendezvous: its dates
+        name = f"{name}, departing {result.departure_date}"
     if not result.t.size:
         return f"{name}: no solution ({result.status})"
     revolutions = (result.mee[-1, 5] - result.mee[0, 5]) / (2.0 * math.pi)

@@ -81,7 +81,10 @@ def primer_check(solution: Solution, sets: list[SpatialControlSet], problem: Orb
     b = np.asarray(control_matrix.map(n)(states.T, a_c_value)).reshape(6, n, 3).transpose(1, 0, 2)
     q = -np.einsum("nij,ni->nj", b, lam)
     s = law.switching(q, problem)
-    defined = ~np.isnan(controls[:, 0])
+    t_f = sum(ph.duration for ph in solution.phases)
+    # a phase the solve shrank to nothing moves nothing: its controls and costates are undetermined
+    vanished = np.concatenate([np.full(ph.mesh.n_nodes, ph.duration <= 1e-6 * t_f) for ph in solution.phases])
+    defined = ~np.isnan(controls[:, 0]) & ~vanished
     filled = np.where(defined[:, None], controls, 0.0)
     fx = np.asarray(rhs.map(n)(states.T, filled.T, a_c_value)).T
     h = np.where(defined, np.sum(lam * fx, axis=1), np.nan)

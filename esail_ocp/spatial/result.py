@@ -112,8 +112,10 @@ class OrbitTransferResult:
                                           "singular_hamiltonian": pmp.singular_hamiltonian,
                                           "hamiltonian_value": pmp.hamiltonian_value,
                                           "insertion_rejected": bool(insertion_rejected)}
+        # t_f is the phases' durations: the objective adds a singular arc's smoothing term (Phase.control_smoothing)
+        t_f = float(sum(ph.duration for ph in solution.phases) * SUN_AU.time)
         return cls(problem, numerics, coordinates, bool(solution.success), solution.status,
-                   float(solution.objective * SUN_AU.time), nodes.t * SUN_AU.time, mee, nodes.controls, tuple(arcs),
+                   t_f, nodes.t * SUN_AU.time, mee, nodes.controls, tuple(arcs),
                    verification, None if switching is None else switching[keep],
                    None if hamiltonian is None else hamiltonian[keep], float(mesh_error), int(iterations),
                    float(wall), sum(ph.mesh.n_nodes for ph in solution.phases), figures)
