@@ -48,8 +48,8 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--departure-longitude", type=float, metavar="DEG",
                         help="orbit transfers: true longitude of the departure point [deg] (free by default)")
     parser.add_argument("--coordinates", choices=COORDINATE_CHOICES,
-                        help="orbit transfers: the NLP's state, equinoctial elements (mee, the default) or "
-                             "Cartesian (needs --departure-longitude)")
+                        help="orbit transfers and rendezvous: the NLP's state, equinoctial elements (mee, the "
+                             "default) or Cartesian (an orbit transfer needs --departure-longitude)")
 
 
 def route(args: argparse.Namespace) -> int | None:

@@ -1,0 +1,240 @@
+"""The tables and figures of the rendezvous and launch windows (results/rendezvous, and a block of README.md).
+
+Three parts, each writing only from data it has just computed or read:
+
+``check``
+    The circular coplanar check (``earth-mars-phased`` solved by the planar solver and, as bodies on the two
+    circles, by the rendezvous solver), and the orbit-to-orbit t_f of Earth's J2000 orbit to Mars's and Venus's
+    at the windows' a_c (three starts, :func:`esail_ocp.spatial.certify.solve_from_starts`).  Writes
+    ``results/rendezvous/check.json``.
+``audit``
+    Every verified case of the studies ``launch-window-mars`` and ``launch-window-venus`` re-solved from the
+    stored solution of each neighbouring date (same a_c; the warm start of :class:`RendezvousSolver`), two
+    workers; counts the re-solves that shorten t_f by more than 0.01 d.  Writes ``results/rendezvous/audit.json``.
+``render``
+    From those two files and the studies' summaries: ``results/rendezvous/README.md`` (the window table, the
+    best dates), the README block between ``<!-- rendezvous-table:begin -->`` and ``<!-- rendezvous-table:end -->``,
+    and the figures.
+
+Usage::
+
+    python scripts/launch_window_tables.py            # all three
+    python scripts/launch_window_tables.py render     # the tables and figures only
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import re
+import sys
+import time
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+
+REPO = Path(__file__).resolve().parents[1]
+OUT = REPO / "results" / "rendezvous"
+STUDIES = REPO / "results" / "studies"
+CHECK, AUDIT = OUT / "check.json", OUT / "audit.json"
+BEGIN, END = "<!-- rendezvous-table:begin -->", "<!-- rendezvous-table:end -->"
+BODIES = {"mars": 779.94, "venus": 583.92}
+"""The targets and their synodic periods with the Earth [d]."""
+ACCELERATIONS = (0.1, 1.0)
+IMPROVEMENT_DAYS = 0.01
+
+
+def check() -> None:
+    from esail_ocp.constants import DAY, MM_PER_S2
+    from esail_ocp.mintime import solve_min_time
+    from esail_ocp.orbits import planet
+    from esail_ocp.problems import get_problem
+    from esail_ocp.problems.rendezvous import circles_rendezvous
+    from esail_ocp.rendezvous import solve_rendezvous
+    from esail_ocp.spatial import OrbitTransfer
+    from esail_ocp.spatial.certify import solve_from_starts
+
+    phased = get_problem("earth-mars-phased")
+    tic = time.perf_counter()
+    planar = solve_min_time(phased)
+    planar_s = time.perf_counter() - tic
+    tic = time.perf_counter()
+    circles = solve_rendezvous(circles_rendezvous(phased), starts=2)
+    circles_s = time.perf_counter() - tic
+    out = {"circles": {"planar_t_f_days": planar.flight_time / DAY, "planar_verified": bool(planar.verification.ok),
+                       "planar_wall_s": planar_s, "rendezvous_t_f_days": circles.flight_time_days,
+                       "rendezvous_verified": circles.verified, "rendezvous_wall_s": circles_s,
+                       "difference_days": circles.flight_time_days - planar.flight_time / DAY}, "orbits": []}
+    print(f"circles: planar {planar.flight_time / DAY:.6f} d, rendezvous {circles.flight_time_days:.6f} d", flush=True)
+    for body in BODIES:
+        for ac in ACCELERATIONS:
+            starts = solve_from_starts(OrbitTransfer(f"earth-{body}-orbit", planet("earth"), planet(body),
+                                                     ac * MM_PER_S2))
+            best = starts.best
+            out["orbits"].append({"body": body, "a_c_mm_s2": ac, "t_f_days": best.flight_time_days,
+                                  "verified": best.verified, "starts_reaching": starts.reaching()})
+            print(f"orbit {body} {ac}: {best.flight_time_days:.3f} d", flush=True)
+    OUT.mkdir(parents=True, exist_ok=True)
+    CHECK.write_text(json.dumps(out, indent=1))
+
+
+def _resolve(task: tuple) -> dict:
+    from esail_ocp.rendezvous import RendezvousSolver
+
+    study, target_id, source_id, problem, source = task
+    tic = time.perf_counter()
+    result = RendezvousSolver()(problem, source)
+    return {"study": study, "target": target_id, "source": source_id, "verified": result.verified,
+            "t_f_days": result.flight_time_days if result.success else None, "wall_s": time.perf_counter() - tic}
+
+
+def audit(workers: int = 2) -> None:
+    from esail_ocp.problems.studies import get_study
+    from esail_ocp.studies.records import read_summary
+    from esail_ocp.studies.store import JSONWarmStart, ResultStore
+
+    tasks, kept = [], {}
+    for body in BODIES:
+        name = f"launch-window-{body}"
+        study = get_study(name)
+        store = ResultStore(STUDIES / name, JSONWarmStart(study.solver.result_type))
+        records = [r for r in read_summary(STUDIES / name) if r.get("departure_jd") is not None]
+        problems = {c.case_id: c.problem for c in study.cases()}
+        for ac in sorted({r["a_c_mm_s2"] for r in records}):
+            line = sorted((r for r in records if r["a_c_mm_s2"] == ac), key=lambda r: r["departure_jd"])
+            for k, target in enumerate(line):
+                kept[target["case_id"]] = target
+                if target["status"] != "ok":
+                    continue
+                for j in (k - 1, k + 1):
+                    if 0 <= j < len(line) and line[j]["status"] == "ok":
+                        source = store.load_solution(line[j]["case_id"])
+                        if source is not None:
+                            tasks.append((name, target["case_id"], line[j]["case_id"],
+                                          problems[target["case_id"]], source))
+    print(f"audit: {len(tasks)} re-solves from a neighbouring date", flush=True)
+    rows = []
+    tic = time.perf_counter()
+    with ProcessPoolExecutor(workers) as pool:
+        for k, row in enumerate(pool.map(_resolve, tasks)):
+            row["kept_t_f_days"] = kept[row["target"]]["t_f_days"]
+            rows.append(row)
+            if (k + 1) % 20 == 0:
+                print(f"  {k + 1}/{len(tasks)} ({time.perf_counter() - tic:.0f} s)", flush=True)
+    OUT.mkdir(parents=True, exist_ok=True)
+    AUDIT.write_text(json.dumps({"threshold_days": IMPROVEMENT_DAYS, "wall_s": time.perf_counter() - tic,
+                                 "workers": workers, "resolves": rows}, indent=1))
+
+
+def _best_dates(line: list[dict], synodic: float) -> list[dict]:
+    """The verified case of least t_f in each synodic period from the first date."""
+    first = line[0]["departure_jd"]
+    out: dict[int, dict] = {}
+    for r in line:
+        if r["status"] != "ok":
+            continue
+        k = int((r["departure_jd"] - first) // synodic)
+        if k not in out or r["t_f_days"] < out[k]["t_f_days"]:
+            out[k] = r
+    return [out[k] for k in sorted(out)]
+
+
+def render() -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.dates as mdates
+    import matplotlib.pyplot as plt
+    from astropy.time import Time
+
+    from esail_ocp.studies.records import read_summary
+
+    checked = json.loads(CHECK.read_text())
+    audited = json.loads(AUDIT.read_text()) if AUDIT.exists() else {"resolves": []}
+    orbit = {(o["body"], o["a_c_mm_s2"]): o for o in checked["orbits"]}
+    improved = {}
+    for row in audited["resolves"]:
+        shorter = row["t_f_days"] is not None and row["t_f_days"] < row["kept_t_f_days"] - IMPROVEMENT_DAYS
+        if row["verified"] and shorter:
+            improved.setdefault(row["target"], []).append(row)
+    tried = {row["target"] for row in audited["resolves"]}
+    summary_rows, best_rows = [], []
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex=True, constrained_layout=True)
+    for col, (body, synodic) in enumerate(BODIES.items()):
+        records = [r for r in read_summary(STUDIES / f"launch-window-{body}") if r.get("departure_jd") is not None]
+        for ac in ACCELERATIONS:
+            line = sorted((r for r in records if math.isclose(r["a_c_mm_s2"], ac)), key=lambda r: r["departure_jd"])
+            ok = [r for r in line if r["status"] == "ok"]
+            bound = orbit[(body, ac)]["t_f_days"]
+            below = [r for r in ok if r["t_f_days"] < bound - 1e-3]
+            n_improved = sum(1 for r in line if r["case_id"] in improved)
+            summary_rows.append(
+                f"| {body.title()} | {ac:g} | {len(line)} | {len(ok)} | {min(r['t_f_days'] for r in ok):.2f} | "
+                f"{max(r['t_f_days'] for r in ok):.2f} | {bound:.2f} | {len(below)} | "
+                f"{sum(1 for r in ok if r['case_id'] in tried)} | {n_improved} |")
+            for b in _best_dates(line, synodic):
+                best_rows.append(f"| {body.title()} | {ac:g} | {b['departure_date']} | {b['arrival_date'][:10]} | "
+                                 f"{b['t_f_days']:.2f} | {b['t_f_days'] / bound:.4f} | {b['coast_arcs']} | "
+                                 f"{b['singular_arcs']} | {b['revolutions']:.2f} |")
+            dates = Time([r["departure_jd"] for r in ok], format="jd", scale="tdb").datetime
+            arrivals = Time([r["departure_jd"] + r["t_f_days"] for r in ok], format="jd", scale="tdb").datetime
+            ax = axes[0, col]
+            ax.plot(dates, [r["t_f_days"] for r in ok], "o-", ms=3, label=f"rendezvous, $a_c$ = {ac:g} mm/s$^2$")
+            ax.axhline(bound, ls="--", lw=1, color=ax.lines[-1].get_color(),
+                       label=f"orbit to orbit, $a_c$ = {ac:g} mm/s$^2$")
+            axes[1, col].plot(dates, arrivals, "o-", ms=3, label=f"$a_c$ = {ac:g} mm/s$^2$")
+        axes[0, col].set_title(f"Earth to {body.title()}")
+        axes[0, col].set_ylabel("flight time $t_f$ [d]")
+        axes[0, col].set_yscale("log")
+        axes[0, col].legend(fontsize=8, loc="upper right")
+        axes[1, col].set_ylabel("arrival date (TDB)")
+        axes[1, col].set_xlabel("departure date (TDB)")
+        axes[1, col].legend(fontsize=8, loc="upper left")
+        for ax in axes[:, col]:
+            ax.grid(alpha=0.3)
+            ax.xaxis.set_major_formatter(mdates.DateFormatter("%Y"))
+    fig.savefig(OUT / "launch_windows.png", dpi=130)
+    plt.close(fig)
+    c = checked["circles"]
+    table = "\n".join([
+        "| target | a_c [mm/s²] | dates | verified | shortest t_f [d] | longest t_f [d] | orbit-to-orbit t_f [d] "
+        "| below it | audited | improved by a neighbour |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|", *summary_rows])
+    best = "\n".join(["| target | a_c [mm/s²] | best departure | arrival | t_f [d] | t_f / orbit-to-orbit | coast arcs "
+                      "| singular arcs | revolutions |", "|---|---:|---|---|---:|---:|---:|---:|---:|", *best_rows])
+    circles = "\n".join(["| check | planar phased t_f [d] | rendezvous of the circles t_f [d] | difference [d] |",
+                         "|---|---:|---:|---:|",
+                         f"| earth-mars-phased (Mars 60° ahead) | {c['planar_t_f_days']:.6f} | "
+                         f"{c['rendezvous_t_f_days']:.6f} | {c['difference_days']:.1e} |"])
+    block = f"{BEGIN}\n{table}\n{END}"
+    readme_path = OUT / "README.md"
+    text = readme_path.read_text() if readme_path.exists() else ""
+    generated = f"{BEGIN}\n{table}\n\n{best}\n\n{circles}\n{END}"
+    if BEGIN in text:
+        text = re.sub(re.escape(BEGIN) + ".*?" + re.escape(END), lambda m: generated, text, flags=re.S)
+    else:
+        text = text + "\n" + generated + "\n"
+    readme_path.write_text(text)
+    root = REPO / "README.md"
+    rt = root.read_text()
+    if BEGIN in rt:
+        root.write_text(re.sub(re.escape(BEGIN) + ".*?" + re.escape(END), lambda m: block, rt, flags=re.S))
+    print(generated)
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    parser.add_argument("part", nargs="?", choices=("check", "audit", "render"))
+    parser.add_argument("--workers", type=int, default=2)
+    args = parser.parse_args(argv)
+    if args.part in (None, "check"):
+        check()
+    if args.part in (None, "audit"):
+        audit(args.workers)
+    if args.part in (None, "render"):
+        render()
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
