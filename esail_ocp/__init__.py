@@ -46,16 +46,17 @@ _ENTRY_POINTS = {
 """The entry points, imported on first use (PEP 562): ``import esail_ocp`` and ``esail-ocp --help`` stay light,
 and a Ctrl-C during start-up reaches the command's own handler instead of an import half done."""
 
-__all__ = ["Collocation", "InitialGuess", "MinTimeResult", "Orbit", "OrbitTransfer", "OrbitTransferResult", "Rendezvous",
-           "RendezvousResult", "Study", "Transfer", "__version__", "get_problem", "get_study", "parse_date", "planet",
-           "read_summary", "run_study", "solve_min_time", "solve_orbit_transfer", "solve_rendezvous"]
+__all__ = ["Collocation", "InitialGuess", "MinTimeResult", "Orbit", "OrbitTransfer", "OrbitTransferResult",
+           "Rendezvous", "RendezvousResult", "Study", "Transfer", "__version__", "get_problem", "get_study",
+           "parse_date", "planet", "read_summary", "run_study", "solve_min_time", "solve_orbit_transfer",
+           "solve_rendezvous"]
 
 if TYPE_CHECKING:
+    from esail_ocp.ephemeris import parse_date
     from esail_ocp.mintime import Collocation, InitialGuess, MinTimeResult, Transfer, solve_min_time
     from esail_ocp.orbits import Orbit, planet
     from esail_ocp.problems import get_problem
     from esail_ocp.problems.studies import get_study
-    from esail_ocp.ephemeris import parse_date
     from esail_ocp.rendezvous import Rendezvous, RendezvousResult, solve_rendezvous
     from esail_ocp.spatial import OrbitTransfer, OrbitTransferResult, solve_orbit_transfer
     from esail_ocp.studies import Study, read_summary, run_study

@@ -4,5 +4,7 @@ Kepler orbit): the three-dimensional pipeline of :mod:`esail_ocp.spatial` betwee
 from esail_ocp.rendezvous.problem import Rendezvous
 from esail_ocp.rendezvous.result import RendezvousResult
 from esail_ocp.rendezvous.solver import RendezvousSolver, phase_matched_guesses, solve_rendezvous
+from esail_ocp.rendezvous.window import DepartureWindow, best_departure
 
-__all__ = ["Rendezvous", "RendezvousResult", "RendezvousSolver", "phase_matched_guesses", "solve_rendezvous"]
+__all__ = ["DepartureWindow", "Rendezvous", "RendezvousResult", "RendezvousSolver", "best_departure",
+           "phase_matched_guesses", "solve_rendezvous"]

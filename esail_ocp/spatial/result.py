@@ -54,11 +54,13 @@ class OrbitTransferResult:
     switching : ndarray or None
         Switching function at the nodes (canonical; positive asks for thrust).
     hamiltonian : ndarray or None
-        Hamiltonian at the nodes (-1 on an exact minimum-time solution; NaN at phase ends).
+        Hamiltonian at the nodes (constant on an exact minimum-time solution: -1 for a fixed target, H* for a
+        moving one; NaN at phase ends).
     pmp : dict
-        ``hamiltonian_error`` (max|H + 1|), ``sign_mismatches`` (nodes whose throttle disagrees with the sign
-        of the switching function) and ``direction_error`` (largest angle [rad] between a full thrust and the
-        primer's direction); empty when the solve did not converge
+        ``hamiltonian_error`` (max|H - H*|, H* = ``hamiltonian_value``: -1 for a fixed target),
+        ``sign_mismatches`` (nodes whose throttle disagrees with the sign of the switching function) and
+        ``direction_error`` (largest angle [rad] between a full thrust and the primer's direction), the singular
+        arcs' figures; empty when the solve did not converge
         (:class:`~esail_ocp.spatial.pmp.SpatialPMP`).
     mesh_error : float
         Largest interval error estimate of the last mesh.
@@ -272,6 +274,9 @@ class OrbitTransferResult:
         try:
             with os.fdopen(fd, "w") as fh:
                 fh.write(text)
+            umask = os.umask(0)
+            os.umask(umask)
+            os.chmod(tmp, 0o666 & ~umask)  # mkstemp's file is 0600; a result is as readable as any file written
             os.replace(tmp, path)
         except BaseException:
             Path(tmp).unlink(missing_ok=True)

@@ -539,8 +539,8 @@ def _result(problem, numerics, coordinates, solution, sets, mesh_error, iteratio
                                 or pmp.singular_hamiltonian > heur.singular_hamiltonian):
             verification = dataclasses.replace(
                 verification, ok=False, message=f"{verification.message}; singular arc fails the minimum principle: "
-                                                f"max|S|/max|S| = {pmp.singular_switching:.1e}, |H + 1| = "
-                                                f"{pmp.singular_hamiltonian:.1e}")
+                                                f"max|S|/max|S| = {pmp.singular_switching:.1e}, |H - H*| = "
+                                                f"{pmp.singular_hamiltonian:.1e} (H* = {pmp.hamiltonian_value:.6g})")
     else:
         verification, pmp = SpatialVerification.unverified(solution.status), None
     nodes = _Nodes.of(solution, sets) if solution.phases else None

@@ -135,3 +135,32 @@ def test_the_excess_speed_is_added_along_the_velocity():
     v0, v1 = (np.linalg.norm(p.departure_state()[3:]) for p in (base, fast))
     from esail_ocp.constants import SUN_AU
     assert math.isclose((v1 - v0) * SUN_AU.velocity, 1000.0, rel_tol=1e-9)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"window_days": 0.0}, "window_days"),
+    ({"window_days": 5000.0}, "window_days"),
+    ({"window_days": 100.0, "step_days": 200.0}, "step_days"),
+    ({"window_days": 100.0, "tolerance_days": -1.0}, "tolerance_days"),
+    ({"window_days": 100.0, "starts": 0}, "starts"),
+])
+def test_a_bad_window_names_the_parameter(kwargs, message):
+    from esail_ocp.rendezvous import best_departure
+    with pytest.raises(ValueError, match=message):
+        best_departure(EARTH_MARS_RENDEZVOUS, **kwargs)
+
+
+def test_a_window_past_the_ephemeris_is_refused():
+    from esail_ocp.rendezvous import best_departure
+    with pytest.raises(ValueError, match="the window's end"):
+        best_departure(EARTH_MARS_RENDEZVOUS.with_overrides(departure_date="2099-01-01"), 1000.0)
+
+
+@pytest.mark.slow
+def test_the_best_departure_is_no_worse_than_any_sampled_date():
+    from esail_ocp.rendezvous import best_departure
+    window = best_departure(EARTH_MARS_RENDEZVOUS.with_overrides(characteristic_acceleration=FAST), 80.0,
+                            step_days=40.0, tolerance_days=5.0, starts=1)
+    assert window.best.verified
+    assert all(window.best.flight_time <= r.flight_time for r in window.samples if r.verified)
+    assert window.best.departure_jd >= EARTH_MARS_RENDEZVOUS.departure_jd
