@@ -221,7 +221,7 @@ CIRCLE_ORBITS = Study(
 the same repairs."""
 
 WINDOW_DATES: tuple[str, ...] = tuple(iso_date(parse_date("2028-01-01") + 70.0 * k) for k in range(32))
-"""Departure dates of the launch-window studies: every 70 days from 2028-01-01 to 2034-01-20 (32 dates, TDB)."""
+"""Departure dates of the launch-window studies: every 70 days from 2028-01-01 to 2033-12-10 (32 dates, TDB)."""
 WINDOW_AC: tuple[float, ...] = (0.1 * MM_PER_S2, 1.0 * MM_PER_S2)
 """a_c of the launch-window studies [m/s^2]: the paper's 0.1 mm/s^2 and ten times it."""
 

@@ -195,8 +195,38 @@ def plot_flight_time_vs_phase(records: Sequence[Record], ax=None):
     return fig, ax
 
 
+def plot_flight_time_vs_departure(records: Sequence[Record], ax=None):
+    """Minimum flight time of a rendezvous against its departure date (a launch window), one line per a_c, the
+    other start's optimum (with ``Study.compare_cold``) as crosses."""
+    from astropy.time import Time
+
+    fig, ax = _axes(ax)
+    split = [c for c in _others(records, "departure_jd") if c != "departure_jd"]
+
+    def dates(jds):
+        return list(Time(list(jds), format="jd", scale="tdb").datetime) if jds else []
+    for label, (x, y) in _series(records, "departure_jd", "t_f_days", split).items():
+        (line,) = ax.plot(dates(x), y, "o-", ms=3, label=label)
+        xs, ys = _series(records, "departure_jd", "t_f_other_days", split).get(label, ([], []))
+        shown = [(a, b) for a, b in zip(xs, ys) if not any(a == u and abs(b - v) < 1e-6 * v for u, v in zip(x, y))]
+        if shown:
+            ax.plot(dates([a for a, _ in shown]), [b for _, b in shown], "x", ms=5, color=line.get_color(),
+                    alpha=0.6, label=f"{label}: other start (not kept)")
+    ax.set(xlabel="departure date (TDB)", ylabel="flight time $t_f$ [d]", yscale="log", title="Launch window")
+    ax.grid(True, which="both", alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.autofmt_xdate()
+    _failed_note(ax, records)
+    return fig, ax
+
+
 def write_line_figures(records: Sequence[Record], directory: str | os.PathLike, dpi: int = 120) -> list[Path]:
-    """Write, as PNG in ``directory``, the line figures of each axis that varies in ``records``; returns the paths."""
+    """Write, as PNG in ``directory``, the line figures of each axis that varies in ``records``; returns the paths.
+
+    A study over departure dates (a launch window) gets the figure of t_f against the date, one line per a_c,
+    and no a_c figures (their lines would join the dates)."""
+    if _varying(records, "departure_jd"):
+        return [save_png(plot_flight_time_vs_departure(records)[0], directory, "flight_time_vs_departure", dpi)]
     chosen = []
     if _varying(records, "a_c_mm_s2"):
         chosen += [("flight_time_vs_ac", plot_flight_time_vs_ac), ("thrust_ratio_vs_ac", plot_thrust_ratio_vs_ac),
