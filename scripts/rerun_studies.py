@@ -1,6 +1,6 @@
 """Re-run every shipped study with the current solver, replace the committed tables, and write the findings.
 
-    python scripts/rerun_studies.py --work /tmp/rerun            # all nine (about 45 min on 2 cores)
+    python scripts/rerun_studies.py --work /tmp/rerun            # all eleven (about 90 min on 2 cores)
     python scripts/rerun_studies.py --work /tmp/rerun ac-sweep   # only some
 
 Each study is solved into ``WORK/NAME`` by ``benchmarks/bench_maps.py``, which times it on a process pool of
@@ -21,7 +21,7 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 STUDIES = ("ac-sweep", "alpha-max", "phased-mars", "thrust-models", "eq5-bands", "eq5-map-alpha", "eq5-map-radius",
-           "real-orbits", "circle-orbits")
+           "real-orbits", "circle-orbits", "launch-window-mars", "launch-window-venus")
 AFTER = (
     [sys.executable, "-m", "esail_ocp", "solve", "earth-mars"],
     [sys.executable, "-m", "esail_ocp", "solve", "earth-venus"],
@@ -37,6 +37,8 @@ AFTER = (
       for name in ("eq5-bands", "eq5-map-alpha", "eq5-map-radius")),
     [sys.executable, "scripts/write_findings.py"],
     [sys.executable, "scripts/spatial_tables.py"],  # the certified three-dimensional optima, then their tables
+    [sys.executable, "scripts/ephemeris_accuracy.py"],
+    [sys.executable, "scripts/launch_window_tables.py"],  # the circles, the neighbour audit, the window tables
     [sys.executable, "benchmarks/compare_reference.py"],
     [sys.executable, "scripts/write_speed_table.py"],
 )

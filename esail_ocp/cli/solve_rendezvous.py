@@ -37,7 +37,8 @@ __all__ = ["DEFAULT_STARTS", "add_arguments", "main", "rendezvous_bodies", "rout
 DEFAULT_STARTS = 2
 """``--starts``: phase-matched spirals solved from when no ``--initial-guess`` is given."""
 
-_RENDEZVOUS_ONLY = {"excess_speed": "--excess-speed", "starts": "--starts"}
+_RENDEZVOUS_ONLY = {"excess_speed": "--excess-speed", "starts": "--starts", "window": "--window",
+                    "window_step": "--window-step"}
 """Options of the rendezvous only, by argparse destination."""
 _NOT_HERE = {
     "target_au": ("--target-au", "the target is the planet itself, where its ephemeris puts it"),
@@ -60,6 +61,11 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--excess-speed", type=float, metavar="M_S",
                         help="rendezvous: hyperbolic excess speed at departure [m/s], along the Earth's velocity "
                              "(default 0)")
+    parser.add_argument("--window", type=float, metavar="DAYS",
+                        help="rendezvous: leave on the best date of the DAYS after --depart (sampled every "
+                             "--window-step days, then narrowed to a day: esail_ocp.rendezvous.best_departure)")
+    parser.add_argument("--window-step", type=float, metavar="DAYS",
+                        help="rendezvous: spacing of the sampled departure dates of --window (default 30)")
     parser.add_argument("--starts", type=int, metavar="N",
                         help=f"rendezvous: phase-matched starts to solve from, the shortest verified optimum kept "
                              f"(default {DEFAULT_STARTS})")
@@ -165,6 +171,24 @@ def _build(args: argparse.Namespace):
     return problem, numerics_from_args(args), coordinates, DEFAULT_STARTS if starts is None else starts
 
 
+def _window(args: argparse.Namespace, problem) -> tuple[float, float] | None:
+    """``(window, step)`` [d] of ``--window`` / ``--window-step``, None without ``--window``; ValueError naming
+    the option."""
+    window, step = getattr(args, "window", None), getattr(args, "window_step", None)
+    if window is None:
+        if step is not None:
+            raise ValueError("--window-step applies with --window DAYS only")
+        return None
+    if not (math.isfinite(window) and 0.0 < window <= 4000.0):
+        raise ValueError(f"--window {window:g}: must be in (0, 4000] days (the window's end must follow its start)")
+    step = 30.0 if step is None else step
+    if not (math.isfinite(step) and 0.0 < step <= window):
+        raise ValueError(f"--window-step {step:g}: must be in (0, --window] = (0, {window:g}] days")
+    for b in (problem.departure, problem.target):
+        b.check_dates("--window (its end)", problem.departure_jd + window)
+    return window, step
+
+
 def _check_arrival(problem) -> None:
     """ValueError naming ``--depart`` when even the orbit-to-orbit spiral's estimate of the flight time
     (:func:`~esail_ocp.spatial.guess.guess_flight_time`: no phasing, well below a rendezvous' flight time)
@@ -268,6 +292,7 @@ def main(args: argparse.Namespace) -> int:
 
     try:
         problem, numerics, coordinates, starts = _build(args)
+        _window(args, problem)
         _check_size(problem.transfer, numerics)
         guess = _load_guess(args.initial_guess, problem) if getattr(args, "initial_guess", None) else None
         out = check_output_dir(args.out, "--out")  # last: a rejected command leaves no folder behind
@@ -279,7 +304,16 @@ def main(args: argparse.Namespace) -> int:
         print(f"[solve_rendezvous] {problem.name} {line}", flush=True)
 
     try:
-        result = solve_rendezvous(problem, numerics, guess=guess, coordinates=coordinates, starts=starts, log=log)
+        window = _window(args, problem)
+        if window is None:
+            result = solve_rendezvous(problem, numerics, guess=guess, coordinates=coordinates, starts=starts,
+                                      log=log)
+        else:
+            from esail_ocp.rendezvous import best_departure
+
+            found = best_departure(problem, window[0], window[1], numerics=numerics, starts=starts, log=log)
+            print(found.summary())
+            result = found.best
         raise_if_interrupted()  # a Ctrl-C the solver swallowed: nothing is written
     except (ValueError, TypeError) as exc:
         print(f"{_PROG}: error: {exc}", file=sys.stderr)

@@ -156,3 +156,24 @@ def test_the_planar_and_orbit_names_build_the_rendezvous_of_their_planets(argv, 
     assert isinstance(problem, Rendezvous) and problem.departure_body == "earth"
     assert problem.target_body == argv[0].split("-")[1] and problem.name == f"earth-{problem.target_body}-rendezvous"
     assert _stem(args, problem) == stem
+
+
+@pytest.mark.parametrize("extra, option", [
+    (["--window", "-5"], "--window"),
+    (["--window", "0"], "--window"),
+    (["--window", "100", "--window-step", "200"], "--window-step"),
+    (["--window-step", "10"], "--window-step"),
+])
+def test_a_bad_window_is_refused_naming_the_option(tmp_path, capsys, extra, option):
+    out = tmp_path / "out"
+    code = main(["solve", "earth-mars", "--depart", "2030-01-01", "--out", str(out), *extra])
+    assert code == 2
+    assert option in capsys.readouterr().err
+    assert not out.exists()
+
+
+def test_a_window_past_the_ephemeris_is_refused(tmp_path, capsys):
+    out = tmp_path / "out"
+    assert main(["solve", "earth-mars", "--depart", "2094-01-01", "--window", "3000", "--out", str(out)]) == 2
+    assert "--window" in capsys.readouterr().err
+    assert not out.exists()
