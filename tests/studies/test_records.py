@@ -47,17 +47,19 @@ def test_record_columns_are_the_case_columns_and_the_result_columns_once_each():
     assert not set(CASE_COLUMNS) & set(RESULT_COLUMNS)
     for name, description in {**CASE_COLUMNS, **RESULT_COLUMNS}.items():
         assert description.strip() and "\n" not in description, name
-    assert RECORD_COLUMNS[-7:-2] == ("package_version", "solver_source_hash", "refinement_round",
-                                     "t_f_before_repair_days", "status_before_repair")
-    assert RECORD_COLUMNS[-2:] == ("optima_found", "eq5_optima_disagree")
+    assert RECORD_COLUMNS[-10:-5] == ("package_version", "solver_source_hash", "refinement_round",
+                                      "t_f_before_repair_days", "status_before_repair")
+    assert RECORD_COLUMNS[-5:-3] == ("optima_found", "eq5_optima_disagree")
+    assert RECORD_COLUMNS[-3:] == ("departure_date", "departure_jd", "arrival_date")
 
 
 @pytest.mark.parametrize("table", COMMITTED_TABLES, ids=lambda p: p.parent.name)
 def test_committed_tables_keep_their_header_and_read_back(table):
     header = table.read_text().splitlines()[0].split(",")
-    # tables written before the provenance, refinement, repair and optima columns existed have the header without
-    # them
-    assert tuple(header) in (RECORD_COLUMNS, RECORD_COLUMNS[:-2], RECORD_COLUMNS[:-3], RECORD_COLUMNS[:-7])
+    # tables written before the provenance, refinement, repair, optima and date columns existed have the header
+    # without them
+    assert tuple(header) in (RECORD_COLUMNS, RECORD_COLUMNS[:-3], RECORD_COLUMNS[:-5], RECORD_COLUMNS[:-6],
+                             RECORD_COLUMNS[:-10])
     rows = read_summary(table)
     assert rows and all(r["status"] in ("ok", "unverified", "failed", "error") for r in rows)
     ok = [r for r in rows if r["status"] == "ok"]
