@@ -41,7 +41,8 @@ def write_study_figures(records: Sequence[dict[str, Any]], directory: str | os.P
 
 
 def write_study_outputs(result: Any, plots: bool = True) -> list[Path]:
-    """The figures (with ``plots``) and, for a study refined along a_c, the band table, beside the table.
+    """The figures (with ``plots``) and, for a study refined along a_c, the band table, beside the table (not for
+    a study of rendezvous at dates: the bands are of the circle-to-circle Eq. 5).
 
     Parameters
     ----------
@@ -57,6 +58,7 @@ def write_study_outputs(result: Any, plots: bool = True) -> list[Path]:
     """
     records, refine = list(result.records), result.study.refine
     paths = write_study_figures(records, result.directory) if plots and records else []
-    if refine is not None and refine.axis == "characteristic_acceleration" and records:
+    dated = any(r.get("departure_jd") is not None for r in records)  # a rendezvous: Eq. (5) is about circles
+    if refine is not None and refine.axis == "characteristic_acceleration" and records and not dated:
         paths += write_band_table(records, refine, result.directory)
     return paths
