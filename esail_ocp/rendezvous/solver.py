@@ -44,6 +44,10 @@ __all__ = ["solve_rendezvous", "rendezvous_ends", "phase_matched_guesses", "Rend
 _FIT_YEARS = 12.0
 """The target's fit covers at least this many years from the start of the departure's year (more if the guessed
 flight time asks for it), so that the departure dates of a launch window share one fit."""
+_SPARE_STARTS = 3
+"""Phase-matched starts tried beyond ``starts`` when some fail: the first ones of a fast sail can arrive too
+early to be feasible (Earth-Venus at 1 mm/s^2 on 2028-01-01: 205 and 274 d guessed, Ipopt finds both
+infeasible even with t_f fixed; the third, 788 d, converges to 497 d)."""
 _MAX_SCALE = 4.0
 """The guess is stretched at most this many times the unphased spiral's flight time."""
 
@@ -194,8 +198,9 @@ def solve_rendezvous(problem: Rendezvous, numerics: Collocation | None = None,
     coordinates : {"mee", "cartesian"}
         The NLP's state.
     starts : int
-        Without a guess, how many phase-matched spirals to solve from (each arrives one synodic turn later);
-        the shortest verified optimum is kept (else the shortest converged one), the others' t_f in its notes.
+        Without a guess, how many phase-matched spirals must converge (they are tried in order of their
+        arrival, up to ``starts + 3`` of them, a failed one replaced by the next); the shortest verified
+        optimum is kept (else the shortest converged one), the others' t_f in its notes.
     log : callable, optional
         Receives one line per solve.
 
@@ -217,14 +222,16 @@ def solve_rendezvous(problem: Rendezvous, numerics: Collocation | None = None,
     if guess is not None:
         guesses = [guess.as_guess() if isinstance(guess, RendezvousResult) else guess]
     else:
-        guesses = phase_matched_guesses(problem, starts)
-    results = []
+        guesses = phase_matched_guesses(problem, starts + _SPARE_STARTS)
+    results: list[RendezvousResult] = []
     for k, g in enumerate(guesses):
         if len(guesses) > 1:
             log(f"start {k + 1} of {len(guesses)}: guessed t_f = {g.flight_time * SUN_AU.time / DAY:.1f} d")
         found = pipeline(problem.transfer, numerics, coordinates, g, ends, log)
         results.append(_result(problem.transfer, numerics, coordinates, *found, time.perf_counter() - tic, ends,
                                verify=_verify(problem), result_type=RendezvousResult))
+        if sum(r.success for r in results) >= starts:
+            break
     return _kept(problem, results, time.perf_counter() - tic)
 
 
