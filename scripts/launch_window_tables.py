@@ -42,6 +42,8 @@ BODIES = {"mars": 779.94, "venus": 583.92}
 """The targets and their synodic periods with the Earth [d]."""
 ACCELERATIONS = (0.1, 1.0)
 IMPROVEMENT_DAYS = 0.01
+WINDOW = (120.0, 40.0, 2.0)
+"""The departure window of the check: 120 days from 2030-01-01, sampled every 40 days, narrowed to 2 days."""
 
 
 def check() -> None:
@@ -66,6 +68,20 @@ def check() -> None:
                        "rendezvous_verified": circles.verified, "rendezvous_wall_s": circles_s,
                        "difference_days": circles.flight_time_days - planar.flight_time / DAY}, "orbits": []}
     print(f"circles: planar {planar.flight_time / DAY:.6f} d, rendezvous {circles.flight_time_days:.6f} d", flush=True)
+    from esail_ocp.problems.rendezvous import EARTH_MARS_RENDEZVOUS
+    from esail_ocp.rendezvous import best_departure
+
+    tic = time.perf_counter()
+    base = EARTH_MARS_RENDEZVOUS.with_overrides(characteristic_acceleration=1.0 * MM_PER_S2)
+    window = best_departure(base, WINDOW[0], step_days=WINDOW[1], tolerance_days=WINDOW[2], starts=1)
+    opening = min((r for r in window.samples if r.departure_jd == base.departure_jd), key=lambda r: r.flight_time)
+    out["window"] = {"problem": base.label(), "window_days": WINDOW[0], "step_days": WINDOW[1],
+                     "tolerance_days": WINDOW[2], "solves": len(window.samples),
+                     "verified": sum(r.verified for r in window.samples), "wall_s": time.perf_counter() - tic,
+                     "best_date": window.best.departure_date, "best_t_f_days": window.best.flight_time_days,
+                     "best_arrival": window.best.arrival_date, "opening_t_f_days": opening.flight_time_days,
+                     "samples": window.table()}
+    print(f"window: best {window.best.departure_date} {window.best.flight_time_days:.3f} d", flush=True)
     for body in BODIES:
         for ac in ACCELERATIONS:
             starts = solve_from_starts(OrbitTransfer(f"earth-{body}-orbit", planet("earth"), planet(body),
@@ -88,13 +104,13 @@ def _resolve(task: tuple) -> dict:
             "t_f_days": result.flight_time_days if result.success else None, "wall_s": time.perf_counter() - tic}
 
 
-def audit(workers: int = 2) -> None:
+def audit(workers: int = 2, bodies: tuple[str, ...] = tuple(BODIES)) -> None:
     from esail_ocp.problems.studies import get_study
     from esail_ocp.studies.records import read_summary
     from esail_ocp.studies.store import JSONWarmStart, ResultStore
 
     tasks, kept = [], {}
-    for body in BODIES:
+    for body in bodies:
         name = f"launch-window-{body}"
         study = get_study(name)
         store = ResultStore(STUDIES / name, JSONWarmStart(study.solver.result_type))
@@ -122,8 +138,13 @@ def audit(workers: int = 2) -> None:
             if (k + 1) % 20 == 0:
                 print(f"  {k + 1}/{len(tasks)} ({time.perf_counter() - tic:.0f} s)", flush=True)
     OUT.mkdir(parents=True, exist_ok=True)
-    AUDIT.write_text(json.dumps({"threshold_days": IMPROVEMENT_DAYS, "wall_s": time.perf_counter() - tic,
-                                 "workers": workers, "resolves": rows}, indent=1))
+    earlier = json.loads(AUDIT.read_text()) if AUDIT.exists() else {"resolves": [], "wall_s": {}}
+    names = {f"launch-window-{b}" for b in bodies}
+    rows = [r for r in earlier["resolves"] if r["study"] not in names] + rows  # the other studies' audits kept
+    wall = {k: v for k, v in earlier.get("wall_s", {}).items() if k not in names}
+    wall.update({name: time.perf_counter() - tic for name in names})
+    AUDIT.write_text(json.dumps({"threshold_days": IMPROVEMENT_DAYS, "wall_s": wall, "workers": workers,
+                                 "resolves": rows}, indent=1))
 
 
 def _best_dates(line: list[dict], synodic: float) -> list[dict]:
@@ -195,6 +216,7 @@ def render() -> None:
             ax.xaxis.set_major_formatter(mdates.DateFormatter("%Y"))
     fig.savefig(OUT / "launch_windows.png", dpi=130)
     plt.close(fig)
+    _maps(plt, mdates, Time)
     c = checked["circles"]
     table = "\n".join([
         "| target | a_c [mm/s²] | dates | verified | shortest t_f [d] | longest t_f [d] | orbit-to-orbit t_f [d] "
@@ -206,10 +228,17 @@ def render() -> None:
                          "|---|---:|---:|---:|",
                          f"| earth-mars-phased (Mars 60° ahead) | {c['planar_t_f_days']:.6f} | "
                          f"{c['rendezvous_t_f_days']:.6f} | {c['difference_days']:.1e} |"])
+    w = checked.get("window")
+    window = "" if w is None else "\n".join([
+        "| departure window (best_departure) | solves (verified) | t_f leaving on the first day [d] | best date "
+        "| its t_f [d] | its arrival |", "|---|---:|---:|---|---:|---|",
+        f"| Earth-Mars, a_c = 1 mm/s², {w['window_days']:g} d from 2030-01-01, sampled every {w['step_days']:g} d, "
+        f"narrowed to {w['tolerance_days']:g} d | {w['solves']} ({w['verified']}) | {w['opening_t_f_days']:.3f} | "
+        f"{w['best_date']} | {w['best_t_f_days']:.3f} | {w['best_arrival']} |"])
     block = f"{BEGIN}\n{table}\n{END}"
     readme_path = OUT / "README.md"
     text = readme_path.read_text() if readme_path.exists() else ""
-    generated = f"{BEGIN}\n{table}\n\n{best}\n\n{circles}\n{END}"
+    generated = f"{BEGIN}\n{table}\n\n{best}\n\n{circles}\n\n{window}\n{END}"
     if BEGIN in text:
         text = re.sub(re.escape(BEGIN) + ".*?" + re.escape(END), lambda m: generated, text, flags=re.S)
     else:
@@ -222,15 +251,54 @@ def render() -> None:
     print(generated)
 
 
+def _maps(plt, mdates, Time) -> None:
+    """``launch_window_map_<body>.png``: t_f over departure date and a_c, for a study with three a_c or more."""
+    import numpy as np
+    from matplotlib.colors import LogNorm
+
+    from esail_ocp.studies.records import read_summary
+
+    for body in BODIES:
+        records = [r for r in read_summary(STUDIES / f"launch-window-{body}") if r.get("departure_jd") is not None]
+        accelerations = sorted({r["a_c_mm_s2"] for r in records})
+        if len(accelerations) < 3:
+            continue
+        jds = sorted({r["departure_jd"] for r in records})
+        grid = np.full((len(accelerations), len(jds)), np.nan)
+        for r in records:
+            if r["status"] == "ok":
+                grid[accelerations.index(r["a_c_mm_s2"]), jds.index(r["departure_jd"])] = r["t_f_days"]
+        dates = mdates.date2num(Time(jds, format="jd", scale="tdb").datetime)
+        step = np.diff(dates).mean()
+        x = np.append(dates - step / 2, dates[-1] + step / 2)
+        logs = np.log10(accelerations)
+        half = np.diff(logs).mean() / 2
+        y = 10 ** np.append(logs - half, logs[-1] + half)
+        fig, ax = plt.subplots(figsize=(9, 4), constrained_layout=True)
+        mesh = ax.pcolormesh(x, y, np.ma.masked_invalid(grid), norm=LogNorm(), cmap="viridis", shading="flat")
+        ax.set_yscale("log")
+        ax.set_yticks(accelerations, [f"{a:g}" for a in accelerations])
+        ax.xaxis_date()
+        ax.xaxis.set_major_formatter(mdates.DateFormatter("%Y"))
+        ax.set_xlabel("departure date (TDB)")
+        ax.set_ylabel("$a_c$ [mm/s$^2$]")
+        ax.set_title(f"Earth to {body.title()}: minimum rendezvous flight time (blank: not verified)")
+        fig.colorbar(mesh, ax=ax, label="flight time $t_f$ [d]")
+        fig.savefig(OUT / f"launch_window_map_{body}.png", dpi=130)
+        plt.close(fig)
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("part", nargs="?", choices=("check", "audit", "render"))
     parser.add_argument("--workers", type=int, default=2)
+    parser.add_argument("--bodies", nargs="+", choices=tuple(BODIES), default=list(BODIES),
+                        help="the launch-window studies to audit (default both)")
     args = parser.parse_args(argv)
     if args.part in (None, "check"):
         check()
     if args.part in (None, "audit"):
-        audit(args.workers)
+        audit(args.workers, tuple(args.bodies))
     if args.part in (None, "render"):
         render()
     return 0
