@@ -147,6 +147,13 @@ def audit(workers: int = 2, bodies: tuple[str, ...] = tuple(BODIES)) -> None:
                                  "resolves": rows}, indent=1))
 
 
+def _lateness(record: dict, line: list[dict]) -> float:
+    """How much later [d] ``record`` arrives than the earliest arrival of a later departure on its line."""
+    arrival = record["departure_jd"] + record["t_f_days"]
+    later = [x["departure_jd"] + x["t_f_days"] for x in line if x["departure_jd"] > record["departure_jd"]]
+    return arrival - min(later)
+
+
 def _best_dates(line: list[dict], synodic: float) -> list[dict]:
     """The verified case of least t_f in each synodic period from the first date."""
     first = line[0]["departure_jd"]
@@ -179,22 +186,33 @@ def render() -> None:
         if row["verified"] and shorter:
             improved.setdefault(row["target"], []).append(row)
     tried = {row["target"] for row in audited["resolves"]}
-    summary_rows, best_rows = [], []
+    summary_rows, best_rows, inversions = [], [], []
+    records_by: dict[tuple, list] = {}
     fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex=True, constrained_layout=True)
     for col, (body, synodic) in enumerate(BODIES.items()):
         records = [r for r in read_summary(STUDIES / f"launch-window-{body}") if r.get("departure_jd") is not None]
         for ac in ACCELERATIONS:
             line = sorted((r for r in records if math.isclose(r["a_c_mm_s2"], ac)), key=lambda r: r["departure_jd"])
             ok = [r for r in line if r["status"] == "ok"]
+            records_by[(body, ac)] = ok
             bound = orbit[(body, ac)]["t_f_days"]
             below = [r for r in ok if r["t_f_days"] < bound - 1e-3]
             n_improved = sum(1 for r in line if r["case_id"] in improved)
+            # a case that arrives after a later departure does could wait (coast on the Earth's orbit) and follow
+            # that later trajectory instead: its optimum is a local one, however the neighbours' re-solves went
+            inverted = [r for k, r in enumerate(ok) if any(later["departure_jd"] + later["t_f_days"]
+                                                          < r["departure_jd"] + r["t_f_days"] - IMPROVEMENT_DAYS
+                                                          for later in ok[k + 1:])]
+            inversions.extend((body, ac, r) for r in inverted)
             summary_rows.append(
                 f"| {body.title()} | {ac:g} | {len(line)} | {len(ok)} | {min(r['t_f_days'] for r in ok):.2f} | "
                 f"{max(r['t_f_days'] for r in ok):.2f} | {bound:.2f} | {len(below)} | "
-                f"{sum(1 for r in ok if r['case_id'] in tried)} | {n_improved} |")
+                f"{sum(1 for r in ok if r['case_id'] in tried)} | {n_improved} | {len(inverted)} |")
+            last_period = int((line[-1]["departure_jd"] - line[0]["departure_jd"]) // synodic)
             for b in _best_dates(line, synodic):
-                best_rows.append(f"| {body.title()} | {ac:g} | {b['departure_date']} | {b['arrival_date'][:10]} | "
+                cut = int((b["departure_jd"] - line[0]["departure_jd"]) // synodic) == last_period
+                shown = b["departure_date"] + (" (period cut by the end)" if cut else "")
+                best_rows.append(f"| {body.title()} | {ac:g} | {shown} | {b['arrival_date'][:10]} | "
                                  f"{b['t_f_days']:.2f} | {b['t_f_days'] / bound:.4f} | {b['coast_arcs']} | "
                                  f"{b['singular_arcs']} | {b['revolutions']:.2f} |")
             dates = Time([r["departure_jd"] for r in ok], format="jd", scale="tdb").datetime
@@ -207,7 +225,7 @@ def render() -> None:
         axes[0, col].set_title(f"Earth to {body.title()}")
         axes[0, col].set_ylabel("flight time $t_f$ [d]")
         axes[0, col].set_yscale("log")
-        axes[0, col].legend(fontsize=8, loc="upper right")
+        axes[0, col].legend(fontsize=8, loc="center right")
         axes[1, col].set_ylabel("arrival date (TDB)")
         axes[1, col].set_xlabel("departure date (TDB)")
         axes[1, col].legend(fontsize=8, loc="upper left")
@@ -220,8 +238,19 @@ def render() -> None:
     c = checked["circles"]
     table = "\n".join([
         "| target | a_c [mm/s²] | dates | verified | shortest t_f [d] | longest t_f [d] | orbit-to-orbit t_f [d] "
-        "| below it | audited | improved by a neighbour |",
-        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|", *summary_rows])
+        "| below it | audited | improved by a neighbour | arrives after a later departure |",
+        "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|", *summary_rows])
+    if inversions:
+        table += "\n\n" + "\n".join([
+            "| target | a_c [mm/s²] | departure | arrival | t_f [d] | arrives later by up to [d] "
+            "| a later departure arriving earlier |",
+            "|---|---:|---|---|---:|---:|---|",
+            *(f"| {b.title()} | {ac:g} | {r['departure_date']} | {r['arrival_date'][:10]} | {r['t_f_days']:.2f} | "
+              f"{_lateness(r, records_by[(b, ac)]):.2f} | "
+              + ", ".join(f"{x['departure_date']} (arrives {x['arrival_date'][:10]})" for x in sorted(
+                  (x for x in records_by[(b, ac)] if x["departure_jd"] > r["departure_jd"]
+                   and x["departure_jd"] + x["t_f_days"] < r["departure_jd"] + r["t_f_days"] - IMPROVEMENT_DAYS),
+                  key=lambda x: x["departure_jd"])) + " |" for b, ac, r in inversions)])
     best = "\n".join(["| target | a_c [mm/s²] | best departure | arrival | t_f [d] | t_f / orbit-to-orbit | coast arcs "
                       "| singular arcs | revolutions |", "|---|---:|---|---|---:|---:|---:|---:|---:|", *best_rows])
     circles = "\n".join(["| check | planar phased t_f [d] | rendezvous of the circles t_f [d] | difference [d] |",
