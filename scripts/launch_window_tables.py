@@ -11,8 +11,11 @@ Three parts, each writing only from data it has just computed or read:
     Every verified case of the studies ``launch-window-mars`` and ``launch-window-venus`` re-solved from the
     stored solution of each neighbouring date (same a_c; the warm start of :class:`RendezvousSolver`), two
     workers; counts the re-solves that shorten t_f by more than 0.01 d.  Writes ``results/rendezvous/audit.json``.
+``waits``
+    Every case that arrives after a later departure does, re-solved from a coast on the departure orbit up to
+    that later date followed by its solution.  Writes ``results/rendezvous/waits.json``.
 ``render``
-    From those two files and the studies' summaries: ``results/rendezvous/README.md`` (the window table, the
+    From those files and the studies' summaries: ``results/rendezvous/README.md`` (the window table, the
     best dates), the README block between ``<!-- rendezvous-table:begin -->`` and ``<!-- rendezvous-table:end -->``,
     and the figures.
 
@@ -36,7 +39,7 @@ from pathlib import Path
 REPO = Path(__file__).resolve().parents[1]
 OUT = REPO / "results" / "rendezvous"
 STUDIES = REPO / "results" / "studies"
-CHECK, AUDIT = OUT / "check.json", OUT / "audit.json"
+CHECK, AUDIT, WAITS = OUT / "check.json", OUT / "audit.json", OUT / "waits.json"
 BEGIN, END = "<!-- rendezvous-table:begin -->", "<!-- rendezvous-table:end -->"
 BODIES = {"mars": 779.94, "venus": 583.92}
 """The targets and their synodic periods with the Earth [d]."""
@@ -154,6 +157,58 @@ def _lateness(record: dict, line: list[dict]) -> float:
     return arrival - min(later)
 
 
+def waits() -> None:
+    """Every case that arrives after a later departure, re-solved from a coast on the departure orbit up to
+    that later date followed by the later date's solution (its earliest-arriving later departure)."""
+    import numpy as np
+
+    from esail_ocp.constants import DAY, SUN_AU
+    from esail_ocp.problems.studies import get_study
+    from esail_ocp.rendezvous import solve_rendezvous
+    from esail_ocp.rendezvous.solver import _coast
+    from esail_ocp.spatial.guess import SpatialGuess
+    from esail_ocp.studies.records import read_summary
+    from esail_ocp.studies.store import JSONWarmStart, ResultStore
+
+    rows = []
+    for body in BODIES:
+        name = f"launch-window-{body}"
+        study = get_study(name)
+        store = ResultStore(STUDIES / name, JSONWarmStart(study.solver.result_type))
+        problems = {c.case_id: c.problem for c in study.cases()}
+        records = [r for r in read_summary(STUDIES / name) if r.get("departure_jd") is not None]
+        for ac in sorted({r["a_c_mm_s2"] for r in records}):
+            ok = sorted((r for r in records if r["a_c_mm_s2"] == ac and r["status"] == "ok"),
+                        key=lambda r: r["departure_jd"])
+            for k, r in enumerate(ok):
+                later = [x for x in ok[k + 1:] if x["departure_jd"] + x["t_f_days"]
+                         < r["departure_jd"] + r["t_f_days"] - IMPROVEMENT_DAYS]
+                if not later:
+                    continue
+                source = min(later, key=lambda x: x["departure_jd"] + x["t_f_days"])
+                follow = store.load_solution(source["case_id"])
+                problem = problems[r["case_id"]]
+                wait = (source["departure_jd"] - r["departure_jd"]) * DAY / SUN_AU.time
+                mee0 = np.append(problem.transfer.departure_mee(), problem.transfer.departure_longitude)
+                tc, xc = _coast(mee0, wait)
+                g = follow.as_guess()
+                states = g.states.copy()
+                states[:, 5] += xc[-1, 5] - states[0, 5]
+                guess = SpatialGuess(np.concatenate([tc, wait + g.t[1:]]), np.vstack([xc, states[1:]]),
+                                     np.vstack([np.zeros((tc.size, 3)), g.controls[1:]]))
+                tic = time.perf_counter()
+                result = solve_rendezvous(problem, guess=guess)
+                rows.append({"study": name, "case": r["case_id"], "departure_date": r["departure_date"],
+                             "a_c_mm_s2": ac, "kept_t_f_days": r["t_f_days"], "followed": source["departure_date"],
+                             "t_f_days": result.flight_time_days if result.success else None,
+                             "verified": result.verified, "message": result.message,
+                             "wall_s": time.perf_counter() - tic})
+                print(f"{name} {ac} {r['departure_date']}: kept {r['t_f_days']:.2f} d, wait for "
+                      f"{source['departure_date']} and follow: {result.flight_time_days:.2f} d "
+                      f"({'verified' if result.verified else 'not verified'})", flush=True)
+    WAITS.write_text(json.dumps({"resolves": rows}, indent=1))
+
+
 def _best_dates(line: list[dict], synodic: float) -> list[dict]:
     """The verified case of least t_f in each synodic period from the first date."""
     first = line[0]["departure_jd"]
@@ -240,13 +295,20 @@ def render() -> None:
         "| target | a_c [mm/s²] | dates | verified | shortest t_f [d] | longest t_f [d] | orbit-to-orbit t_f [d] "
         "| below it | audited | improved by a neighbour | arrives after a later departure |",
         "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|", *summary_rows])
+    waited = {w["case"]: w for w in (json.loads(WAITS.read_text())["resolves"] if WAITS.exists() else [])}
+
+    def wait_cell(r: dict) -> str:
+        w = waited.get(r["case_id"])
+        if w is None or w["t_f_days"] is None:
+            return "" if w is None else "failed"
+        return f"{w['t_f_days']:.2f} ({'verified' if w['verified'] else 'not verified'})"
     if inversions:
         table += "\n\n" + "\n".join([
             "| target | a_c [mm/s²] | departure | arrival | t_f [d] | arrives later by up to [d] "
-            "| a later departure arriving earlier |",
-            "|---|---:|---|---|---:|---:|---|",
+            "| wait, then follow: t_f [d] | a later departure arriving earlier |",
+            "|---|---:|---|---|---:|---:|---:|---|",
             *(f"| {b.title()} | {ac:g} | {r['departure_date']} | {r['arrival_date'][:10]} | {r['t_f_days']:.2f} | "
-              f"{_lateness(r, records_by[(b, ac)]):.2f} | "
+              f"{_lateness(r, records_by[(b, ac)]):.2f} | {wait_cell(r)} | "
               + ", ".join(f"{x['departure_date']} (arrives {x['arrival_date'][:10]})" for x in sorted(
                   (x for x in records_by[(b, ac)] if x["departure_jd"] > r["departure_jd"]
                    and x["departure_jd"] + x["t_f_days"] < r["departure_jd"] + r["t_f_days"] - IMPROVEMENT_DAYS),
@@ -319,7 +381,7 @@ def _maps(plt, mdates, Time) -> None:
 
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("part", nargs="?", choices=("check", "audit", "render"))
+    parser.add_argument("part", nargs="?", choices=("check", "audit", "waits", "render"))
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--bodies", nargs="+", choices=tuple(BODIES), default=list(BODIES),
                         help="the launch-window studies to audit (default both)")
@@ -328,6 +390,8 @@ def main(argv: list[str] | None = None) -> int:
         check()
     if args.part in (None, "audit"):
         audit(args.workers, tuple(args.bodies))
+    if args.part in (None, "waits"):
+        waits()
     if args.part in (None, "render"):
         render()
     return 0
