@@ -54,6 +54,7 @@ def test_the_rendezvous_takes_at_least_the_orbit_transfer(mars_2030):
     assert mars_2030.flight_time >= orbits.flight_time
 
 
+@pytest.mark.slow  # a solve of its own (11 s): the default run stays near three minutes
 def test_verification_fails_against_another_body():
     # the same solution checked against Venus's ephemeris misses by far more than the tolerance
     from esail_ocp.rendezvous import solver
@@ -90,6 +91,7 @@ def test_save_and_load_round_trip(mars_2030, tmp_path):
             characteristic_acceleration=FAST)).save(tmp_path / "o.json"))
 
 
+@pytest.mark.slow  # two solves (16 s)
 def test_a_neighbouring_date_warm_starts_to_the_same_optimum(mars_2030):
     later = mars_2030.problem.with_overrides(departure_date="2030-01-21")
     warm = solve_rendezvous(later, guess=shifted_guess(mars_2030, later))
