@@ -19,12 +19,15 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import sys
+import tempfile
 from pathlib import Path
 
 from esail_ocp.constants import AU, MM_PER_S2
 
-__all__ = ["COORDINATE_CHOICES", "add_arguments", "main", "numerics_from_args", "parse_target_orbit", "route"]
+__all__ = ["COORDINATE_CHOICES", "add_arguments", "main", "numerics_from_args", "parse_target_orbit", "route",
+           "write_and_report"]
 
 COORDINATE_CHOICES = ("mee", "cartesian")
 """``--coordinates``: the NLP's state (those of :data:`esail_ocp.spatial.controls.COORDINATES`, named here so
@@ -243,6 +246,48 @@ def _stem(args: argparse.Namespace, problem) -> str:
     return "_".join(parts) + law
 
 
+def _save_figure(fig, path: Path) -> Path:
+    """``fig`` as a PNG at ``path``, atomically (a failed write leaves any previous figure intact)."""
+    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "wb") as fh:
+            fig.savefig(fh, format="png", dpi=130)
+        umask = os.umask(0)
+        os.umask(umask)
+        os.chmod(tmp, 0o666 & ~umask)  # as a plain savefig would leave it, not mkstemp's 0600
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+    return path
+
+
+def write_and_report(result, out: Path, stem: str, plots: bool, prog: str = _PROG) -> int:
+    """Save a three-dimensional result (an orbit transfer's or a rendezvous's) as ``<out>/<stem>.json`` and, with
+    ``plots``, its trajectory and angles figures, all atomically; print what was written and why the result is
+    not verified; return the exit code (0 verified, 1 not, 2 when ``--out`` cannot be written)."""
+    try:
+        written = [result.save(out / f"{stem}.json")]
+        if plots and result.t.size:
+            from esail_ocp.spatial.plot import plot_angles, plot_trajectory_3d
+
+            for suffix, plot in (("trajectory", plot_trajectory_3d), ("angles", plot_angles)):
+                written.append(_save_figure(plot(result), out / f"{stem}_{suffix}.png"))
+    except OSError as exc:
+        print(f"{prog}: error: --out {out}: cannot write the result ({exc})", file=sys.stderr)
+        return 2
+    print("wrote " + ", ".join(str(p) for p in written))
+    if result.verified:
+        return 0
+    if not result.success:
+        print(f"{prog}: no optimum: {result.status}", file=sys.stderr)
+    elif not result.verification.ok:
+        print(f"{prog}: verification failed: {result.verification.message}", file=sys.stderr)
+    else:
+        print(f"{prog}: not verified: {getattr(result, 'message', '') or 'see the summary'}", file=sys.stderr)
+    return 1
+
+
 def main(args: argparse.Namespace) -> int:
     """Solve the orbit transfer ``args.name``, print and save it; returns the exit code."""
     from esail_ocp.cli.checks import check_output_dir
@@ -273,26 +318,4 @@ def main(args: argparse.Namespace) -> int:
         print(f"{_PROG}: error: the numerical options were refused: {last}", file=sys.stderr)
         return 2
     print(result.summary())
-    stem = _stem(args, problem)
-    try:
-        written = [result.save(out / f"{stem}.json")]
-        if not getattr(args, "no_plots", False) and result.t.size:
-            from esail_ocp.spatial.plot import plot_angles, plot_trajectory_3d
-
-            for suffix, plot in (("trajectory", plot_trajectory_3d), ("angles", plot_angles)):
-                path = out / f"{stem}_{suffix}.png"
-                plot(result).savefig(path, dpi=130)
-                written.append(path)
-    except OSError as exc:
-        print(f"{_PROG}: error: --out {out}: cannot write the result ({exc})", file=sys.stderr)
-        return 2
-    print("wrote " + ", ".join(str(p) for p in written))
-    if result.verified:
-        return 0
-    if not result.success:
-        print(f"{_PROG}: no optimum: {result.status}", file=sys.stderr)
-    elif not result.verification.ok:
-        print(f"{_PROG}: verification failed: {result.verification.message}", file=sys.stderr)
-    else:
-        print(f"{_PROG}: not verified: {getattr(result, 'message', '') or 'see the summary'}", file=sys.stderr)
-    return 1
+    return write_and_report(result, out, _stem(args, problem), not getattr(args, "no_plots", False))

@@ -25,9 +25,7 @@ from __future__ import annotations
 
 import argparse
 import math
-import os
 import sys
-import tempfile
 from pathlib import Path
 
 from esail_ocp.constants import MM_PER_S2
@@ -266,27 +264,11 @@ def _holds_verified(path: Path) -> bool:
         return False
 
 
-def _save_figure(fig, path: Path) -> Path:
-    """``fig`` as a PNG at ``path``, atomically (a failed write leaves any previous figure intact)."""
-    fd, tmp = tempfile.mkstemp(dir=path.parent, prefix=f".{path.name}.", suffix=".tmp")
-    try:
-        with os.fdopen(fd, "wb") as fh:
-            fig.savefig(fh, format="png", dpi=130)
-        umask = os.umask(0)
-        os.umask(umask)
-        os.chmod(tmp, 0o666 & ~umask)  # as a plain savefig would leave it, not mkstemp's 0600
-        os.replace(tmp, path)
-    except BaseException:
-        Path(tmp).unlink(missing_ok=True)
-        raise
-    return path
-
-
 def main(args: argparse.Namespace) -> int:
     """Solve the rendezvous of ``args.name``'s two bodies leaving on ``args.depart``, print and save it; returns
     the exit code."""
     from esail_ocp.cli.checks import check_output_dir
-    from esail_ocp.cli.solve_orbit import _check_size
+    from esail_ocp.cli.solve_orbit import _check_size, write_and_report
     from esail_ocp.interrupts import raise_if_interrupted
     from esail_ocp.rendezvous import solve_rendezvous
 
@@ -329,23 +311,4 @@ def main(args: argparse.Namespace) -> int:
     if not result.verified and _holds_verified(kept):
         print(f"{kept} holds a verified result: the unverified one is written beside it, as {stem}_unverified")
         stem = f"{stem}_unverified"
-    try:
-        written = [result.save(out / f"{stem}.json")]
-        if not getattr(args, "no_plots", False) and result.t.size:
-            from esail_ocp.spatial.plot import plot_angles, plot_trajectory_3d
-
-            for suffix, plot in (("trajectory", plot_trajectory_3d), ("angles", plot_angles)):
-                written.append(_save_figure(plot(result), out / f"{stem}_{suffix}.png"))
-    except OSError as exc:
-        print(f"{_PROG}: error: --out {out}: cannot write the result ({exc})", file=sys.stderr)
-        return 2
-    print("wrote " + ", ".join(str(p) for p in written))
-    if result.verified:
-        return 0
-    if not result.success:
-        print(f"{_PROG}: no optimum: {result.status}", file=sys.stderr)
-    elif not result.verification.ok:
-        print(f"{_PROG}: verification failed: {result.verification.message}", file=sys.stderr)
-    else:
-        print(f"{_PROG}: not verified: {result.message or 'see the summary'}", file=sys.stderr)
-    return 1
+    return write_and_report(result, out, stem, not getattr(args, "no_plots", False))
